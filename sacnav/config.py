@@ -1,0 +1,343 @@
+"""Typed configuration of the sacnav environments.
+
+Every option of the environments lives in one of these dataclasses. Hydra YAML files under
+``conf/env`` and keyword arguments of ``gymnasium.make`` are both turned into an
+:class:`EnvConfig` by :func:`env_config_from_dict`, which rejects unknown keys and bad values
+with a message that names them.
+
+Units: metres, seconds, radians, rad/s. Wheel speeds are wheel joint angular velocities in
+rad/s (the thesis calls its [-5, 5] range "RPS"; in its V-REP set-up these are joint velocities,
+and the 0.1 to 0.25 m/s travel speeds it reports fit rad/s with 55 mm wheels).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from typing import Any, Mapping
+
+WORLDS = ("empty", "two_rooms", "restaurant")
+ORIENTATIONS = ("angle", "sincos")
+ENCODER_SOURCES = ("previous_action", "wheel_speed")
+GOAL_FRAMES = ("robot", "world")
+ACTION_MODES = ("decoupled", "coupled")
+REWARD_MODES = ("eq4_6", "eq4_7", "eq4_8")
+PEDESTRIAN_MODELS = ("random_walk", "social_force")
+
+
+class ConfigError(ValueError):
+    """A configuration value is unknown, of the wrong type or out of range."""
+
+
+@dataclass
+class RobotConfig:
+    """The thesis robot: a 4-wheel skid-steer chassis (chapter 5)."""
+
+    length: float = 0.266  # m, along the robot's x (forward) axis
+    width: float = 0.230  # m, along the robot's y (left) axis
+    wheel_radius: float = 0.055  # m (110 mm wheels)
+    track_width: float = 0.230  # m, lateral distance between left and right wheel contacts
+    slip_factor: float = 1.5  # chi >= 1, ICR expansion: yaw rate = r (wR - wL) / (chi B)
+    max_wheel_speed: float = 5.0  # rad/s, wheel joint angular velocity limit
+    mass: float = 3.0  # kg (thesis: 4 kg maximum load)
+    # Traction limits of the force-limited joints that pull the chassis towards the target
+    # motion: 4 motors x 0.294 N m stall torque / 0.055 m wheel radius ~ 21 N.
+    max_traction_force: float = 20.0  # N
+    max_traction_torque: float = 2.0  # N m
+
+    @property
+    def circumscribed_radius(self) -> float:
+        """Radius (m) of the smallest circle around the chassis centre holding the footprint."""
+        return 0.5 * math.hypot(self.length, self.width)
+
+    @property
+    def max_speed(self) -> float:
+        """Top straight-line speed (m/s) at the wheel speed limit."""
+        return self.wheel_radius * self.max_wheel_speed
+
+
+@dataclass
+class LidarConfig:
+    """A 2D 360 degree lidar at the chassis centre (RPLIDAR A1 defaults).
+
+    Angle convention: robot frame, 0 = forward (+x), counter-clockwise positive; ray ``i`` points
+    at ``i * 360 / n_rays`` degrees. Bin ``k`` of the ``n_bins`` pooled readings covers
+    ``[k w - w/2, k w + w/2)`` with ``w = 360 / n_bins`` degrees, so bin 0 is centred straight ahead
+    and, for 18 bins, bin 9 straight behind, bins 4 and 5 to the left, 13 and 14 to the right.
+    """
+
+    n_rays: int = 360
+    range_min: float = 0.15  # m; closer hits are reported as range_min
+    range_max: float = 8.0  # m; rays that hit nothing report range_max
+    n_bins: int = 18
+    noise_std: float = 0.0  # m, Gaussian range noise on hits
+    dropout_prob: float = 0.0  # probability that a ray returns nothing (reported as range_max)
+
+
+@dataclass
+class ObservationConfig:
+    """What the policy sees at each control step (thesis eqs. 4.1 to 4.3 and section 4.5.1).
+
+    One frame is ``(x, y, orientation..., e1..e4, lidar bins...)``: ``x, y`` the goal position
+    relative to the robot (m), in the robot frame by default; orientation either the bearing of the
+    goal ``alpha`` in [0, 2 pi) (``angle``, eq. 4.1, with its wrap-around discontinuity) or
+    ``(sin alpha, cos alpha)`` (``sincos``, eq. 4.2); four encoder values (rad/s) for the wheels
+    front-left, rear-left, front-right, rear-right, either the previous command (eq. 4.3) or the
+    wheel speeds implied by the chassis's measured motion; then the pooled lidar bins (m).
+    The last ``frame_stack`` frames are concatenated newest first.
+    """
+
+    orientation: str = "sincos"
+    encoders: str = "previous_action"
+    goal_frame: str = "robot"
+    lidar: bool = True
+    frame_stack: int = 4
+
+
+@dataclass
+class ActionConfig:
+    """How the two policy outputs become wheel speeds (thesis section 4.3.2).
+
+    ``decoupled``: (left, right) wheel speeds. ``coupled``: left = A1 + A2, right = A1 - A2. The
+    action space is [-max_wheel_speed, max_wheel_speed]^2 in both; out-of-range actions and
+    coupled sums are clipped to the wheel speed limit.
+    """
+
+    mode: str = "coupled"
+
+
+@dataclass
+class RewardConfig:
+    """Reward functions of the thesis, with all weights exposed.
+
+    ``eq4_6``: ``-w_d d + r_terminal``. ``eq4_7``: adds ``-w_a sum|A| - w_s sum (A - A_prev)^2``
+    (the thesis writes the action penalty as sum(A); we penalise magnitudes, since a signed sum
+    would reward driving backwards). ``eq4_8``: ``-alpha1 d + alpha2 r_c + r_terminal`` with the
+    sigmoid collision penalty ``r_c = -sum_i a_i / (1 + exp(b_i X_i))`` over the lidar bins (eq.
+    4.10), ``a > b`` for the front and back bins and ``a < b`` for the side bins, so that obstacles
+    ahead and behind cost more, and from further away, than obstacles beside the robot.
+    """
+
+    mode: str = "eq4_8"
+    distance_weight: float = 1.0  # w_d / alpha1, per m
+    terminal_reward: float = 10000.0  # r_terminal when the goal is reached
+    action_weight: float = 1.0  # w_a (eq4_7)
+    smoothness_weight: float = 1.0  # w_s (eq4_7)
+    collision_weight: float = 1.0  # alpha2 (eq4_8)
+    front_back_a: float = 5.0
+    front_back_b: float = 4.0  # 1/m
+    side_a: float = 2.0
+    side_b: float = 8.0  # 1/m
+    # Bins whose centre lies within this angle of straight ahead or straight behind use the
+    # front/back constants; the others the side constants.
+    front_back_half_angle_deg: float = 30.0
+    # Added once when an episode ends in a collision. Not in the thesis, which does not end
+    # episodes on contact; without it, ending an episode early would dodge the remaining
+    # negative distance rewards and crashing would pay.
+    collision_reward: float = -1000.0
+
+
+@dataclass
+class PedestrianConfig:
+    """Walking people: discs that the lidar sees and the robot can hit.
+
+    ``random_walk`` (thesis): random headings and speeds held for a random time, no social rules,
+    no avoidance of the robot. ``social_force``: Helbing and Molnar (1995) with circular
+    potentials, each person walking to random goals. Both keep people inside the map and out of
+    furniture footprints and other people.
+    """
+
+    count: int | None = None  # None: the world's default (5 in the restaurant, 0 elsewhere)
+    model: str = "random_walk"
+    radius: float = 0.2  # m
+    speed_range: tuple[float, float] = (0.2, 0.8)  # m/s
+    update_hz: float = 10.0  # Hz, rate of the pedestrian model
+    mean_hold_time: float = 2.0  # s, random walk: mean time before a new heading and speed
+    # Social force constants (Helbing and Molnar 1995).
+    relaxation_time: float = 0.5  # s, tau
+    ped_strength: float = 2.1  # m^2/s^2, V0
+    ped_range: float = 0.3  # m, sigma
+    obstacle_strength: float = 10.0  # m^2/s^2, U0
+    obstacle_range: float = 0.2  # m, R
+    fov_weight: float = 0.5  # c, weight of forces from behind (outside a 200 degree view)
+    avoid_robot: bool = True  # social force: treat the robot as another person to avoid
+
+
+@dataclass
+class TaskConfig:
+    """Start, goal and episode end."""
+
+    goal_tolerance: float = 0.3  # m, th_d: success when the centre is this close to the goal
+    goal_distance: tuple[float, float] = (1.0, math.inf)  # m, (min, max); inf: anywhere
+    start_clearance: float = 0.15  # m, free space around the robot's circle at start and goal
+    max_episode_steps: int = 800
+    terminate_on_collision: bool = True
+
+
+@dataclass
+class WorldConfig:
+    """Sizes and obstacle counts of the maps (m)."""
+
+    arena_size: tuple[float, float] = (8.0, 8.0)  # empty: interior (x, y)
+    two_rooms_size: tuple[float, float] = (12.0, 6.0)  # two_rooms: interior, split along x
+    door_width: float = 0.8
+    n_obstacles: int = 10  # two_rooms: re-placed each episode
+    restaurant_size: tuple[float, float] = (10.0, 8.0)
+    randomize_layout: bool = True  # restaurant: jitter tables and chairs each episode
+    wall_thickness: float = 0.2
+
+
+@dataclass
+class EnvConfig:
+    """Everything that defines a sacnav environment."""
+
+    world: str = "empty"
+    control_hz: float = 5.0  # Hz, policy steps per simulated second
+    physics_hz: float = 60.0  # Hz, fixed physics rate; a multiple of control_hz and update_hz
+    robot: RobotConfig = field(default_factory=RobotConfig)
+    lidar: LidarConfig = field(default_factory=LidarConfig)
+    observation: ObservationConfig = field(default_factory=ObservationConfig)
+    action: ActionConfig = field(default_factory=ActionConfig)
+    reward: RewardConfig = field(default_factory=RewardConfig)
+    pedestrians: PedestrianConfig = field(default_factory=PedestrianConfig)
+    task: TaskConfig = field(default_factory=TaskConfig)
+    map: WorldConfig = field(default_factory=WorldConfig)
+
+    @property
+    def substeps(self) -> int:
+        """Physics steps per control step."""
+        return round(self.physics_hz / self.control_hz)
+
+    @property
+    def n_pedestrians(self) -> int:
+        if self.pedestrians.count is not None:
+            return self.pedestrians.count
+        return 5 if self.world == "restaurant" else 0
+
+    def validate(self) -> EnvConfig:
+        """Check every value; raise :class:`ConfigError` naming the first bad one."""
+        _choice("world", self.world, WORLDS)
+        _choice("observation.orientation", self.observation.orientation, ORIENTATIONS)
+        _choice("observation.encoders", self.observation.encoders, ENCODER_SOURCES)
+        _choice("observation.goal_frame", self.observation.goal_frame, GOAL_FRAMES)
+        _choice("action.mode", self.action.mode, ACTION_MODES)
+        _choice("reward.mode", self.reward.mode, REWARD_MODES)
+        _choice("pedestrians.model", self.pedestrians.model, PEDESTRIAN_MODELS)
+        for key in ("control_hz", "physics_hz"):
+            _positive(key, getattr(self, key))
+        _multiple("physics_hz", self.physics_hz, "control_hz", self.control_hz)
+        _positive("pedestrians.update_hz", self.pedestrians.update_hz)
+        _multiple("physics_hz", self.physics_hz, "pedestrians.update_hz", self.pedestrians.update_hz)
+        r = self.robot
+        for key in ("length", "width", "wheel_radius", "track_width", "max_wheel_speed", "mass",
+                    "max_traction_force", "max_traction_torque"):
+            _positive(f"robot.{key}", getattr(r, key))
+        if r.slip_factor < 1.0:
+            raise ConfigError(f"robot.slip_factor must be >= 1 (ICR expansion), got {r.slip_factor!r}")
+        lid = self.lidar
+        if lid.n_rays < 1 or lid.n_bins < 1 or lid.n_rays % lid.n_bins:
+            raise ConfigError(
+                f"lidar.n_rays ({lid.n_rays}) must be a positive multiple of lidar.n_bins ({lid.n_bins})"
+            )
+        if not 0.0 <= lid.range_min < lid.range_max:
+            raise ConfigError(
+                f"lidar range must satisfy 0 <= range_min < range_max, got {lid.range_min!r}, {lid.range_max!r}"
+            )
+        if lid.noise_std < 0:
+            raise ConfigError(f"lidar.noise_std must be >= 0, got {lid.noise_std!r}")
+        if not 0.0 <= lid.dropout_prob <= 1.0:
+            raise ConfigError(f"lidar.dropout_prob must be in [0, 1], got {lid.dropout_prob!r}")
+        if self.observation.frame_stack < 1:
+            raise ConfigError(f"observation.frame_stack must be >= 1, got {self.observation.frame_stack!r}")
+        p = self.pedestrians
+        if p.count is not None and p.count < 0:
+            raise ConfigError(f"pedestrians.count must be >= 0 or null, got {p.count!r}")
+        _positive("pedestrians.radius", p.radius)
+        lo, hi = p.speed_range
+        if not 0.0 <= lo <= hi:
+            raise ConfigError(f"pedestrians.speed_range must be (min, max) with 0 <= min <= max, got {p.speed_range!r}")
+        t = self.task
+        _positive("task.goal_tolerance", t.goal_tolerance)
+        if t.max_episode_steps < 1:
+            raise ConfigError(f"task.max_episode_steps must be >= 1, got {t.max_episode_steps!r}")
+        gmin, gmax = t.goal_distance
+        if not 0 <= gmin <= gmax:
+            raise ConfigError(f"task.goal_distance must be (min, max) with 0 <= min <= max, got {t.goal_distance!r}")
+        m = self.map
+        for key in ("arena_size", "two_rooms_size", "restaurant_size"):
+            size = getattr(m, key)
+            if len(size) != 2 or min(size) <= 1.0:
+                raise ConfigError(f"map.{key} must be two sizes above 1 m, got {size!r}")
+        _positive("map.door_width", m.door_width)
+        _positive("map.wall_thickness", m.wall_thickness)
+        if m.n_obstacles < 0:
+            raise ConfigError(f"map.n_obstacles must be >= 0, got {m.n_obstacles!r}")
+        return self
+
+
+def _choice(key: str, value: Any, valid: tuple[str, ...]) -> None:
+    if value not in valid:
+        raise ConfigError(f"unknown {key} {value!r}; valid choices: {', '.join(valid)}")
+
+
+def _positive(key: str, value: float) -> None:
+    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+        raise ConfigError(f"{key} must be a positive number, got {value!r}")
+
+
+def _multiple(key: str, value: float, of_key: str, of: float) -> None:
+    ratio = value / of
+    if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+        raise ConfigError(f"{key} ({value}) must be a whole multiple of {of_key} ({of})")
+
+
+def _build(cls: type, values: Mapping[str, Any], prefix: str) -> Any:
+    """Build dataclass ``cls`` from a mapping, recursing into nested dataclasses."""
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    kwargs: dict[str, Any] = {}
+    for key, value in values.items():
+        if key not in fields:
+            raise ConfigError(
+                f"unknown option {prefix}{key!r} for {cls.__name__}; valid options: {', '.join(fields)}"
+            )
+        default = getattr(cls(), key)
+        if dataclasses.is_dataclass(default):
+            if isinstance(value, type(default)):
+                kwargs[key] = value
+            elif isinstance(value, Mapping):
+                kwargs[key] = _build(type(default), value, f"{prefix}{key}.")
+            else:
+                raise ConfigError(f"option {prefix}{key} must be a mapping, got {value!r}")
+        elif isinstance(default, tuple):
+            kwargs[key] = tuple(value)
+        else:
+            kwargs[key] = value
+    return cls(**kwargs)
+
+
+def env_config_from_dict(values: Mapping[str, Any] | None = None, **overrides: Any) -> EnvConfig:
+    """Make a validated :class:`EnvConfig` from nested mappings (YAML, OmegaConf or kwargs).
+
+    ``overrides`` are merged over ``values`` one level deep for nested groups, so
+    ``env_config_from_dict(cfg, reward={"mode": "eq4_6"})`` keeps the other reward options.
+    """
+    merged: dict[str, Any] = {k: _plain(v) for k, v in dict(values or {}).items()}
+    for key, value in overrides.items():
+        value = _plain(value)
+        if isinstance(value, Mapping) and isinstance(merged.get(key), Mapping):
+            merged[key] = {**merged[key], **value}
+        else:
+            merged[key] = value
+    return _build(EnvConfig, merged, "").validate()
+
+
+def _plain(value: Any) -> Any:
+    """Turn OmegaConf containers into plain Python, leave everything else alone."""
+    try:
+        from omegaconf import DictConfig, ListConfig, OmegaConf
+    except ImportError:  # pragma: no cover - omegaconf is a dependency
+        return value
+    if isinstance(value, (DictConfig, ListConfig)):
+        return OmegaConf.to_container(value, resolve=True)
+    return value

@@ -1,0 +1,228 @@
+"""Gymnasium environment: the thesis's skid-steer robot navigating to a goal in a 2D world.
+
+Each :meth:`SkidSteerNavEnv.step` holds the wheel speeds for one control period (``1 /
+control_hz`` s) while the physics runs at ``physics_hz`` and the pedestrians at their own rate.
+The episode *terminates* on reaching the goal (centre within ``task.goal_tolerance``) or on a
+collision (``task.terminate_on_collision``; with it off, contact is only penalised, the thesis's
+variant), and is *truncated* after ``task.max_episode_steps``. A step that both touches an
+obstacle and reaches the goal counts as a collision: collision takes precedence over success.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from sacnav.config import EnvConfig, env_config_from_dict
+from sacnav.envs.observation import ObservationBuilder
+from sacnav.envs.reward import Reward
+from sacnav.sim.distance_field import DistanceField
+from sacnav.sim.kinematics import action_to_wheels, body_velocity, wheel_speeds
+from sacnav.sim.layouts import Layout, WorldGenerator
+from sacnav.sim.lidar import Lidar
+from sacnav.sim.pedestrians import Crowd, make_crowd
+from sacnav.sim.physics import PhysicsWorld
+
+
+class SkidSteerNavEnv(gym.Env):
+    """Goal-reaching with a skid-steer robot and a 360 degree lidar.
+
+    Args:
+        world: ``empty``, ``two_rooms`` or ``restaurant``.
+        render_mode: ``None`` or ``"rgb_array"``.
+        config: a full :class:`~sacnav.config.EnvConfig`; other keyword arguments override its
+            fields, nested groups as mappings, e.g.
+            ``gymnasium.make("sacnav/TwoRooms-v0", control_hz=20, reward={"mode": "eq4_6"})``.
+
+    Action: two wheel speeds in rad/s, ``Box(-max_wheel_speed, max_wheel_speed, (2,))``,
+    ``decoupled`` (left, right) or ``coupled`` (A1, A2) as configured; values outside the box are
+    clipped, NaN or a wrong shape raise ``ValueError``.
+
+    ``info`` keys: ``distance_to_goal`` (m), ``is_success``, ``collision``, ``collision_with``
+    (``"none"``, ``"static"`` or ``"pedestrian"``), ``min_pedestrian_distance`` (m, from the
+    chassis outline to the nearest person's edge; inf with nobody around), ``robot_pose``
+    (x m, y m, heading rad, world frame), ``goal`` (x, y), ``reward_terms``, ``time`` (s).
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 5}
+
+    def __init__(self, world: str | None = None, render_mode: str | None = None,
+                 config: EnvConfig | None = None, **overrides: Any):
+        if config is not None and not isinstance(config, EnvConfig):
+            raise TypeError(f"config must be an EnvConfig, got {type(config).__name__}")
+        base: dict[str, Any] = {}
+        if config is not None:
+            base = {f: getattr(config, f) for f in config.__dataclass_fields__}
+        if world is not None:
+            overrides["world"] = world
+        self.config = cfg = env_config_from_dict(base, **overrides)
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"unknown render_mode {render_mode!r}; valid choices: None, 'rgb_array'")
+        self.render_mode = render_mode
+        self.metadata = {**self.metadata, "render_fps": cfg.control_hz}
+
+        limit = cfg.robot.max_wheel_speed
+        self.action_space = spaces.Box(-limit, limit, shape=(2,), dtype=np.float32)
+        # Measured wheel speeds can exceed the command briefly when something pushes the robot.
+        encoder_bound = limit if cfg.observation.encoders == "previous_action" else 2 * limit
+        self.observations = ObservationBuilder(cfg.observation, cfg.lidar, limit, encoder_bound)
+        self.observation_space = self.observations.space()
+
+        self.generator = WorldGenerator(cfg)
+        self.lidar = Lidar(cfg.lidar)
+        self.reward_fn = Reward(cfg.reward, cfg.lidar.n_bins)
+        self._ped_every = round(cfg.physics_hz / cfg.pedestrians.update_hz)
+        self.layout: Layout | None = None
+        self.physics: PhysicsWorld | None = None
+        self.crowd: Crowd | None = None
+        self.trajectory: list[np.ndarray] = []
+        self._renderer = None
+
+    # ------------------------------------------------------------------ episode
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        super().reset(seed=seed)
+        cfg = self.config
+        rng = self.np_random
+        self.layout = layout = self.generator.sample(rng)
+        self._apply_options(layout, options or {})
+        self.lidar.set_static(layout.static_solids)
+        # A fresh space per episode, so that a seed alone fixes the trajectory.
+        self.physics = PhysicsWorld(cfg.robot, layout.static_solids, cfg.physics_hz)
+        self.physics.set_pose(*layout.start)
+        field = DistanceField(layout.pedestrian_obstacles, layout.size) if cfg.n_pedestrians else None
+        self.crowd = make_crowd(cfg.pedestrians, cfg.n_pedestrians, field, layout.size,
+                                cfg.robot.circumscribed_radius)
+        self.crowd.reset(rng, np.array([layout.start[:2], layout.goal]))
+        if self.crowd.count:
+            self.physics.add_pedestrians(self.crowd.position, cfg.pedestrians.radius)
+        self._ped_radii = np.full(self.crowd.count, cfg.pedestrians.radius)
+        self._substep = 0
+        self.steps = 0
+        self.prev_action = np.zeros(2)
+        self.wheels = np.zeros(2)
+        self.trajectory = [layout.start.copy()]
+        pose = self.physics.pose
+        self.ranges = self._scan(pose)
+        obs = self.observations.reset(self._frame(pose))
+        return obs, self._info(pose, collided=None, reached=False, terms={})
+
+    def step(self, action):
+        if self.physics is None:
+            raise RuntimeError("call reset() before step()")
+        action = np.asarray(action, dtype=np.float64)
+        if action.shape != (2,):
+            raise ValueError(f"action must have shape (2,), got {action.shape}")
+        if not np.all(np.isfinite(action)):
+            raise ValueError(f"action must be finite, got {action.tolist()}")
+        cfg = self.config
+        limit = cfg.robot.max_wheel_speed
+        action = np.minimum(np.maximum(action, -limit), limit)
+        self.wheels = action_to_wheels(action, cfg.action.mode, limit)
+        v, omega = body_velocity(self.wheels[0], self.wheels[1], cfg.robot)
+        v, omega = float(v), float(omega)
+
+        physics, crowd = self.physics, self.crowd
+        physics.contact_static = physics.contact_pedestrian = False
+        ped_dt = 1.0 / cfg.pedestrians.update_hz
+        for _ in range(cfg.substeps):
+            if crowd.count and self._substep % self._ped_every == 0:
+                crowd.update(self.np_random, ped_dt, physics.pose[:2])
+                physics.set_pedestrians(crowd.position - crowd.velocity * ped_dt, crowd.velocity)
+            physics.step(v, omega)
+            self._substep += 1
+        self.steps += 1
+
+        pose = physics.pose
+        self.trajectory.append(pose)
+        self.ranges = self._scan(pose)
+        distance = float(np.hypot(*(self.layout.goal - pose[:2])))
+        collided = "pedestrian" if physics.contact_pedestrian else ("static" if physics.contact_static else None)
+        reached = distance <= cfg.task.goal_tolerance and collided is None
+        ends_in_collision = collided is not None and cfg.task.terminate_on_collision
+        obs = self.observations.push(self._frame(pose))
+        bins = self.observations.pool(self.ranges) if not cfg.observation.lidar else self.observations.last_bins
+        reward, terms = self.reward_fn(distance, action, self.prev_action, bins, reached, ends_in_collision)
+        terminated = bool(reached or ends_in_collision)
+        truncated = bool(not terminated and self.steps >= cfg.task.max_episode_steps)
+        self.prev_action = action
+        return obs, reward, terminated, truncated, self._info(pose, collided, reached, terms)
+
+    def _apply_options(self, layout: Layout, options: dict[str, Any]) -> None:
+        """``options``: ``start`` (x, y, heading) and ``goal`` (x, y) in the world frame replace the
+        sampled ones; they must lie in free space."""
+        unknown = set(options) - {"start", "goal"}
+        if unknown:
+            raise ValueError(f"unknown reset options {sorted(unknown)}; valid: start, goal")
+        for key, size in (("start", 3), ("goal", 2)):
+            if key not in options:
+                continue
+            value = np.asarray(options[key], dtype=np.float64)
+            if value.shape != (size,) or not np.all(np.isfinite(value)):
+                raise ValueError(f"reset option {key!r} must be {size} finite numbers, got {options[key]!r}")
+            if not self.generator.is_free(layout, value[:2]):
+                raise ValueError(f"reset option {key!r} at {value[:2].tolist()} is not in free space")
+            setattr(layout, key, value)
+
+    # ------------------------------------------------------------------ pieces
+    def _scan(self, pose: np.ndarray) -> np.ndarray:
+        circles = None
+        self._ped_positions = self.physics.pedestrian_positions()
+        if self.crowd.count:
+            circles = (self._ped_positions, self._ped_radii)
+        return self.lidar.scan(pose[:2], pose[2], circles, self.np_random)
+
+    def _frame(self, pose: np.ndarray) -> np.ndarray:
+        cfg = self.config
+        if cfg.observation.encoders == "previous_action":
+            # The wheel command of the previous step stands in for encoders (thesis eq. 4.3).
+            wheels = self.wheels
+        else:
+            wheels = np.array(wheel_speeds(*self.physics.body_velocity(), cfg.robot))
+        return self.observations.frame(pose, self.layout.goal, wheels, self.ranges)
+
+    def _info(self, pose, collided, reached, terms) -> dict[str, Any]:
+        return {
+            "distance_to_goal": float(np.hypot(*(self.layout.goal - pose[:2]))),
+            "is_success": bool(reached),
+            "collision": collided is not None,
+            "collision_with": collided or "none",
+            "min_pedestrian_distance": self.min_pedestrian_distance(pose),
+            "robot_pose": pose.copy(),
+            "goal": self.layout.goal.copy(),
+            "reward_terms": terms,
+            "time": self.steps / self.config.control_hz,
+        }
+
+    def min_pedestrian_distance(self, pose: np.ndarray) -> float:
+        """Distance (m) from the chassis outline at ``pose`` to the nearest pedestrian's edge."""
+        if not self.crowd.count:
+            return float("inf")
+        r = self.config.robot
+        rel = self._ped_positions - pose[:2]
+        c, s = np.cos(pose[2]), np.sin(pose[2])
+        # Into the robot frame, then the distance from the chassis rectangle.
+        dx = np.abs(c * rel[:, 0] + s * rel[:, 1]) - 0.5 * r.length
+        dy = np.abs(-s * rel[:, 0] + c * rel[:, 1]) - 0.5 * r.width
+        d = np.hypot(np.maximum(dx, 0.0), np.maximum(dy, 0.0)) + np.minimum(np.maximum(dx, dy), 0.0)
+        return float(d.min() - self.config.pedestrians.radius)
+
+    # ------------------------------------------------------------------ rendering
+    def render(self):
+        if self.render_mode is None:
+            gym.logger.warn("render() called with render_mode=None; pass render_mode='rgb_array'")
+            return None
+        if self.layout is None:
+            raise RuntimeError("call reset() before render()")
+        from sacnav.render import Renderer
+
+        if self._renderer is None:
+            self._renderer = Renderer()
+        return self._renderer.draw(self)
+
+    @property
+    def pedestrian_positions(self) -> np.ndarray:
+        """Pedestrian centres (N, 2), world frame (m), as of the last scan."""
+        return self._ped_positions if self.physics else np.zeros((0, 2))

@@ -1,0 +1,109 @@
+"""The policy's observation, built by the same code in simulation and on the robot.
+
+One frame (see :class:`sacnav.config.ObservationConfig`)::
+
+    x, y            goal position relative to the robot (m), robot frame (x forward, y left)
+                    or world axes
+    alpha | sin, cos  bearing of the goal in the robot frame (rad), counter-clockwise from forward
+    e1..e4          wheel speeds (rad/s): front-left, rear-left, front-right, rear-right
+    X1..Xn          minimum lidar range per bin (m), bin 0 straight ahead, counter-clockwise
+
+The observation is the last ``frame_stack`` frames, newest first, flattened.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+
+import numpy as np
+from gymnasium import spaces
+
+from sacnav.sim.lidar import pool_min_bins
+
+from sacnav.config import LidarConfig, ObservationConfig
+
+
+def relative_goal(pose: np.ndarray, goal: np.ndarray, frame: str = "robot") -> tuple[np.ndarray, float]:
+    """Goal offset (m) in ``frame`` and the goal bearing alpha (rad, robot frame, in [-pi, pi)).
+
+    ``pose`` is (x, y, heading) in the world frame, ``goal`` (x, y) in the world frame.
+    """
+    dx, dy = goal[0] - pose[0], goal[1] - pose[1]
+    c, s = np.cos(pose[2]), np.sin(pose[2])
+    xr, yr = c * dx + s * dy, -s * dx + c * dy
+    offset = np.array([xr, yr]) if frame == "robot" else np.array([dx, dy])
+    return offset, float(np.arctan2(yr, xr))
+
+
+class ObservationBuilder:
+    """Turns pose, goal, wheel speeds and a scan into frames, and stacks them."""
+
+    def __init__(self, config: ObservationConfig, lidar: LidarConfig, max_wheel_speed: float,
+                 encoder_bound: float | None = None):
+        self.config = config
+        self.lidar = lidar
+        self.max_wheel_speed = max_wheel_speed
+        self.encoder_bound = encoder_bound if encoder_bound is not None else max_wheel_speed
+        n_orient = 1 if config.orientation == "angle" else 2
+        self.n_bins = lidar.n_bins if config.lidar else 0
+        self.frame_size = 2 + n_orient + 4 + self.n_bins
+        self.size = self.frame_size * config.frame_stack
+        self._stack: deque[np.ndarray] = deque(maxlen=config.frame_stack)
+
+    def space(self) -> spaces.Box:
+        """Observation space: goal offsets unbounded, the rest bounded by construction."""
+        inf = np.inf
+        low = [-inf, -inf]
+        high = [inf, inf]
+        if self.config.orientation == "angle":
+            low += [0.0]
+            high += [2 * np.pi]
+        else:
+            low += [-1.0, -1.0]
+            high += [1.0, 1.0]
+        low += [-self.encoder_bound] * 4
+        high += [self.encoder_bound] * 4
+        low += [self.lidar.range_min] * self.n_bins
+        high += [self.lidar.range_max] * self.n_bins
+        reps = self.config.frame_stack
+        return spaces.Box(np.tile(np.array(low, np.float32), reps), np.tile(np.array(high, np.float32), reps),
+                          dtype=np.float32)
+
+    def frame(self, pose: np.ndarray, goal: np.ndarray, wheels: np.ndarray, ranges: np.ndarray | None) -> np.ndarray:
+        """One frame from the robot pose and the goal (world frame), the (left, right) wheel speeds
+        (rad/s) and a full scan (m, robot frame, counter-clockwise from straight ahead).
+
+        The pooled bins are kept in :attr:`last_bins` for the reward."""
+        offset, alpha = relative_goal(pose, goal, self.config.goal_frame)
+        if self.config.orientation == "angle":
+            # [0, 2 pi), with the wrap-around the thesis found harmful (its Fig. 4.4).
+            orient = [alpha % (2 * np.pi)]
+        else:
+            orient = [np.sin(alpha), np.cos(alpha)]
+        wl, wr = np.minimum(np.maximum(wheels, -self.encoder_bound), self.encoder_bound)
+        parts = [offset, orient, (wl, wl, wr, wr)]
+        if self.n_bins:
+            parts.append(self.pool(ranges))
+        return np.concatenate(parts).astype(np.float32)
+
+    def pool(self, ranges: np.ndarray | None) -> np.ndarray:
+        """The lidar's minimum range per bin; also stored in :attr:`last_bins`."""
+        if ranges is None or np.shape(ranges) != (self.lidar.n_rays,):
+            raise ValueError(f"expected a scan of {self.lidar.n_rays} ranges, got shape {np.shape(ranges)}")
+        self.last_bins = pool_min_bins(ranges, self.lidar.n_bins)
+        return self.last_bins
+
+    def reset(self, frame: np.ndarray) -> np.ndarray:
+        """Start a new episode: the stack is filled with copies of the first frame."""
+        self._stack.clear()
+        for _ in range(self.config.frame_stack):
+            self._stack.append(frame)
+        return self.observation()
+
+    def push(self, frame: np.ndarray) -> np.ndarray:
+        self._stack.appendleft(frame)
+        return self.observation()
+
+    def observation(self) -> np.ndarray:
+        """Stacked frames, newest first."""
+        return np.concatenate(self._stack)

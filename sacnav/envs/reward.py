@@ -1,0 +1,54 @@
+"""The thesis's reward functions (eqs. 4.6 to 4.10); see :class:`sacnav.config.RewardConfig`."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from sacnav.config import RewardConfig
+from sacnav.sim.lidar import bin_center_angles
+
+
+def collision_constants(config: RewardConfig, n_bins: int) -> tuple[np.ndarray, np.ndarray]:
+    """Per-bin sigmoid constants (a, b) of eq. 4.10: front/back bins and side bins apart."""
+    centers = bin_center_angles(n_bins)
+    # Angle from the robot's long axis, 0 ahead or behind, pi/2 to the side.
+    off_axis = np.abs(np.arctan2(np.sin(centers), np.abs(np.cos(centers))))
+    front_back = off_axis <= np.deg2rad(config.front_back_half_angle_deg) + 1e-9
+    a = np.where(front_back, config.front_back_a, config.side_a)
+    b = np.where(front_back, config.front_back_b, config.side_b)
+    return a, b
+
+
+def collision_penalty(bins: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    """Eq. 4.10: ``r_c = -sum_i a_i / (1 + exp(b_i X_i))`` over the lidar bins ``X`` (m)."""
+    return -float(np.sum(a / (1.0 + np.exp(b * bins))))
+
+
+class Reward:
+    """Computes the configured reward from one step's quantities."""
+
+    def __init__(self, config: RewardConfig, n_bins: int):
+        self.config = config
+        self.a, self.b = collision_constants(config, n_bins)
+
+    def __call__(
+        self,
+        distance: float,
+        action: np.ndarray,
+        previous_action: np.ndarray,
+        bins: np.ndarray,
+        reached: bool,
+        collided: bool,
+    ) -> tuple[float, dict[str, float]]:
+        """Reward and its terms, for the goal ``distance`` (m) after the step, the clipped policy
+        ``action`` and the one before it, the lidar ``bins`` (m), and how the step ended."""
+        c = self.config
+        terms = {"distance": -c.distance_weight * distance}
+        if c.mode == "eq4_7":
+            terms["action"] = -c.action_weight * float(np.abs(action).sum())
+            terms["smoothness"] = -c.smoothness_weight * float(np.square(action - previous_action).sum())
+        elif c.mode == "eq4_8":
+            terms["collision_penalty"] = c.collision_weight * collision_penalty(bins, self.a, self.b)
+        terms["terminal"] = c.terminal_reward if reached else 0.0
+        terms["collision"] = c.collision_reward if collided else 0.0
+        return float(sum(terms.values())), terms

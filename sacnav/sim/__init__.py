@@ -1,0 +1,1 @@
+"""Simulation: geometry, kinematics, physics, lidar, worlds and pedestrians."""

@@ -1,0 +1,59 @@
+"""Reward equations 4.6 to 4.10 on hand-computed states."""
+
+import math
+
+import numpy as np
+import pytest
+
+from sacnav.config import RewardConfig
+from sacnav.envs.reward import Reward, collision_constants, collision_penalty
+
+FAR = np.full(18, 8.0)
+
+
+def test_eq4_6_distance_and_terminal():
+    r = Reward(RewardConfig(mode="eq4_6"), 18)
+    value, terms = r(2.5, np.zeros(2), np.zeros(2), FAR, reached=False, collided=False)
+    assert value == pytest.approx(-2.5)
+    value, _ = r(0.2, np.zeros(2), np.zeros(2), FAR, reached=True, collided=False)
+    assert value == pytest.approx(-0.2 + 10000.0)
+
+
+def test_eq4_7_action_and_smoothness_penalties():
+    r = Reward(RewardConfig(mode="eq4_7", action_weight=0.5, smoothness_weight=0.1), 18)
+    value, terms = r(1.0, np.array([2.0, -1.0]), np.array([1.0, 1.0]), FAR, False, False)
+    # -1 - 0.5 (2 + 1) - 0.1 ((2-1)^2 + (-1-1)^2)
+    assert value == pytest.approx(-1.0 - 1.5 - 0.5)
+    assert terms["smoothness"] == pytest.approx(-0.5)
+
+
+def test_eq4_10_sigmoid_collision_penalty_by_hand():
+    cfg = RewardConfig()
+    a, b = collision_constants(cfg, 18)
+    front_back = [0, 1, 17, 8, 9, 10]
+    assert np.all(a[front_back] == cfg.front_back_a) and np.all(b[front_back] == cfg.front_back_b)
+    side = [2, 3, 4, 5, 6, 7, 11, 12, 13, 14, 15, 16]
+    assert np.all(a[side] == cfg.side_a) and np.all(b[side] == cfg.side_b)
+    bins = FAR.copy()
+    bins[0] = 0.3
+    bins[4] = 0.3
+    expected = -(5.0 / (1 + math.exp(4.0 * 0.3)) + 2.0 / (1 + math.exp(8.0 * 0.3)))
+    expected -= sum(a[i] / (1 + math.exp(b[i] * 8.0)) for i in range(18) if i not in (0, 4))
+    assert collision_penalty(bins, a, b) == pytest.approx(expected)
+    # The same gap costs more ahead than beside the robot.
+    ahead, beside = FAR.copy(), FAR.copy()
+    ahead[0], beside[4] = 0.3, 0.3
+    assert collision_penalty(ahead, a, b) < collision_penalty(beside, a, b)
+
+
+def test_eq4_8_combines_distance_collision_and_terminal():
+    cfg = RewardConfig(mode="eq4_8", distance_weight=2.0, collision_weight=3.0)
+    r = Reward(cfg, 18)
+    bins = FAR.copy()
+    bins[9] = 0.5
+    pen = collision_penalty(bins, *collision_constants(cfg, 18))
+    value, terms = r(1.5, np.zeros(2), np.zeros(2), bins, reached=True, collided=False)
+    assert value == pytest.approx(-3.0 + 3.0 * pen + 10000.0)
+    value, terms = r(1.5, np.zeros(2), np.zeros(2), bins, reached=False, collided=True)
+    assert value == pytest.approx(-3.0 + 3.0 * pen - 1000.0)
+    assert terms["collision"] == -1000.0
