@@ -16,11 +16,11 @@ import time
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
-import gymnasium as gym  # noqa: E402
-import numpy as np  # noqa: E402
+import gymnasium as gym
+import numpy as np
 
-import sacnav  # noqa: E402,F401  (registers the envs)
-from sacnav.envs import ENV_IDS  # noqa: E402
+import sacnav  # noqa: F401  (registers the envs)
+from sacnav.envs import ENV_IDS
 
 
 def run_single(env, steps: int, rng: np.random.Generator) -> tuple[float, int]:

@@ -8,6 +8,6 @@ from sacnav.config import EnvConfig, env_config_from_dict
 from sacnav.envs import SkidSteerNavEnv, register_envs
 
 __version__ = "0.1.0"
-__all__ = ["EnvConfig", "SkidSteerNavEnv", "env_config_from_dict", "register_envs", "__version__"]
+__all__ = ["EnvConfig", "SkidSteerNavEnv", "__version__", "env_config_from_dict", "register_envs"]
 
 register_envs()

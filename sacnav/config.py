@@ -14,8 +14,9 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any, Mapping
+from typing import Any
 
 WORLDS = ("empty", "two_rooms", "restaurant")
 ORIENTATIONS = ("angle", "sincos")
@@ -299,7 +300,7 @@ def _build(cls: type, values: Mapping[str, Any], prefix: str) -> Any:
     for key, value in values.items():
         if key not in fields:
             raise ConfigError(
-                f"unknown option {prefix}{key!r} for {cls.__name__}; valid options: {', '.join(fields)}"
+                f"unknown option {prefix + key!r} for {cls.__name__}; valid options: {', '.join(fields)}"
             )
         default = getattr(cls(), key)
         if dataclasses.is_dataclass(default):

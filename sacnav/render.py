@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
-from typing import TYPE_CHECKING, Callable
+from typing import TYPE_CHECKING
 
 import numpy as np
 from PIL import Image, ImageDraw
@@ -45,7 +46,7 @@ class Renderer:
             points = np.asarray(points).reshape(-1, 2)
             x = (points[:, 0] + self.margin) * k
             y = (sy + self.margin - points[:, 1]) * k  # image rows grow downwards
-            return list(zip(x.tolist(), y.tolist()))
+            return list(zip(x.tolist(), y.tolist(), strict=True))
 
         def circle(center, radius, fill, outline=None):
             (cx, cy), r = px(center)[0], radius * k
@@ -53,13 +54,13 @@ class Renderer:
 
         for corners in layout.footprints.box_corners():
             draw.polygon(px(corners), fill=COLORS["footprint"])
-        for c, r in zip(layout.footprints.circle_centers, layout.footprints.circle_radii):
+        for c, r in zip(layout.footprints.circle_centers, layout.footprints.circle_radii, strict=True):
             circle(c, r, COLORS["footprint"])
         for corners in layout.walls.box_corners():
             draw.polygon(px(corners), fill=COLORS["wall"])
         for corners in layout.solids.box_corners():
             draw.polygon(px(corners), fill=COLORS["solid"])
-        for c, r in zip(layout.solids.circle_centers, layout.solids.circle_radii):
+        for c, r in zip(layout.solids.circle_centers, layout.solids.circle_radii, strict=True):
             circle(c, max(r, 0.02), COLORS["solid"])
 
         tol = env.config.task.goal_tolerance

@@ -13,7 +13,7 @@ FAR = np.full(18, 8.0)
 
 def test_eq4_6_distance_and_terminal():
     r = Reward(RewardConfig(mode="eq4_6"), 18)
-    value, terms = r(2.5, np.zeros(2), np.zeros(2), FAR, reached=False, collided=False)
+    value, _ = r(2.5, np.zeros(2), np.zeros(2), FAR, reached=False, collided=False)
     assert value == pytest.approx(-2.5)
     value, _ = r(0.2, np.zeros(2), np.zeros(2), FAR, reached=True, collided=False)
     assert value == pytest.approx(-0.2 + 10000.0)
@@ -52,7 +52,7 @@ def test_eq4_8_combines_distance_collision_and_terminal():
     bins = FAR.copy()
     bins[9] = 0.5
     pen = collision_penalty(bins, *collision_constants(cfg, 18))
-    value, terms = r(1.5, np.zeros(2), np.zeros(2), bins, reached=True, collided=False)
+    value, _ = r(1.5, np.zeros(2), np.zeros(2), bins, reached=True, collided=False)
     assert value == pytest.approx(-3.0 + 3.0 * pen + 10000.0)
     value, terms = r(1.5, np.zeros(2), np.zeros(2), bins, reached=False, collided=True)
     assert value == pytest.approx(-3.0 + 3.0 * pen - 1000.0)

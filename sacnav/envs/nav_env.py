@@ -47,7 +47,7 @@ class SkidSteerNavEnv(gym.Env):
     (x m, y m, heading rad, world frame), ``goal`` (x, y), ``reward_terms``, ``time`` (s).
     """
 
-    metadata = {"render_modes": ["rgb_array"], "render_fps": 5}
+    metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 5}  # noqa: RUF012
 
     def __init__(self, world: str | None = None, render_mode: str | None = None,
                  config: EnvConfig | None = None, **overrides: Any):
@@ -68,10 +68,11 @@ class SkidSteerNavEnv(gym.Env):
         self.action_space = spaces.Box(-limit, limit, shape=(2,), dtype=np.float32)
         # Measured wheel speeds can exceed the command briefly when something pushes the robot.
         encoder_bound = limit if cfg.observation.encoders == "previous_action" else 2 * limit
-        self.observations = ObservationBuilder(cfg.observation, cfg.lidar, limit, encoder_bound)
+        self.generator = WorldGenerator(cfg)
+        self.observations = ObservationBuilder(cfg.observation, cfg.lidar, limit, encoder_bound,
+                                               goal_bound=float(np.hypot(*self.generator.size)))
         self.observation_space = self.observations.space()
 
-        self.generator = WorldGenerator(cfg)
         self.lidar = Lidar(cfg.lidar)
         self.reward_fn = Reward(cfg.reward, cfg.lidar.n_bins)
         self._ped_every = round(cfg.physics_hz / cfg.pedestrians.update_hz)

@@ -18,9 +18,8 @@ from collections import deque
 import numpy as np
 from gymnasium import spaces
 
-from sacnav.sim.lidar import pool_min_bins
-
 from sacnav.config import LidarConfig, ObservationConfig
+from sacnav.sim.lidar import pool_min_bins
 
 
 def relative_goal(pose: np.ndarray, goal: np.ndarray, frame: str = "robot") -> tuple[np.ndarray, float]:
@@ -39,8 +38,9 @@ class ObservationBuilder:
     """Turns pose, goal, wheel speeds and a scan into frames, and stacks them."""
 
     def __init__(self, config: ObservationConfig, lidar: LidarConfig, max_wheel_speed: float,
-                 encoder_bound: float | None = None):
+                 encoder_bound: float | None = None, goal_bound: float = 100.0):
         self.config = config
+        self.goal_bound = goal_bound
         self.lidar = lidar
         self.max_wheel_speed = max_wheel_speed
         self.encoder_bound = encoder_bound if encoder_bound is not None else max_wheel_speed
@@ -51,10 +51,10 @@ class ObservationBuilder:
         self._stack: deque[np.ndarray] = deque(maxlen=config.frame_stack)
 
     def space(self) -> spaces.Box:
-        """Observation space: goal offsets unbounded, the rest bounded by construction."""
-        inf = np.inf
-        low = [-inf, -inf]
-        high = [inf, inf]
+        """Observation space: goal offsets within ``goal_bound`` (m, the map's diagonal in
+        simulation), the rest bounded by construction."""
+        low = [-self.goal_bound] * 2
+        high = [self.goal_bound] * 2
         if self.config.orientation == "angle":
             low += [0.0]
             high += [2 * np.pi]

@@ -123,6 +123,11 @@ class WorldGenerator:
         sx, sy = self.size
         gmin, gmax = self.config.task.goal_distance
         gmax = min(gmax, np.hypot(sx, sy))
+        if gmin > gmax:
+            raise RuntimeError(
+                f"task.goal_distance={self.config.task.goal_distance} asks for goals farther than "
+                f"the {self.size} m map allows ({gmax:.1f} m)"
+            )
         for _ in range(200):
             start = rng.uniform((0, 0), (sx, sy))
             if not self._free(start[None], solids, footprints)[0]:

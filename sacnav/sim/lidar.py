@@ -164,7 +164,7 @@ def cast_reference(
         ang = heading + i * _TWO_PI / config.n_rays
         d = np.array([np.cos(ang), np.sin(ang)])
         best = np.inf
-        for p, q in zip(start, end):
+        for p, q in zip(start, end, strict=True):
             e = q - p
             den = d[0] * e[1] - d[1] * e[0]
             if abs(den) < 1e-12:
@@ -174,7 +174,7 @@ def cast_reference(
             u = (w[0] * d[1] - w[1] * d[0]) / den
             if t >= 0 and -1e-9 <= u <= 1 + 1e-9:
                 best = min(best, t)
-        for c, r in zip(shapes.circle_centers, shapes.circle_radii):
+        for c, r in zip(shapes.circle_centers, shapes.circle_radii, strict=True):
             rel = c - o
             b = d @ rel
             disc = b * b - (rel @ rel - r * r)

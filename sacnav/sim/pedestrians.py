@@ -65,10 +65,14 @@ class Crowd:
         """Mask of people whose move to ``proposed`` keeps them clear of everything."""
         ok = self._clear(proposed) > 0.0
         if self.count > 1:
-            rel = proposed[:, None] - proposed[None]
-            gap2 = np.einsum("ijk,ijk->ij", rel, rel)
-            # Each person's own zero distance is not a conflict.
-            ok &= (gap2 > (2 * self.radius) ** 2).sum(1) == self.count - 1
+            # Against where the others will be whether or not they move: their proposed and their
+            # current positions. Each person's own zero distance is not a conflict.
+            others = np.concatenate([proposed, self.position])
+            rel = proposed[:, None] - others[None]
+            clear = np.einsum("ijk,ijk->ij", rel, rel) > (2 * self.radius) ** 2
+            idx = np.arange(self.count)
+            clear[idx, idx] = clear[idx, idx + self.count] = True
+            ok &= clear.all(1)
         return ok
 
     def _move(self, proposed: np.ndarray, dt: float) -> np.ndarray:

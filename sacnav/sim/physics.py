@@ -79,7 +79,7 @@ class PhysicsWorld:
 
     def set_pedestrians(self, positions: np.ndarray, velocities: np.ndarray) -> None:
         """Place each person and set the velocity it keeps until the next crowd update."""
-        for body, p, v in zip(self.pedestrians, positions.tolist(), velocities.tolist()):
+        for body, p, v in zip(self.pedestrians, positions.tolist(), velocities.tolist(), strict=True):
             _set(body, "position", p)
             _set(body, "velocity", v)
 
@@ -117,6 +117,6 @@ def _static_shapes(body: pymunk.Body, shapes: Shapes) -> list[pymunk.Shape]:
     out: list[pymunk.Shape] = []
     for corners in shapes.box_corners():
         out.append(pymunk.Poly(body, [tuple(c) for c in corners.tolist()]))
-    for c, r in zip(shapes.circle_centers.tolist(), shapes.circle_radii.tolist()):
+    for c, r in zip(shapes.circle_centers.tolist(), shapes.circle_radii.tolist(), strict=True):
         out.append(pymunk.Circle(body, r, tuple(c)))
     return out
