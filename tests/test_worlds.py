@@ -61,9 +61,15 @@ def test_rasterize_and_distance_field_bound_the_exact_distance():
         Shapes.boxes(rng.uniform(1, 5, (6, 2)), rng.uniform(0.1, 0.5, (6, 2)), rng.uniform(0, 3, 6)),
         Shapes.circles(rng.uniform(1, 5, (6, 2)), rng.uniform(0.05, 0.4, 6)),
     ])
-    grid = rasterize(shapes, (6.0, 6.0), 0.05)
-    centres = (np.argwhere(grid)[:, ::-1] + 0.5) * 0.05
-    assert (shapes.signed_distance(centres) < 1e-9).all()
+    for inflation in (0.0, 0.2):
+        grid = rasterize(shapes, (6.0, 6.0), 0.05, inflation)
+        xs = (np.arange(120) + 0.5) * 0.05
+        gx, gy = np.meshgrid(xs, xs)
+        exact = (shapes.signed_distance(np.stack([gx.ravel(), gy.ravel()], 1)) < inflation).reshape(120, 120)
+        np.testing.assert_array_equal(grid, exact)
+    # Shapes thinner than a cell still mark the cell they stand in.
+    legs = rasterize(Shapes.circles([(1.01, 1.01), (2.52, 3.03)], 0.01), (6.0, 6.0), 0.1)
+    assert legs.sum() == 2 and legs[10, 10] and legs[30, 25]
     field = DistanceField(shapes, (6.0, 6.0), 0.05)
     pts = rng.uniform(0, 6, (4000, 2))
     # The field counts the map's edge as an obstacle too.

@@ -152,41 +152,60 @@ class Shapes:
 
 def box_signed_distance(points: np.ndarray, center, half, angle: float) -> np.ndarray:
     """Signed distance (m) from points (N, 2) to one oriented box."""
-    return Shapes.boxes([center], [half], [angle]).signed_distance(points)
+    c, s = np.cos(angle), np.sin(angle)
+    rx, ry = points[:, 0] - center[0], points[:, 1] - center[1]
+    dx = np.abs(c * rx + s * ry) - half[0]
+    dy = np.abs(-s * rx + c * ry) - half[1]
+    return np.hypot(np.maximum(dx, 0.0), np.maximum(dy, 0.0)) + np.minimum(np.maximum(dx, dy), 0.0)
 
 
 def rasterize(shapes: Shapes, size: tuple[float, float], resolution: float, inflation: float = 0.0) -> np.ndarray:
     """Boolean grid (ny, nx), True where a cell centre lies within ``inflation`` (m) of a shape.
 
     Cell ``(i, j)`` has its centre at ``((j + 0.5) res, (i + 0.5) res)`` in the world frame and the
-    grid covers ``[0, size_x] x [0, size_y]``. Each shape is evaluated only over the cells of its
-    inflated bounding box, so the cost follows the area the shapes cover, not the map's.
+    grid covers ``[0, size_x] x [0, size_y]``. Shapes are evaluated only over the cells of their
+    inflated bounding boxes; circles, the many small shapes (table legs), all in one batch.
     """
     nx, ny = int(np.ceil(size[0] / resolution)), int(np.ceil(size[1] / resolution))
     grid = np.zeros((ny, nx), bool)
-    reach = shapes.bounding_radii() + inflation
-    centers = shapes.centers()
-    lo = np.floor((centers - reach[:, None]) / resolution - 0.5).astype(int)
-    hi = np.ceil((centers + reach[:, None]) / resolution - 0.5).astype(int) + 1
-    lo = np.clip(lo, 0, (nx, ny))
-    hi = np.clip(hi, 0, (nx, ny))
-    n_boxes = shapes.n_boxes
-    for idx in range(len(centers)):
-        (j0, i0), (j1, i1) = lo[idx], hi[idx]
-        if j1 <= j0 or i1 <= i0:
+
+    def window(center: np.ndarray, reach: np.ndarray):
+        """First cell index (x, y) and cell count of windows of half-size ``reach`` (K, 2)."""
+        lo = np.floor((center - reach) / resolution - 0.5).astype(int)
+        hi = np.ceil((center + reach) / resolution - 0.5).astype(int) + 1
+        lo = np.clip(lo, 0, (nx, ny))
+        return lo, np.clip(hi, 0, (nx, ny)) - lo
+
+    c, s = np.abs(np.cos(shapes.box_angles)), np.abs(np.sin(shapes.box_angles))
+    hx, hy = shapes.box_half[:, 0], shapes.box_half[:, 1]
+    # Axis-aligned half extents of each rotated box, inflated.
+    extents = np.stack([c * hx + s * hy, s * hx + c * hy], 1) + inflation
+    for k in range(shapes.n_boxes):
+        (j0, i0), (wj, wi) = window(shapes.box_centers[k], extents[k])
+        if wj <= 0 or wi <= 0:
             continue
-        xs = (np.arange(j0, j1) + 0.5) * resolution
-        ys = (np.arange(i0, i1) + 0.5) * resolution
-        gx, gy = np.meshgrid(xs, ys)
-        pts = np.stack([gx.ravel(), gy.ravel()], 1)
-        if idx < n_boxes:
-            d = box_signed_distance(pts, shapes.box_centers[idx], shapes.box_half[idx], shapes.box_angles[idx])
-        else:
-            k = idx - n_boxes
-            d = np.linalg.norm(pts - shapes.circle_centers[k], axis=1) - shapes.circle_radii[k]
-        grid[i0:i1, j0:j1] |= (d < inflation).reshape(gx.shape)
+        xs = (np.arange(j0, j0 + wj) + 0.5) * resolution
+        ys = (np.arange(i0, i0 + wi) + 0.5) * resolution
+        pts = np.stack(np.broadcast_arrays(xs[None, :], ys[:, None]), -1).reshape(-1, 2)
+        d = box_signed_distance(pts, shapes.box_centers[k], shapes.box_half[k], shapes.box_angles[k])
+        grid[i0 : i0 + wi, j0 : j0 + wj] |= (d < inflation).reshape(wi, wj)
+
+    if shapes.n_circles:
+        reach = shapes.circle_radii + inflation
+        lo, width = window(shapes.circle_centers, np.stack([reach, reach], 1))
+        w = max(int(width.max()), 1)
+        steps = np.arange(w)
+        jj = lo[:, 0, None] + steps  # (K, w) column indices
+        ii = lo[:, 1, None] + steps  # (K, w) row indices
+        valid = (steps < width[:, 0, None])[:, None, :] & (steps < width[:, 1, None])[:, :, None]
+        dx = (jj + 0.5) * resolution - shapes.circle_centers[:, 0, None]
+        dy = (ii + 0.5) * resolution - shapes.circle_centers[:, 1, None]
+        inside = dx[:, None, :] ** 2 + dy[:, :, None] ** 2 < reach[:, None, None] ** 2
+        k, a, b = np.nonzero(inside & valid)
+        grid[ii[k, a], jj[k, b]] = True
+
     # A shape thinner than a cell may cover no cell centre: keep at least the cell of its centre.
-    cells = np.floor(centers / resolution).astype(int)
-    inside = (cells >= 0).all(1) & (cells < (nx, ny)).all(1)
-    grid[cells[inside, 1], cells[inside, 0]] = True
+    cells = np.floor(shapes.centers() / resolution).astype(int)
+    on_grid = (cells >= 0).all(1) & (cells < (nx, ny)).all(1)
+    grid[cells[on_grid, 1], cells[on_grid, 0]] = True
     return grid
