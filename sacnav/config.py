@@ -27,6 +27,11 @@ REWARD_MODES = ("eq4_6", "eq4_7", "eq4_8")
 PEDESTRIAN_MODELS = ("random_walk", "social_force")
 
 
+# Largest distance (m) the robot may move in one physics step: under half the 36 mm table and
+# chair legs, the thinnest obstacles of the worlds, so that contacts are always caught.
+MAX_PHYSICS_STEP = 0.015
+
+
 class ConfigError(ValueError):
     """A configuration value is unknown, of the wrong type or out of range."""
 
@@ -234,6 +239,13 @@ class EnvConfig:
         for key in ("length", "width", "wheel_radius", "track_width", "max_wheel_speed", "mass",
                     "max_traction_force", "max_traction_torque"):
             _positive(f"robot.{key}", getattr(r, key))
+        step = r.max_speed / self.physics_hz
+        if step > MAX_PHYSICS_STEP:
+            raise ConfigError(
+                f"robot.max_wheel_speed {r.max_wheel_speed} rad/s moves the robot {step * 1000:.0f} mm per physics "
+                f"step; at most {MAX_PHYSICS_STEP * 1000:.0f} mm keeps it from tunnelling through thin "
+                f"obstacles: raise physics_hz to at least {r.max_speed / MAX_PHYSICS_STEP:.0f}"
+            )
         if r.slip_factor < 1.0:
             raise ConfigError(f"robot.slip_factor must be >= 1 (ICR expansion), got {r.slip_factor!r}")
         lid = self.lidar

@@ -26,6 +26,7 @@ def test_defaults_validate_and_overrides_merge():
     ({"pedestrians": {"count": -1}}, "pedestrians.count"),
     ({"reward": {"mode": "eq9"}}, "eq4_6, eq4_7, eq4_8"),
     ({"reward": 3}, "must be a mapping"),
+    ({"robot": {"max_wheel_speed": 50.0}}, "raise physics_hz to at least 183"),
 ])
 def test_bad_values_name_the_key(bad, match):
     with pytest.raises(ConfigError, match=match):
