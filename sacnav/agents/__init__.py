@@ -1,0 +1,1 @@
+"""SAC agent, networks and replay buffer."""
