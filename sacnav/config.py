@@ -305,6 +305,12 @@ def _multiple(key: str, value: float, of_key: str, of: float) -> None:
         raise ConfigError(f"{key} ({value}) must be a whole multiple of {of_key} ({of})")
 
 
+def from_dict(cls: type, values: Mapping[str, Any], prefix: str = "") -> Any:
+    """Build dataclass ``cls`` from a (possibly OmegaConf) mapping, recursing into nested
+    dataclasses; unknown keys raise :class:`ConfigError` naming them with ``prefix``."""
+    return _build(cls, _plain(values), prefix)
+
+
 def _build(cls: type, values: Mapping[str, Any], prefix: str) -> Any:
     """Build dataclass ``cls`` from a mapping, recursing into nested dataclasses."""
     fields = {f.name: f for f in dataclasses.fields(cls)}
@@ -322,7 +328,7 @@ def _build(cls: type, values: Mapping[str, Any], prefix: str) -> Any:
                 kwargs[key] = _build(type(default), value, f"{prefix}{key}.")
             else:
                 raise ConfigError(f"option {prefix}{key} must be a mapping, got {value!r}")
-        elif isinstance(default, tuple):
+        elif isinstance(default, tuple) and value is not None:
             kwargs[key] = tuple(value)
         else:
             kwargs[key] = value

@@ -7,6 +7,7 @@ two, and a single parameter list for the optimiser and the Polyak update.
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import torch
@@ -19,7 +20,7 @@ LOG_STD_MIN, LOG_STD_MAX = -5.0, 2.0
 def mlp(sizes: list[int]) -> nn.Sequential:
     """Linear layers with ReLU between them (none after the last)."""
     layers: list[nn.Module] = []
-    for i, (a, b) in enumerate(zip(sizes[:-1], sizes[1:], strict=True)):
+    for i, (a, b) in enumerate(itertools.pairwise(sizes)):
         layers.append(nn.Linear(a, b))
         if i < len(sizes) - 2:
             layers.append(nn.ReLU())
@@ -50,16 +51,14 @@ class EnsembleCritic(nn.Module):
         super().__init__()
         sizes = [obs_dim + act_dim, *hidden, 1]
         self.ensemble = ensemble
-        self.layers = nn.ModuleList(EnsembleLinear(ensemble, a, b) for a, b in zip(sizes[:-1], sizes[1:], strict=True))
+        self.layers = nn.ModuleList(EnsembleLinear(ensemble, a, b) for a, b in itertools.pairwise(sizes))
 
     def forward(self, obs: torch.Tensor, act: torch.Tensor, detach: bool = False) -> torch.Tensor:
         """With ``detach`` no gradient reaches the critic's weights (for the actor's loss)."""
         x = torch.cat([obs, act], dim=-1).expand(self.ensemble, -1, -1)
-        for i, layer in enumerate(self.layers):
-            x = layer(x, detach)
-            if i < len(self.layers) - 1:
-                x = F.relu(x)
-        return x.squeeze(-1)
+        for layer in self.layers[:-1]:
+            x = F.relu(layer(x, detach))
+        return self.layers[-1](x, detach).squeeze(-1)
 
 
 class SquashedGaussianActor(nn.Module):

@@ -1,6 +1,6 @@
 """Soft Actor-Critic (Haarnoja et al. 2018, with automatic temperature), written to be read.
 
-One gradient step, in this order (the order of CleanRL's ``sac_continuous_action.py``):
+One gradient step computes three losses from the same parameters:
 
 1. **Critic.** ``y = r + gamma (1 - terminated) (min_e Q'_e(s', a') - alpha log pi(a'|s'))`` with
    ``a' ~ pi(.|s')`` from the *current* policy and ``Q'`` the target critics; the loss is the sum
@@ -10,7 +10,17 @@ One gradient step, in this order (the order of CleanRL's ``sac_continuous_action
    gradients flow through ``a`` into the policy but not into the critics' weights.
 3. **Temperature.** ``-mean(log_alpha (log pi(a|s) + H_target))`` with ``H_target = -dim(A)`` by
    default (the form of SB3 and the SAC authors' code: a gradient on ``log alpha``).
+
+then applies all three gradients in one backward pass and one fused Adam step, and finally
 4. **Targets.** Polyak averaging ``theta' <- (1 - tau) theta' + tau theta``, tau = 0.005.
+
+Update order: this is the *simultaneous* update of the SAC authors' softlearning code, where the
+actor's loss sees the critics before this step's critic update. CleanRL and SB3 update the critics
+first and build the actor's loss on the updated critics. The two differ by one critic step of lag in
+the actor's target; we take the simultaneous form because one backward pass and one optimiser step
+cost markedly less on the CPU than three (see docs/benchmarks.md). Each loss reaches only its own
+parameters (the target is built without gradient, the actor's loss uses the critics' weights
+detached, the temperature loss a detached log-probability), so summing them changes no gradient.
 
 Actions live in [-1, 1]^dim(A); :meth:`SAC.act` rescales them to the environment's bounds. Losses
 come back as tensors, without ``.item()``, so an update never waits on a host sync.
@@ -92,11 +102,15 @@ class SAC(nn.Module):
         self.register_buffer("action_scale", (high - low) / 2)
         self.register_buffer("action_bias", (high + low) / 2)
         self.to(self.device)
-        # Fused Adam: one kernel per parameter group instead of a dozen small ops per tensor,
-        # which on the CPU is most of the optimiser's time.
-        self.actor_optim = torch.optim.Adam(self.actor.parameters(), lr=config.actor_lr, fused=True)
-        self.critic_optim = torch.optim.Adam(self.critic.parameters(), lr=config.critic_lr, fused=True)
-        self.alpha_optim = torch.optim.Adam([self.log_alpha], lr=config.alpha_lr, fused=True)
+        # One fused Adam over three parameter groups with their own learning rates: one kernel per
+        # group instead of a dozen small ops per tensor, which on the CPU is most of Adam's time.
+        groups = [{"params": list(self.critic.parameters()), "lr": config.critic_lr, "name": "critic"},
+                  {"params": list(self.actor.parameters()), "lr": config.actor_lr, "name": "actor"}]
+        if config.autotune_alpha:
+            groups.append({"params": [self.log_alpha], "lr": config.alpha_lr, "name": "alpha"})
+        else:
+            self.log_alpha.requires_grad_(False)
+        self.optimizer = torch.optim.Adam(groups, fused=True)
 
     @property
     def alpha(self) -> torch.Tensor:
@@ -125,28 +139,21 @@ class SAC(nn.Module):
             return batch.reward + self.config.gamma * (1.0 - batch.terminated) * soft_value
 
     def update(self, batch: Batch) -> dict[str, torch.Tensor]:
-        """One gradient step on critic, actor and temperature, then the Polyak update."""
-        cfg = self.config
+        """One simultaneous gradient step on critic, actor and temperature, then the Polyak update."""
         target = self.critic_target_values(batch)
         q = self.critic(batch.obs, batch.action)  # (E, B)
         critic_loss = F.mse_loss(q, target.expand_as(q), reduction="none").mean(1).sum()
-        self.critic_optim.zero_grad(set_to_none=True)
-        critic_loss.backward()
-        self.critic_optim.step()
 
         action, log_prob = self.actor(batch.obs)
         q_pi = self.critic(batch.obs, action, detach=True).min(0).values
         actor_loss = (self.alpha * log_prob - q_pi).mean()
-        self.actor_optim.zero_grad(set_to_none=True)
-        actor_loss.backward()
-        self.actor_optim.step()
 
         alpha_loss = -(self.log_alpha * (log_prob.detach() + self.target_entropy)).mean()
-        if cfg.autotune_alpha:
-            self.alpha_optim.zero_grad(set_to_none=True)
-            alpha_loss.backward()
-            self.alpha_optim.step()
 
+        self.optimizer.zero_grad(set_to_none=True)
+        total = critic_loss + actor_loss + (alpha_loss if self.config.autotune_alpha else 0.0)
+        total.backward()
+        self.optimizer.step()
         self.polyak_update()
         return {
             "critic_loss": critic_loss.detach(), "actor_loss": actor_loss.detach(),
@@ -163,15 +170,8 @@ class SAC(nn.Module):
     # ------------------------------------------------------------------ checkpoints
     def training_state(self) -> dict:
         """Everything needed to continue training exactly: networks, targets, optimisers."""
-        return {
-            "model": self.state_dict(),
-            "actor_optim": self.actor_optim.state_dict(),
-            "critic_optim": self.critic_optim.state_dict(),
-            "alpha_optim": self.alpha_optim.state_dict(),
-        }
+        return {"model": self.state_dict(), "optimizer": self.optimizer.state_dict()}
 
     def load_training_state(self, state: dict) -> None:
         self.load_state_dict(state["model"])
-        self.actor_optim.load_state_dict(state["actor_optim"])
-        self.critic_optim.load_state_dict(state["critic_optim"])
-        self.alpha_optim.load_state_dict(state["alpha_optim"])
+        self.optimizer.load_state_dict(state["optimizer"])

@@ -1,0 +1,68 @@
+"""Checkpoints: written atomically, read without running code from the file.
+
+A checkpoint is a dict of tensors and plain Python values saved with ``torch.save``. Writing goes
+to a temporary file in the same directory, is flushed to disk, then renamed over the old file, so a
+kill at any moment leaves either the old or the new checkpoint, never half of one. Reading uses
+``torch.load(weights_only=True)``, which refuses anything but tensors and plain containers.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+from typing import Any
+
+import torch
+
+FORMAT = "sacnav-checkpoint"
+VERSION = 1
+
+
+class CheckpointError(RuntimeError):
+    """A checkpoint is missing, corrupt, or does not fit the run that loads it."""
+
+
+def save_checkpoint(state: dict[str, Any], path: str | Path) -> Path:
+    """Atomically write ``state`` (tensors and plain values) to ``path``."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    payload = {"format": FORMAT, "version": VERSION, **state}
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as f:
+            torch.save(payload, f)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def load_checkpoint(path: str | Path) -> dict[str, Any]:
+    """Read a checkpoint written by :func:`save_checkpoint`; raise :class:`CheckpointError` if it
+    is missing, unreadable, or not a sacnav checkpoint of a known version."""
+    path = Path(path)
+    if not path.is_file():
+        raise CheckpointError(f"no checkpoint at {path}")
+    try:
+        state = torch.load(path, map_location="cpu", weights_only=True)
+    except Exception as err:  # torch raises several types for truncated or foreign files
+        raise CheckpointError(f"checkpoint {path} is corrupt or not a sacnav checkpoint ({type(err).__name__}: "
+                              f"{str(err).splitlines()[0] if str(err) else ''})") from err
+    if not isinstance(state, dict) or state.get("format") != FORMAT:
+        raise CheckpointError(f"{path} is not a sacnav checkpoint")
+    if state.get("version") != VERSION:
+        raise CheckpointError(f"checkpoint {path} has format version {state.get('version')}, this sacnav reads "
+                              f"{VERSION}")
+    return state
+
+
+def check_compatible(state: dict[str, Any], expected: dict[str, Any], path: str | Path) -> None:
+    """Raise :class:`CheckpointError` naming every entry of ``state['meta']`` that differs."""
+    meta = state.get("meta", {})
+    wrong = [f"{k}: checkpoint {meta.get(k)!r}, this run {v!r}" for k, v in expected.items() if meta.get(k) != v]
+    if wrong:
+        raise CheckpointError(f"checkpoint {path} does not fit this run: " + "; ".join(wrong))

@@ -1,0 +1,428 @@
+"""The training workspace: owns the environment, the agent, the loop, the logs and the checkpoints.
+
+Run directory layout (fixed, so scripts and notebooks find things without searching)::
+
+    .hydra/                 Hydra's composed config and overrides
+    tb/                     TensorBoard events
+    train.csv               one row per training episode
+    eval.csv                one row per evaluation on the held-out seeds
+    checkpoints/last.pt     everything needed to continue exactly (written at episode ends)
+    checkpoints/best.pt     the same, at the best evaluation so far
+
+Checkpoints are taken at the end of an episode, before the next reset, so that the only
+environment state to keep is its random generator: a resumed run resets from the same state and
+continues the same trajectory.
+"""
+
+from __future__ import annotations
+
+import random
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import torch
+
+from sacnav.agents.replay import ReplayBuffer
+from sacnav.agents.sac import SAC, SACConfig
+from sacnav.checkpoint import CheckpointError, check_compatible, load_checkpoint, save_checkpoint
+from sacnav.config import ConfigError, EnvConfig, env_config_from_dict, from_dict
+from sacnav.logger import Logger
+
+
+@dataclass
+class EvalConfig:
+    every: int = 5000  # env steps between evaluations (0: only at the end)
+    episodes: int = 20  # held-out episodes, seeds seed .. seed + episodes - 1
+    seed: int = 1_000_000
+
+
+@dataclass
+class LoggingConfig:
+    tensorboard: bool = True
+    progress: bool = True  # tqdm bar in the terminal
+    log_every: int = 1000  # env steps between loss scalars
+
+
+@dataclass
+class GymEnvConfig:
+    """Any Gymnasium env with a continuous (Box) action space."""
+
+    id: str = "Pendulum-v1"
+    kwargs: dict = field(default_factory=dict)
+    # Filled by the observation, action and reward config groups, which shape the sacnav worlds
+    # only; unused here.
+    observation: Any = None
+    action: Any = None
+    reward: Any = None
+
+
+@dataclass
+class TrainConfig:
+    seed: int = 0
+    total_steps: int = 100_000
+    device: str = "cpu"
+    threads: int | None = 2  # torch intra-op threads; None leaves torch's default
+    resume: bool = False  # continue from checkpoints/last.pt of the run directory
+    init_from: str | None = None  # load network weights from another run's checkpoint
+    deterministic: bool = False  # torch.use_deterministic_algorithms
+    # torch.set_float32_matmul_precision: "highest" (fp32), or "medium": fp32 tensors whose
+    # matrix products take bfloat16 inputs with fp32 accumulation, several times faster on CPUs
+    # with AMX or AVX512-BF16 (the CPU analogue of TF32).
+    matmul_precision: str = "highest"
+    checkpoint_every: int = 5000  # env steps; written at the next episode end
+    eval: EvalConfig = field(default_factory=EvalConfig)
+    logging: LoggingConfig = field(default_factory=LoggingConfig)
+
+    def validate(self) -> TrainConfig:
+        if self.total_steps < 1:
+            raise ConfigError(f"total_steps must be >= 1, got {self.total_steps!r}")
+        if self.checkpoint_every < 1:
+            raise ConfigError(f"checkpoint_every must be >= 1, got {self.checkpoint_every!r}")
+        if self.eval.every < 0 or self.eval.episodes < 0:
+            raise ConfigError(f"eval.every and eval.episodes must be >= 0, got {self.eval.every}, {self.eval.episodes}")
+        if self.matmul_precision not in ("highest", "high", "medium"):
+            raise ConfigError(f"unknown matmul_precision {self.matmul_precision!r}; valid choices: highest, high, "
+                              f"medium")
+        if self.threads is not None and self.threads < 1:
+            raise ConfigError(f"threads must be >= 1 or null, got {self.threads!r}")
+        if self.device != "cpu" and not self.device.startswith("cuda"):
+            raise ConfigError(f"device must be 'cpu' or 'cuda[:N]', got {self.device!r}")
+        if self.device.startswith("cuda") and not torch.cuda.is_available():
+            raise ConfigError(f"device {self.device!r} asked for but CUDA is not available")
+        return self
+
+
+@dataclass
+class RunConfig:
+    train: TrainConfig
+    env: EnvConfig | GymEnvConfig
+    agent: SACConfig
+
+
+TRAIN_KEYS = {f for f in TrainConfig.__dataclass_fields__}
+ENV_GROUPS = ("observation", "action", "reward")
+
+
+def run_config_from_hydra(cfg: Any) -> RunConfig:
+    """Typed, validated configs from the composed Hydra config (see ``conf/config.yaml``)."""
+    from omegaconf import OmegaConf
+
+    raw = OmegaConf.to_container(cfg, resolve=True) if OmegaConf.is_config(cfg) else dict(cfg)
+    raw.pop("hydra", None)
+    train = from_dict(TrainConfig, {k: raw[k] for k in TRAIN_KEYS if k in raw}).validate()
+    agent = from_dict(SACConfig, raw.get("agent", {}), "agent.").validate()
+    env_raw = dict(raw.get("env", {}))
+    if "id" in env_raw:
+        env_raw = {k: v for k, v in env_raw.items() if k not in ENV_GROUPS}
+        env: EnvConfig | GymEnvConfig = from_dict(GymEnvConfig, env_raw, "env.")
+    else:
+        env = env_config_from_dict(env_raw)
+    unknown = set(raw) - TRAIN_KEYS - {"agent", "env"}
+    if unknown:
+        raise ConfigError(f"unknown top-level config keys {sorted(unknown)}")
+    return RunConfig(train, env, agent)
+
+
+def make_env(config: EnvConfig | GymEnvConfig) -> gym.Env:
+    """The training environment named by the config."""
+    if isinstance(config, GymEnvConfig):
+        env = gym.make(config.id, **config.kwargs)
+    else:
+        from sacnav.envs.nav_env import SkidSteerNavEnv
+
+        env = SkidSteerNavEnv(config=config)
+    if not isinstance(env.action_space, gym.spaces.Box):
+        raise ConfigError(f"SAC needs a continuous (Box) action space; {env.spec.id if env.spec else env} has "
+                          f"{env.action_space}")
+    if not np.all(np.isfinite(env.action_space.low)) or not np.all(np.isfinite(env.action_space.high)):
+        raise ConfigError(f"SAC needs a bounded action space, got {env.action_space}")
+    return env
+
+
+class Workspace:
+    """Trains SAC on one environment and keeps the run directory."""
+
+    def __init__(self, config: RunConfig, run_dir: str | Path):
+        self.config = config
+        self.run_dir = Path(run_dir)
+        self.run_dir.mkdir(parents=True, exist_ok=True)
+        self.ckpt_dir = self.run_dir / "checkpoints"
+        tc = config.train
+        if tc.threads is not None:
+            torch.set_num_threads(tc.threads)
+        if tc.deterministic:
+            torch.use_deterministic_algorithms(True)
+        torch.set_float32_matmul_precision(tc.matmul_precision)
+        random.seed(tc.seed)
+        np.random.seed(tc.seed % 2**32)
+        torch.manual_seed(tc.seed)
+
+        self.env = make_env(config.env)
+        self.eval_env = make_env(config.env)
+        obs_space, act_space = self.env.observation_space, self.env.action_space
+        self.obs_dim = int(np.prod(obs_space.shape))
+        self.act_dim = int(np.prod(act_space.shape))
+        self.agent = SAC(self.obs_dim, self.act_dim, act_space.low, act_space.high, config.agent, tc.device)
+        self.buffer = ReplayBuffer(config.agent.buffer_size, self.obs_dim, self.act_dim, seed=tc.seed)
+        self.rng = np.random.default_rng(tc.seed)  # random actions before learning starts
+
+        self.step = 0
+        self.episode = 0
+        self.best_score = -np.inf
+        self.last_checkpoint_step = 0
+        self.next_eval = tc.eval.every if tc.eval.every else tc.total_steps
+        self._env_seeded = False
+        # The running episode.
+        self._obs: np.ndarray | None = None
+        self._ep_return, self._ep_length = 0.0, 0
+        self._recent: list[dict[str, Any]] = []
+        self._metrics: dict[str, torch.Tensor] = {}
+        self._last_eval: dict[str, float] = {}
+
+        resume_step = None
+        if tc.resume:
+            resume_step = self._resume()
+        elif tc.init_from:
+            self._init_from(tc.init_from)
+        self.logger = Logger(self.run_dir, tc.logging.tensorboard, resume_step)
+        if resume_step is None:
+            self.logger.text("config", "```\n" + _yaml(config) + "\n```")
+
+    # ------------------------------------------------------------------ checkpoints
+    def _meta(self) -> dict[str, Any]:
+        return {"obs_dim": self.obs_dim, "act_dim": self.act_dim, "hidden": list(self.config.agent.hidden),
+                "n_critics": self.config.agent.n_critics, "buffer_size": self.config.agent.buffer_size}
+
+    def state(self) -> dict[str, Any]:
+        return {
+            "meta": self._meta(),
+            "agent": self.agent.training_state(),
+            "buffer": self.buffer.state_dict(),
+            "counters": {"step": self.step, "episode": self.episode, "best_score": float(self.best_score),
+                         "last_checkpoint_step": self.last_checkpoint_step, "next_eval": self.next_eval,
+                         "env_seeded": self._env_seeded},
+            "rng": {
+                "torch": torch.get_rng_state(),
+                "numpy_global": _np_state(np.random.get_state()),
+                "python": _py_state(random.getstate()),
+                "workspace": self.rng.bit_generator.state,
+                "env": self.env.unwrapped.np_random.bit_generator.state if self._env_seeded else None,
+            },
+            "config": _plain_config(self.config),
+        }
+
+    def save(self, name: str = "last") -> Path:
+        return save_checkpoint(self.state(), self.ckpt_dir / f"{name}.pt")
+
+    def _resume(self) -> int:
+        path = self.ckpt_dir / "last.pt"
+        if not path.exists():
+            raise CheckpointError(f"resume=true but there is no checkpoint at {path}; start without resume, or point "
+                                  f"hydra.run.dir at the run to continue")
+        state = load_checkpoint(path)
+        check_compatible(state, self._meta(), path)
+        self.agent.load_training_state(state["agent"])
+        self.buffer.load_state_dict(state["buffer"])
+        c = state["counters"]
+        self.step, self.episode, self.best_score = c["step"], c["episode"], c["best_score"]
+        self.last_checkpoint_step, self.next_eval = c["last_checkpoint_step"], c["next_eval"]
+        rng = state["rng"]
+        torch.set_rng_state(rng["torch"])
+        np.random.set_state(_np_state_back(rng["numpy_global"]))
+        random.setstate(_py_state_back(rng["python"]))
+        self.rng.bit_generator.state = rng["workspace"]
+        if c["env_seeded"]:
+            self.env.reset(seed=0)  # create the env's generator, then put the saved state in it
+            self.env.unwrapped.np_random.bit_generator.state = rng["env"]
+            self._env_seeded = True
+        return self.step
+
+    def _init_from(self, path: str) -> None:
+        """Network weights (actor, critics, targets, temperature) from another run; fresh
+        optimisers and an empty buffer (the thesis's static-to-dynamic transfer)."""
+        state = load_checkpoint(path)
+        meta = {k: v for k, v in self._meta().items() if k != "buffer_size"}
+        check_compatible(state, meta, path)
+        self.agent.load_state_dict(state["agent"]["model"])
+
+    # ------------------------------------------------------------------ loop
+    def train(self) -> dict[str, float]:
+        """Run until ``total_steps`` environment steps, then evaluate and checkpoint a last time;
+        returns the last evaluation."""
+        tc = self.config.train
+        bar = None
+        if tc.logging.progress:
+            from tqdm import tqdm
+
+            # mininterval keeps the bar cheap; disable=None turns it off when stderr is not a terminal.
+            bar = tqdm(total=tc.total_steps, initial=self.step, unit="step", dynamic_ncols=True, mininterval=1.0,
+                       disable=None)
+        self.train_steps(tc.total_steps - self.step, bar)
+        if bar is not None:
+            bar.close()
+        return self.finish()
+
+    def train_steps(self, n: int, bar=None) -> None:
+        """``n`` more environment steps with their updates, logs, evaluations and checkpoints."""
+        tc, ac = self.config.train, self.config.agent
+        if self._obs is None:
+            self._obs = self._reset()
+        t0, s0 = time.perf_counter(), self.step
+        for _ in range(n):
+            obs = self._obs
+            if self.step < ac.learning_starts:
+                action = self.rng.uniform(-1.0, 1.0, self.act_dim).astype(np.float32)
+                env_action = self.agent.to_env(action)
+            else:
+                action, env_action = self.agent.act(obs)
+            next_obs, reward, terminated, truncated, info = self.env.step(env_action)
+            self.buffer.add(obs, action, reward, next_obs, terminated, truncated)
+            self._obs = next_obs
+            self.step += 1
+            self._ep_return += float(reward)
+            self._ep_length += 1
+
+            if self.step > ac.learning_starts and self.step % ac.train_freq == 0:
+                for _ in range(ac.gradient_steps):
+                    self._metrics = self.agent.update(self.buffer.sample(ac.batch_size))
+            if self._metrics and self.step % tc.logging.log_every == 0:
+                sps = (self.step - s0) / max(time.perf_counter() - t0, 1e-9)
+                self.logger.scalars({f"train/{k}": float(v) for k, v in self._metrics.items()}
+                                    | {"time/steps_per_second": sps}, self.step)
+
+            if terminated or truncated:
+                self._end_episode(terminated, truncated, info, bar, (self.step - s0) / max(time.perf_counter() - t0,
+                                                                                          1e-9))
+                self._obs = self._reset()
+            if bar is not None:
+                bar.update(1)
+
+    def _end_episode(self, terminated, truncated, info, bar, sps: float) -> None:
+        tc = self.config.train
+        self.episode += 1
+        row = self._episode_row(self._ep_return, self._ep_length, terminated, truncated, info)
+        self.logger.train.write(row)
+        self.logger.scalars({"episode/return": row["return"], "episode/length": row["length"],
+                             "episode/success": row["success"], "episode/collision": row["collision"]}, self.step)
+        self._recent = ([*self._recent, row])[-20:]
+        if bar is not None:
+            bar.set_postfix(ret=f"{np.mean([r['return'] for r in self._recent]):.1f}",
+                            success=f"{np.mean([r['success'] for r in self._recent]):.2f}", sps=f"{sps:.0f}")
+        self._ep_return, self._ep_length = 0.0, 0
+        if self.step >= self.next_eval:
+            self._last_eval = self.evaluate()
+            self.next_eval += tc.eval.every if tc.eval.every else tc.total_steps
+        # Only here, between episodes, is the env's state just its random generator.
+        if self.step - self.last_checkpoint_step >= tc.checkpoint_every:
+            self.last_checkpoint_step = self.step
+            self.save("last")
+
+    def finish(self) -> dict[str, float]:
+        """Final evaluation (unless one was just made), last checkpoint, hyperparameters; closes logs."""
+        if self.config.train.eval.episodes and self._last_eval.get("step") != self.step:
+            self._last_eval = self.evaluate()
+        self.last_checkpoint_step = self.step
+        self.save("last")
+        self.logger.hparams(_flat_hparams(self.config), {f"final/{k}": v for k, v in self._last_eval.items()
+                                                          if k != "step"})
+        self.logger.close()
+        return self._last_eval
+
+    def _reset(self) -> np.ndarray:
+        if not self._env_seeded:
+            self._env_seeded = True
+            return self.env.reset(seed=self.config.train.seed)[0]
+        return self.env.reset()[0]
+
+    def _episode_row(self, ret, length, terminated, truncated, info) -> dict[str, Any]:
+        return {
+            "step": self.step, "episode": self.episode, "return": ret, "length": length,
+            "success": float(bool(info.get("is_success", False))),
+            "collision": float(bool(info.get("collision", False))),
+            "collision_with": info.get("collision_with", "none"),
+            "terminated": int(terminated), "truncated": int(truncated),
+            "distance_to_goal": float(info.get("distance_to_goal", np.nan)),
+            "wall_time": time.time(),
+        }
+
+    def evaluate(self) -> dict[str, float]:
+        """Deterministic policy on the fixed held-out seeds; writes eval.csv and best.pt."""
+        ec = self.config.train.eval
+        returns, lengths, success, collision, timeout = [], [], [], [], []
+        for i in range(ec.episodes):
+            obs, _ = self.eval_env.reset(seed=ec.seed + i)
+            total, n, done = 0.0, 0, False
+            while not done:
+                _, env_action = self.agent.act(obs, deterministic=True)
+                obs, reward, terminated, truncated, info = self.eval_env.step(env_action)
+                total += float(reward)
+                n += 1
+                done = terminated or truncated
+            returns.append(total)
+            lengths.append(n)
+            success.append(float(bool(info.get("is_success", False))))
+            collision.append(float(bool(info.get("collision", False))))
+            timeout.append(float(truncated and not terminated))
+        row = {"step": self.step, "episodes": ec.episodes, "return": float(np.mean(returns)),
+               "return_std": float(np.std(returns)), "length": float(np.mean(lengths)),
+               "success_rate": float(np.mean(success)), "collision_rate": float(np.mean(collision)),
+               "timeout_rate": float(np.mean(timeout))}
+        self.logger.eval.write(row)
+        self.logger.scalars({f"eval/{k}": v for k, v in row.items() if k not in ("step", "episodes")}, self.step)
+        # Navigation tasks rank by success rate, then return; other tasks by return.
+        score = row["success_rate"] * 1e9 + row["return"] if isinstance(self.config.env, EnvConfig) else row["return"]
+        if score > self.best_score:
+            self.best_score = score
+            self.save("best")
+        return row
+
+
+# ---------------------------------------------------------------------- helpers
+def _plain_config(config: RunConfig) -> dict[str, Any]:
+    env = asdict(config.env)
+    env["kind"] = "gym" if isinstance(config.env, GymEnvConfig) else "sacnav"
+    return {"train": asdict(config.train), "env": env, "agent": asdict(config.agent)}
+
+
+def _yaml(config: RunConfig) -> str:
+    from omegaconf import OmegaConf
+
+    return OmegaConf.to_yaml(OmegaConf.create(_plain_config(config)))
+
+
+def _flat_hparams(config: RunConfig) -> dict[str, Any]:
+    flat: dict[str, Any] = {}
+
+    def walk(prefix: str, value: Any) -> None:
+        if isinstance(value, dict):
+            for k, v in value.items():
+                walk(f"{prefix}{k}.", v)
+        else:
+            flat[prefix[:-1]] = value if isinstance(value, (int, float, str, bool)) else str(value)
+
+    walk("", _plain_config(config))
+    return flat
+
+
+def _np_state(state: tuple) -> dict[str, Any]:
+    """numpy's legacy global RNG state as plain values (weights_only checkpoints hold no arrays)."""
+    name, keys, pos, has_gauss, gauss = state
+    return {"name": name, "keys": torch.from_numpy(keys.astype(np.int64)), "pos": int(pos),
+            "has_gauss": int(has_gauss), "gauss": float(gauss)}
+
+
+def _np_state_back(state: dict[str, Any]) -> tuple:
+    return (state["name"], state["keys"].numpy().astype(np.uint32), state["pos"], state["has_gauss"], state["gauss"])
+
+
+def _py_state(state: tuple) -> dict[str, Any]:
+    version, internal, gauss = state
+    return {"version": version, "internal": list(internal), "gauss": gauss}
+
+
+def _py_state_back(state: dict[str, Any]) -> tuple:
+    return (state["version"], tuple(state["internal"]), state["gauss"])

@@ -1,0 +1,171 @@
+"""The training workspace: configs, run directory, checkpoints, resume, learning."""
+
+import csv
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import torch
+from hydra import compose, initialize_config_dir
+
+from sacnav.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
+from sacnav.conf_store import register_configs
+from sacnav.config import ConfigError
+from sacnav.workspace import Workspace, run_config_from_hydra
+
+ROOT = Path(__file__).resolve().parents[1]
+CONF = ROOT / "conf"
+EXPERIMENTS = sorted(p.stem for p in (CONF / "experiment").glob("*.yaml"))
+# A tiny, fast SAC on Pendulum for the mechanics tests.
+TINY = ["env=gym", "agent.hidden=[32,32]", "agent.learning_starts=100", "agent.batch_size=32",
+        "agent.buffer_size=2000", "eval.episodes=1", "logging.progress=false", "threads=1"]
+
+
+def compose_run(overrides):
+    register_configs()
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        return compose(config_name="config", overrides=overrides)
+
+
+@pytest.mark.parametrize("name", EXPERIMENTS)
+def test_every_experiment_composes_into_valid_configs(name):
+    config = run_config_from_hydra(compose_run([f"+experiment={name}"]))
+    assert config.train.total_steps > 0
+
+
+def test_thesis_defaults_and_experiment_rates():
+    config = run_config_from_hydra(compose_run(["+experiment=action_freq_5hz"]))
+    a = config.agent
+    assert (a.hidden, a.actor_lr, a.buffer_size, a.batch_size, a.gamma) == ([512, 256, 128], 1e-4, 50_000, 128, 0.995)
+    assert config.env.world == "two_rooms" and config.env.control_hz == 5
+    assert config.env.observation.frame_stack == 4 and config.env.action.mode == "coupled"
+    assert run_config_from_hydra(compose_run(["+experiment=action_freq_20hz"])).env.control_hz == 20
+    obs = run_config_from_hydra(compose_run(["observation=eq4_1", "reward=eq4_6"])).env
+    assert obs.observation.orientation == "angle" and obs.reward.mode == "eq4_6"
+
+
+@pytest.mark.parametrize("overrides, match", [
+    (["agent.batch_size=100000"], "larger than agent.buffer_size"),
+    (["total_steps=-5"], "total_steps"),
+    (["env.world=mars"], "valid choices"),
+    (["agent.hidden=[]"], "agent.hidden"),
+])
+def test_bad_config_fails_before_training(overrides, match):
+    with pytest.raises(ConfigError, match=match):
+        run_config_from_hydra(compose_run(overrides))
+
+
+def test_unknown_group_option_names_the_choices():
+    with pytest.raises(Exception, match="eq4_6"):
+        compose_run(["reward=eq9"])
+
+
+def run_train(run_dir, *overrides, timeout=300):
+    cmd = [sys.executable, "-m", "sacnav.train", f"hydra.run.dir={run_dir}", *TINY, *overrides]
+    return subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, timeout=timeout)
+
+
+def test_run_directory_layout(tmp_path):
+    out = run_train(tmp_path, "total_steps=600", "eval.every=400")
+    assert out.returncode == 0, out.stderr
+    for name in (".hydra/config.yaml", "train.csv", "eval.csv", "checkpoints/last.pt", "checkpoints/best.pt"):
+        assert (tmp_path / name).exists(), name
+    assert list((tmp_path / "tb").glob("events.out.tfevents.*"))
+    rows = list(csv.DictReader((tmp_path / "train.csv").open()))
+    assert [int(r["step"]) for r in rows] == [200, 400, 600] and all(r["truncated"] == "1" for r in rows)
+    evals = list(csv.DictReader((tmp_path / "eval.csv").open()))
+    assert [int(r["step"]) for r in evals] == [400, 600]
+    state = load_checkpoint(tmp_path / "checkpoints" / "last.pt")
+    assert state["counters"]["step"] == 600 and state["buffer"]["size"] == 600
+
+
+def _actor_weights(run_dir):
+    state = load_checkpoint(Path(run_dir) / "checkpoints" / "last.pt")
+    return {k: v for k, v in state["agent"]["model"].items() if k.startswith("actor.")}
+
+
+def test_kill_and_resume_gives_identical_weights(tmp_path):
+    common = ["total_steps=2000", "checkpoint_every=200", "eval.every=0", "deterministic=true", "seed=5"]
+    straight, killed = tmp_path / "straight", tmp_path / "killed"
+    assert run_train(straight, *common).returncode == 0
+
+    cmd = [sys.executable, "-m", "sacnav.train", f"hydra.run.dir={killed}", *TINY, *common]
+    proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    ckpt = killed / "checkpoints" / "last.pt"
+    deadline = time.time() + 120
+    while not ckpt.exists() and time.time() < deadline and proc.poll() is None:
+        time.sleep(0.01)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    stopped_at = load_checkpoint(ckpt)["counters"]["step"]
+    assert stopped_at < 2000, "the run finished before it could be killed"
+
+    out = run_train(killed, *common, "resume=true")
+    assert out.returncode == 0, out.stderr
+    a, b = _actor_weights(straight), _actor_weights(killed)
+    assert a.keys() == b.keys()
+    for key in a:
+        assert torch.equal(a[key], b[key]), key
+    # The logs match too, rows after the checkpoint written once.
+    def returns(run):
+        return [(r["step"], r["return"]) for r in csv.DictReader((run / "train.csv").open())]
+    assert returns(straight) == returns(killed)
+
+
+def test_resume_without_checkpoint_and_corrupt_checkpoints(tmp_path):
+    out = run_train(tmp_path / "none", "total_steps=300", "resume=true")
+    assert out.returncode != 0 and "no checkpoint" in out.stderr
+    bad = tmp_path / "bad.pt"
+    bad.write_bytes(b"not a checkpoint at all")
+    with pytest.raises(CheckpointError, match="corrupt"):
+        load_checkpoint(bad)
+    good = save_checkpoint({"meta": {"obs_dim": 3}}, tmp_path / "good.pt")
+    truncated = tmp_path / "truncated.pt"
+    truncated.write_bytes(good.read_bytes()[:50])
+    with pytest.raises(CheckpointError, match="corrupt"):
+        load_checkpoint(truncated)
+    torch.save({"weights": torch.zeros(2)}, tmp_path / "foreign.pt")
+    with pytest.raises(CheckpointError, match="not a sacnav checkpoint"):
+        load_checkpoint(tmp_path / "foreign.pt")
+
+
+def test_checkpoint_write_is_atomic(tmp_path, monkeypatch):
+    path = save_checkpoint({"x": torch.ones(3)}, tmp_path / "last.pt")
+
+    def explode(*args, **kwargs):
+        raise KeyboardInterrupt  # a kill in the middle of writing
+
+    monkeypatch.setattr(torch, "save", explode)
+    with pytest.raises(KeyboardInterrupt):
+        save_checkpoint({"x": torch.zeros(3)}, path)
+    assert torch.equal(load_checkpoint(path)["x"], torch.ones(3))
+    assert [p.name for p in tmp_path.iterdir()] == ["last.pt"]  # no temporary left behind
+
+
+def test_init_from_loads_weights_and_checks_shapes(tmp_path):
+    assert run_train(tmp_path / "src", "total_steps=300").returncode == 0
+    src = tmp_path / "src" / "checkpoints" / "last.pt"
+    config = run_config_from_hydra(compose_run([*TINY, "total_steps=10", f"init_from={src}"]))
+    ws = Workspace(config, tmp_path / "dst")
+    loaded = load_checkpoint(src)["agent"]["model"]
+    for key, value in ws.agent.state_dict().items():
+        assert torch.equal(value, loaded[key]), key
+    assert len(ws.buffer) == 0
+    wrong = run_config_from_hydra(compose_run([*TINY, "agent.hidden=[16,16]", f"init_from={src}"]))
+    with pytest.raises(CheckpointError, match="hidden"):
+        Workspace(wrong, tmp_path / "dst2")
+
+
+def test_learns_pendulum_with_the_real_agent_config(tmp_path):
+    """The thesis agent (512-256-128, lr 1e-4, batch 128, gamma 0.995) on Pendulum-v1: a random
+    policy scores about -1200 to -1500; after 4,000 steps SAC should be well above -800."""
+    overrides = ["env=gym", "total_steps=4000", "eval.every=0", "eval.episodes=5", "logging.progress=false",
+                 "agent.learning_starts=500", f"hydra.run.dir={tmp_path}"]
+    out = subprocess.run([sys.executable, "-m", "sacnav.train", *overrides], capture_output=True, text=True,
+                         cwd=ROOT, timeout=600)
+    assert out.returncode == 0, out.stderr
+    final = list(csv.DictReader((tmp_path / "eval.csv").open()))[-1]
+    assert float(final["return"]) > -800.0
