@@ -1,12 +1,12 @@
-# Set-up and everyday commands. `make demo` installs into .venv and runs the default job;
-# `make test` installs (if needed) and runs the test suite.
+# Set-up and everyday commands. `make train` installs into .venv and runs the default training
+# job; `make test` installs (if needed) and runs the test suite.
 PYTHON ?= python3
 VENV ?= .venv
 BIN := $(VENV)/bin
 # Pinned so that pip takes the local CPU wheel instead of a multi-GB CUDA build.
 TORCH_PIN ?= torch==2.13.0
 
-.PHONY: setup demo test lint bench-env clean
+.PHONY: setup train demo test lint bench-env bench-sac clean
 
 $(BIN)/activate:
 	$(PYTHON) -m venv $(VENV)
@@ -18,6 +18,9 @@ $(VENV)/.installed: $(BIN)/activate setup.cfg pyproject.toml
 	touch $@
 
 setup: $(VENV)/.installed
+
+train: setup
+	$(BIN)/python -m sacnav.train +experiment=action_freq_5hz
 
 demo: setup
 	$(BIN)/python -m sacnav.demo
@@ -31,6 +34,10 @@ lint: setup
 
 bench-env: setup
 	$(BIN)/python benchmarks/env_throughput.py
+
+bench-sac: setup
+	$(BIN)/pip install -e ".[bench]"
+	$(BIN)/python benchmarks/sac_throughput.py
 
 clean:
 	rm -rf $(VENV) outputs multirun .pytest_cache

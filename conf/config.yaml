@@ -36,4 +36,4 @@ hydra:
     chdir: false
     config:
       override_dirname:
-        exclude_keys: [seed, total_steps, resume, hydra.run.dir]
+        exclude_keys: [seed, total_steps, resume, init_from, hydra.run.dir]

@@ -92,6 +92,13 @@ def test_target_bootstraps_on_truncation_but_not_on_termination():
     assert terminated[1].item() != pytest.approx(1.0)
 
 
+def test_reward_scale_multiplies_the_reward_in_the_target():
+    agent = small_agent(gamma=0.9, reward_scale=0.01)
+    torch.manual_seed(2)
+    y = agent.critic_target_values(_batch([1.0, 1.0], [0.0, 0.0]))
+    torch.testing.assert_close(y, torch.tensor([0.01, 0.01]))
+
+
 def test_polyak_update():
     agent = small_agent(tau=0.25)
     before = [p.clone() for p in agent.critic_target.parameters()]

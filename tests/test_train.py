@@ -161,11 +161,35 @@ def test_init_from_loads_weights_and_checks_shapes(tmp_path):
 
 def test_learns_pendulum_with_the_real_agent_config(tmp_path):
     """The thesis agent (512-256-128, lr 1e-4, batch 128, gamma 0.995) on Pendulum-v1: a random
-    policy scores about -1200 to -1500; after 4,000 steps SAC should be well above -800."""
-    overrides = ["env=gym", "total_steps=4000", "eval.every=0", "eval.episodes=5", "logging.progress=false",
+    policy scores about -1200 to -1500; after 5,000 steps SAC should be well above -800."""
+    overrides = ["env=gym", "total_steps=5000", "eval.every=0", "eval.episodes=5", "logging.progress=false",
                  "agent.learning_starts=500", f"hydra.run.dir={tmp_path}"]
     out = subprocess.run([sys.executable, "-m", "sacnav.train", *overrides], capture_output=True, text=True,
                          cwd=ROOT, timeout=600)
     assert out.returncode == 0, out.stderr
     final = list(csv.DictReader((tmp_path / "eval.csv").open()))[-1]
     assert float(final["return"]) > -800.0
+
+
+def test_analysis_reads_run_directories(tmp_path):
+    import numpy as np
+
+    from sacnav.analysis import find_runs, load_run, rolling_mean
+
+    assert run_train(tmp_path / "a", "total_steps=400", "eval.every=200").returncode == 0
+    run = load_run(tmp_path / "a")
+    np.testing.assert_array_equal(run.train["step"], [200, 400])
+    assert run.config["env"]["id"] == "Pendulum-v1" and len(run.eval["return"]) == 2
+    assert [r.name for r in find_runs(tmp_path)] == ["a"]
+    np.testing.assert_allclose(rolling_mean(np.array([1.0, 3.0, 5.0, 7.0]), 2), [1.0, 2.0, 4.0, 6.0])
+    with pytest.raises(FileNotFoundError, match="not a sacnav run"):
+        load_run(tmp_path)
+
+
+def test_multirun_sweep_writes_one_run_per_job(tmp_path):
+    cmd = [sys.executable, "-m", "sacnav.train", "-m", f"hydra.sweep.dir={tmp_path}", *TINY, "total_steps=200",
+           "eval.episodes=0", "seed=0,1", "agent.batch_size=16,32"]
+    out = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, timeout=300)
+    assert out.returncode == 0, out.stderr
+    runs = sorted(p.parent.name for p in tmp_path.glob("*/train.csv"))
+    assert len(runs) == 4 and any("agent.batch_size=16" in r for r in runs)

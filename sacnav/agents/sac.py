@@ -50,6 +50,10 @@ class SACConfig:
     alpha_lr: float = 1e-4
     gamma: float = 0.995
     tau: float = 0.005
+    # Rewards enter the TD target multiplied by this (the "reward scale" of the SAC paper). The
+    # thesis rewards run to -10^3 per episode and +10^4 at the goal; at lr 1e-4 the critics take
+    # a long time to grow outputs of that size, and a scale below 1 brings them into reach.
+    reward_scale: float = 1.0
     batch_size: int = 128
     buffer_size: int = 50_000
     learning_starts: int = 1000  # env steps of uniform random actions before the first update
@@ -63,7 +67,7 @@ class SACConfig:
     def validate(self) -> SACConfig:
         from sacnav.config import ConfigError
 
-        for key in ("actor_lr", "critic_lr", "alpha_lr", "tau", "init_alpha"):
+        for key in ("actor_lr", "critic_lr", "alpha_lr", "tau", "init_alpha", "reward_scale"):
             if not getattr(self, key) > 0:
                 raise ConfigError(f"agent.{key} must be > 0, got {getattr(self, key)!r}")
         if not 0.0 < self.gamma <= 1.0:
@@ -136,7 +140,8 @@ class SAC(nn.Module):
             next_action, next_log_prob = self.actor(batch.next_obs)
             q_next = self.critic_target(batch.next_obs, next_action).min(0).values
             soft_value = q_next - self.alpha * next_log_prob
-            return batch.reward + self.config.gamma * (1.0 - batch.terminated) * soft_value
+            reward = self.config.reward_scale * batch.reward
+            return reward + self.config.gamma * (1.0 - batch.terminated) * soft_value
 
     def update(self, batch: Batch) -> dict[str, torch.Tensor]:
         """One simultaneous gradient step on critic, actor and temperature, then the Polyak update."""
