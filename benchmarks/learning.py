@@ -63,15 +63,24 @@ def main() -> None:
 
     curves = {seed: run_seed(args, seed, out / f"seed{seed}") for seed in args.seeds}
     metric = "return" if args.gym else "success_rate"
-    steps = sorted({int(r["step"]) for rows in curves.values() for r in rows})
+
+    def milestone(step: int) -> int:
+        # Evaluations run at the first episode end past each multiple of eval_every.
+        return step if step >= args.steps else (step // args.eval_every) * args.eval_every
+
+    for rows in curves.values():
+        for r in rows:
+            r["milestone"] = milestone(int(r["step"]))
+    steps = sorted({r["milestone"] for rows in curves.values() for r in rows})
     table = []
     print(f"\n{name}: {metric} of the deterministic policy on {args.eval_episodes} held-out episodes")
-    print("| env steps | " + " | ".join(f"seed {s}" for s in args.seeds) + " | median |")
+    print("| env steps (evaluated at the next episode end) | " + " | ".join(f"seed {s}" for s in args.seeds)
+          + " | median |")
     print("|---" * (len(args.seeds) + 2) + "|")
     for step in steps:
         values = []
         for seed in args.seeds:
-            match = [float(r[metric]) for r in curves[seed] if int(r["step"]) == step]
+            match = [float(r[metric]) for r in curves[seed] if r["milestone"] == step]
             values.append(match[0] if match else None)
         known = [v for v in values if v is not None]
         med = statistics.median(known) if known else None

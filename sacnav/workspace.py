@@ -167,7 +167,8 @@ class Workspace:
         self.obs_dim = int(np.prod(obs_space.shape))
         self.act_dim = int(np.prod(act_space.shape))
         self.agent = SAC(self.obs_dim, self.act_dim, act_space.low, act_space.high, config.agent, tc.device)
-        self.buffer = ReplayBuffer(config.agent.buffer_size, self.obs_dim, self.act_dim, seed=tc.seed)
+        self.buffer = ReplayBuffer(config.agent.buffer_size, self.obs_dim, self.act_dim, seed=tc.seed,
+                                   device=tc.device)
         self.rng = np.random.default_rng(tc.seed)  # random actions before learning starts
 
         self.step = 0

@@ -30,7 +30,8 @@ class Batch:
 class ReplayBuffer:
     """Ring buffer of ``capacity`` transitions with uniform sampling from its own generator."""
 
-    def __init__(self, capacity: int, obs_dim: int, act_dim: int, seed: int = 0):
+    def __init__(self, capacity: int, obs_dim: int, act_dim: int, seed: int = 0,
+                 device: str | torch.device = "cpu"):
         if capacity < 1:
             raise ValueError(f"replay buffer capacity must be >= 1, got {capacity}")
         self.capacity, self.obs_dim, self.act_dim = capacity, obs_dim, act_dim
@@ -46,6 +47,8 @@ class ReplayBuffer:
         self.position = 0  # next slot to write
         self.size = 0
         self.generator = torch.Generator().manual_seed(seed)
+        # Storage stays in host memory; batches move to the learner's device.
+        self.device = torch.device(device)
 
     def __len__(self) -> int:
         return self.size
@@ -67,6 +70,8 @@ class ReplayBuffer:
             raise RuntimeError("cannot sample from an empty replay buffer")
         idx = torch.randint(0, self.size, (batch_size,), generator=self.generator)
         rows = self.data.index_select(0, idx)
+        if self.device.type != "cpu":
+            rows = rows.to(self.device, non_blocking=True)
         s = self._slices
         return Batch(rows[:, s["obs"]], rows[:, s["action"]], rows[:, s["reward"]], rows[:, s["next_obs"]],
                      rows[:, s["terminated"]], rows[:, s["truncated"]])
