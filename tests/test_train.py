@@ -162,8 +162,9 @@ def test_init_from_loads_weights_and_checks_shapes(tmp_path):
 def test_learns_pendulum_with_the_real_agent_config(tmp_path):
     """The thesis agent (512-256-128, lr 1e-4, batch 128, gamma 0.995) on Pendulum-v1: a random
     policy scores about -1200 to -1500; after 5,000 steps SAC should be well above -800."""
+    # One torch thread: the suite runs two test workers on two cores.
     overrides = ["env=gym", "total_steps=5000", "eval.every=0", "eval.episodes=5", "logging.progress=false",
-                 "agent.learning_starts=500", f"hydra.run.dir={tmp_path}"]
+                 "threads=1", "agent.learning_starts=500", f"hydra.run.dir={tmp_path}"]
     out = subprocess.run([sys.executable, "-m", "sacnav.train", *overrides], capture_output=True, text=True,
                          cwd=ROOT, timeout=600)
     assert out.returncode == 0, out.stderr
