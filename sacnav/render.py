@@ -9,6 +9,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 from PIL import Image, ImageDraw
 
+from sacnav.sim.geometry import Shapes
+
 if TYPE_CHECKING:  # pragma: no cover
     from sacnav.envs.nav_env import SkidSteerNavEnv
 
@@ -80,7 +82,7 @@ class Renderer:
             circle(p, env.config.pedestrians.radius, COLORS["pedestrian"])
 
         r = env.config.robot
-        chassis = type(layout.walls).boxes([pose[:2]], [(r.length / 2, r.width / 2)], [pose[2]])
+        chassis = Shapes.boxes([pose[:2]], [(r.length / 2, r.width / 2)], [pose[2]])
         draw.polygon(px(chassis.box_corners()[0]), fill=COLORS["robot"])
         nose = pose[:2] + 0.5 * r.length * np.array([np.cos(pose[2]), np.sin(pose[2])])
         draw.line([origin, px(nose)[0]], fill=COLORS["heading"], width=2 * self.ss)

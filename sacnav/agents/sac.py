@@ -105,6 +105,9 @@ class SAC(nn.Module):
         high = torch.as_tensor(np.asarray(action_high, np.float32))
         self.register_buffer("action_scale", (high - low) / 2)
         self.register_buffer("action_bias", (high + low) / 2)
+        # Host copies for the per-step rescaling, so acting does no device round trip for them.
+        self._scale_np = ((high - low) / 2).numpy()
+        self._bias_np = ((high + low) / 2).numpy()
         self.to(self.device)
         # One fused Adam over three parameter groups with their own learning rates: one kernel per
         # group instead of a dozen small ops per tensor, which on the CPU is most of Adam's time.
@@ -126,12 +129,12 @@ class SAC(nn.Module):
         """(policy action in [-1, 1], the same rescaled to the env's bounds) for one observation."""
         o = torch.as_tensor(np.asarray(obs, np.float32), device=self.device).unsqueeze(0)
         a = self.actor.deterministic(o) if deterministic else self.actor(o)[0]
-        a = a.squeeze(0)
-        return a.cpu().numpy(), (a * self.action_scale + self.action_bias).cpu().numpy()
+        a = a.squeeze(0).cpu().numpy()
+        return a, self.to_env(a)
 
     def to_env(self, action: np.ndarray) -> np.ndarray:
         """Rescale a [-1, 1] action to the environment's bounds."""
-        return action * self.action_scale.cpu().numpy() + self.action_bias.cpu().numpy()
+        return action * self._scale_np + self._bias_np
 
     # ------------------------------------------------------------------ learning
     def critic_target_values(self, batch: Batch) -> torch.Tensor:
