@@ -36,6 +36,17 @@ def test_every_experiment_composes_into_valid_configs(name):
     assert config.train.total_steps > 0
 
 
+def test_thesis_ablation_presets():
+    setups = {name: run_config_from_hydra(compose_run([f"+experiment={name}"])).env
+              for name in ("setup1_angle_decoupled", "setup2_sincos_decoupled", "setup3_sincos_coupled")}
+    assert [e.observation.orientation for e in setups.values()] == ["angle", "sincos", "sincos"]
+    assert [e.action.mode for e in setups.values()] == ["decoupled", "decoupled", "coupled"]
+    assert [e.reward.mode for e in setups.values()] == ["eq4_7", "eq4_7", "eq4_6"]
+    assert all(e.world == "empty" and not e.observation.lidar for e in setups.values())
+    transfer = run_config_from_hydra(compose_run(["+experiment=transfer_restaurant", "init_from=a.pt"]))
+    assert transfer.env.world == "restaurant" and transfer.train.init_from == "a.pt"
+
+
 def test_thesis_defaults_and_experiment_rates():
     config = run_config_from_hydra(compose_run(["+experiment=action_freq_5hz"]))
     a = config.agent

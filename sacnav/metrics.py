@@ -1,0 +1,173 @@
+"""Navigation metrics: per-episode records and their summary with 95 % confidence intervals.
+
+Each evaluated episode becomes one :class:`EpisodeRecord` with exactly one outcome, decided in
+this order of precedence:
+
+1. ``collision_static`` / ``collision_pedestrian``: the robot touched a wall or furniture, or a
+   person (the env reports which; a step that both touches and reaches the goal is a collision);
+2. ``success``: the robot's centre came within the goal tolerance;
+3. ``timeout``: neither before the episode's step limit (time-limit truncation).
+
+The summary per controller and world (:func:`summarize`) gives rates with Wilson score
+intervals and means with Student-t intervals:
+
+- ``success_rate``, ``collision_rate`` (``collision_static_rate`` and
+  ``collision_pedestrian_rate`` apart), ``timeout_rate``;
+- ``navigation_time`` (s, successes only, with their count ``n_success``);
+- ``path_length`` (m, all episodes: the distance the robot's centre travelled);
+- ``spl``: success weighted by path length (Anderson et al., 2018),
+  ``S_i * L_i / max(P_i, L_i)`` with ``L_i`` the reference length (A* on the true map inflated
+  by the robot's radius) and ``P_i`` the travelled length;
+- ``min_pedestrian_distance`` (m, the closest approach of the chassis to a person's edge over
+  the episode; episodes without people are left out) and ``discomfort_frequency`` (share of an
+  episode's steps closer than ``DISCOMFORT_DISTANCE`` = 0.25 m to a person, as in CrowdNav).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+from dataclasses import asdict, dataclass, fields
+
+import numpy as np
+from scipy import stats
+
+OUTCOMES = ("success", "collision_static", "collision_pedestrian", "timeout")
+DISCOMFORT_DISTANCE = 0.25  # m
+Z95 = 1.959963984540054
+
+
+@dataclass
+class EpisodeRecord:
+    """One evaluated episode (one CSV row)."""
+
+    controller: str
+    world: str
+    scenario: str
+    episode: int  # index in the test set
+    seed: int  # the env's reset seed: the layout, start, goal and pedestrians
+    outcome: str  # one of OUTCOMES
+    steps: int  # control steps taken
+    time: float  # s, simulated
+    path_length: float  # m, travelled by the robot's centre
+    reference_length: float  # m, A* on the true inflated map (straight line if none)
+    start_goal_distance: float  # m, straight line
+    min_pedestrian_distance: float  # m, inf without people
+    discomfort_steps: int  # steps closer than DISCOMFORT_DISTANCE to a person
+    replans: int = 0  # global plans made (0 for controllers without a planner)
+    final_distance: float = math.nan  # m, from the goal at the end
+
+    def __post_init__(self) -> None:
+        if self.outcome not in OUTCOMES:
+            raise ValueError(f"outcome must be one of {OUTCOMES}, got {self.outcome!r}")
+
+    @property
+    def success(self) -> bool:
+        return self.outcome == "success"
+
+    @property
+    def spl(self) -> float:
+        if not self.success:
+            return 0.0
+        return self.reference_length / max(self.path_length, self.reference_length)
+
+    @property
+    def discomfort_frequency(self) -> float:
+        return self.discomfort_steps / self.steps if self.steps else 0.0
+
+    def row(self) -> dict:
+        return {**asdict(self), "spl": self.spl, "discomfort_frequency": self.discomfort_frequency}
+
+    @classmethod
+    def from_row(cls, row: dict) -> EpisodeRecord:
+        kinds = {f.name: f.type for f in fields(cls)}
+        values = {}
+        for name, kind in kinds.items():
+            v = row[name]
+            values[name] = int(v) if kind == "int" else float(v) if kind == "float" else str(v)
+        return cls(**values)
+
+
+def outcome_of(info: dict, terminated: bool, truncated: bool) -> str:
+    """The episode's outcome from the env's last ``info`` (see the module docstring)."""
+    if info.get("collision", False):
+        return "collision_pedestrian" if info.get("collision_with") == "pedestrian" else "collision_static"
+    if info.get("is_success", False):
+        return "success"
+    if truncated or not terminated:
+        return "timeout"
+    raise ValueError(f"an episode terminated without success or collision: info={info}")
+
+
+@dataclass
+class Estimate:
+    """A point estimate with a 95 % interval ``[low, high]`` over ``n`` samples."""
+
+    value: float
+    low: float
+    high: float
+    n: int
+
+    def __str__(self) -> str:
+        if self.n == 0:
+            return "-"
+        return f"{self.value:.3g} [{self.low:.3g}, {self.high:.3g}]"
+
+
+def wilson_interval(successes: int, n: int) -> Estimate:
+    """Proportion ``successes / n`` with its 95 % Wilson score interval (good near 0 and 1)."""
+    if n == 0:
+        return Estimate(math.nan, math.nan, math.nan, 0)
+    p = successes / n
+    z2 = Z95**2
+    centre = (p + z2 / (2 * n)) / (1 + z2 / n)
+    half = Z95 * math.sqrt(p * (1 - p) / n + z2 / (4 * n * n)) / (1 + z2 / n)
+    return Estimate(p, max(0.0, centre - half), min(1.0, centre + half), n)
+
+
+def mean_interval(values: Sequence[float]) -> Estimate:
+    """Mean with its 95 % Student-t interval (zero width for one sample)."""
+    x = np.asarray(values, dtype=np.float64)
+    n = len(x)
+    if n == 0:
+        return Estimate(math.nan, math.nan, math.nan, 0)
+    m = float(x.mean())
+    if n == 1:
+        return Estimate(m, m, m, 1)
+    half = float(stats.t.ppf(0.975, n - 1) * x.std(ddof=1) / math.sqrt(n))
+    return Estimate(m, m - half, m + half, n)
+
+
+RATE_METRICS = ("success_rate", "collision_rate", "collision_static_rate", "collision_pedestrian_rate",
+                "timeout_rate")
+MEAN_METRICS = ("navigation_time", "path_length", "spl", "min_pedestrian_distance", "discomfort_frequency")
+
+
+def summarize(records: Iterable[EpisodeRecord]) -> dict[str, Estimate]:
+    """All metrics of the module docstring for one controller in one world and scenario."""
+    recs = list(records)
+    n = len(recs)
+    count = {o: sum(r.outcome == o for r in recs) for o in OUTCOMES}
+    with_people = [r for r in recs if math.isfinite(r.min_pedestrian_distance)]
+    return {
+        "success_rate": wilson_interval(count["success"], n),
+        "collision_rate": wilson_interval(count["collision_static"] + count["collision_pedestrian"], n),
+        "collision_static_rate": wilson_interval(count["collision_static"], n),
+        "collision_pedestrian_rate": wilson_interval(count["collision_pedestrian"], n),
+        "timeout_rate": wilson_interval(count["timeout"], n),
+        "navigation_time": mean_interval([r.time for r in recs if r.success]),
+        "path_length": mean_interval([r.path_length for r in recs]),
+        "spl": mean_interval([r.spl for r in recs]),
+        "min_pedestrian_distance": mean_interval([r.min_pedestrian_distance for r in with_people]),
+        "discomfort_frequency": mean_interval([r.discomfort_frequency for r in with_people]),
+    }
+
+
+def summary_json(summary: dict[str, Estimate]) -> dict[str, dict]:
+    return {k: asdict(v) for k, v in summary.items()}
+
+
+def path_length(positions: np.ndarray) -> float:
+    """Length (m) of the polyline through ``positions`` (N, 2)."""
+    p = np.asarray(positions, dtype=np.float64)
+    return float(np.hypot(*np.diff(p[:, :2], axis=0).T).sum()) if len(p) > 1 else 0.0
