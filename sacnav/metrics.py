@@ -30,7 +30,7 @@ from collections.abc import Iterable, Sequence
 from dataclasses import asdict, dataclass, fields
 
 import numpy as np
-from scipy import stats
+from scipy.special import stdtrit
 
 OUTCOMES = ("success", "collision_static", "collision_pedestrian", "timeout")
 DISCOMFORT_DISTANCE = 0.25  # m
@@ -125,8 +125,9 @@ def wilson_interval(successes: int, n: int) -> Estimate:
     return Estimate(p, max(0.0, centre - half), min(1.0, centre + half), n)
 
 
-def mean_interval(values: Sequence[float]) -> Estimate:
-    """Mean with its 95 % Student-t interval (zero width for one sample)."""
+def mean_interval(values: Sequence[float], bounds: tuple[float, float] = (-math.inf, math.inf)) -> Estimate:
+    """Mean with its 95 % Student-t interval (zero width for one sample), the interval clipped to
+    the metric's ``bounds`` (SPL and frequencies lie in [0, 1])."""
     x = np.asarray(values, dtype=np.float64)
     n = len(x)
     if n == 0:
@@ -134,8 +135,8 @@ def mean_interval(values: Sequence[float]) -> Estimate:
     m = float(x.mean())
     if n == 1:
         return Estimate(m, m, m, 1)
-    half = float(stats.t.ppf(0.975, n - 1) * x.std(ddof=1) / math.sqrt(n))
-    return Estimate(m, m - half, m + half, n)
+    half = float(stdtrit(n - 1, 0.975) * x.std(ddof=1) / math.sqrt(n))
+    return Estimate(m, max(m - half, bounds[0]), min(m + half, bounds[1]), n)
 
 
 RATE_METRICS = ("success_rate", "collision_rate", "collision_static_rate", "collision_pedestrian_rate",
@@ -157,9 +158,9 @@ def summarize(records: Iterable[EpisodeRecord]) -> dict[str, Estimate]:
         "timeout_rate": wilson_interval(count["timeout"], n),
         "navigation_time": mean_interval([r.time for r in recs if r.success]),
         "path_length": mean_interval([r.path_length for r in recs]),
-        "spl": mean_interval([r.spl for r in recs]),
+        "spl": mean_interval([r.spl for r in recs], (0.0, 1.0)),
         "min_pedestrian_distance": mean_interval([r.min_pedestrian_distance for r in with_people]),
-        "discomfort_frequency": mean_interval([r.discomfort_frequency for r in with_people]),
+        "discomfort_frequency": mean_interval([r.discomfort_frequency for r in with_people], (0.0, 1.0)),
     }
 
 

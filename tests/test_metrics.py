@@ -59,6 +59,8 @@ def test_mean_interval_student_t():
     assert e.value == 2.0
     assert e.high - e.value == pytest.approx(2.4841, abs=1e-4)
     assert mean_interval([5.0]).low == 5.0
+    # Clipped to the metric's range: SPL near 1 cannot have an upper end above 1.
+    assert mean_interval([1.0, 1.0, 0.5], (0.0, 1.0)).high == 1.0
 
 
 def test_summary_of_hand_made_episodes():

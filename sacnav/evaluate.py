@@ -1,0 +1,283 @@
+"""Evaluate controllers on a fixed, seeded test set: ``python -m sacnav.evaluate``.
+
+    python -m sacnav.evaluate controller=dwa_astar env=restaurant episodes=500 out=DIR
+    python -m sacnav.evaluate controller=[sac,sac_astar,dwa_astar,pure_pursuit_astar] \\
+        checkpoint=outputs/train/.../checkpoints/best.pt env=two_rooms scenario=long_range
+    python -m sacnav.evaluate controller=all checkpoint=PATH env=restaurant
+
+Every controller faces the same episodes (see :mod:`sacnav.navigation.scenarios`), so results
+pair up. ``out`` receives ``episodes.csv`` (one row per controller and episode),
+``summary.json`` (one entry per controller, world and scenario, every metric of
+:mod:`sacnav.metrics` with its 95 % interval), ``summary.md`` (the printed table) and
+``figures/``: the trajectories of every controller on the first ``figure_episodes`` episodes and
+a bar chart of the summary. Running again with the same ``out`` and another world or scenario
+adds to both files; rows of the same controller, world and scenario are replaced.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import sys
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from sacnav.checkpoint import CheckpointError
+from sacnav.config import ConfigError, EnvConfig, env_config_from_dict, from_dict
+from sacnav.metrics import DISCOMFORT_DISTANCE, EpisodeRecord, outcome_of, path_length, summarize, summary_json
+from sacnav.navigation.controllers import CONTROLLERS, SAC_CONTROLLERS, Controller, make_controller
+from sacnav.navigation.navigator import NavigatorConfig
+from sacnav.navigation.scenarios import SCENARIOS, EpisodeSpec, make_test_set, reference_length
+from sacnav.navigation.state import NavState
+from sacnav.planning import DWAConfig, PurePursuitConfig
+from sacnav.sim.kinematics import body_velocity
+
+
+@dataclass
+class EvaluateConfig:
+    """Options of ``python -m sacnav.evaluate`` (``conf/evaluate.yaml``)."""
+
+    controller: Any = "sac_astar"  # a name, a list of names, or "all"
+    episodes: int = 100
+    seed: int = 2_000_000  # episode k resets with seed + k (training evaluates from 1,000,000)
+    scenario: str = "standard"
+    min_distance: float = 8.0  # m, long_range: least start-goal distance
+    checkpoint: str | None = None  # a training checkpoint, for the SAC controllers
+    out: str = "outputs/eval"
+    figures: bool = True
+    figure_episodes: int = 2  # trajectory figures for the first this many episodes
+    navigator: NavigatorConfig = field(default_factory=NavigatorConfig)
+    dwa: DWAConfig = field(default_factory=DWAConfig)
+    pure_pursuit: PurePursuitConfig = field(default_factory=PurePursuitConfig)
+
+    def validate(self) -> EvaluateConfig:
+        if isinstance(self.controller, str):
+            self.controller = [self.controller]
+        self.controller = list(CONTROLLERS) if list(self.controller) == ["all"] else list(self.controller)
+        for name in self.controller:
+            if name not in CONTROLLERS:
+                raise ConfigError(f"unknown controller {name!r}; valid choices: {', '.join(CONTROLLERS)} or all")
+        if not self.controller:
+            raise ConfigError("controller is empty; name at least one of " + ", ".join(CONTROLLERS))
+        if self.episodes < 1:
+            raise ConfigError(f"episodes must be >= 1, got {self.episodes!r}")
+        if self.scenario not in SCENARIOS:
+            raise ConfigError(f"unknown scenario {self.scenario!r}; valid choices: {', '.join(SCENARIOS)}")
+        needs_policy = [c for c in self.controller if c in SAC_CONTROLLERS]
+        if needs_policy and not self.checkpoint:
+            raise ConfigError(f"controller {needs_policy[0]!r} needs a trained policy: pass checkpoint=PATH "
+                              f"(a run's checkpoints/best.pt)")
+        self.navigator.validate()
+        for sub in (self.dwa, self.pure_pursuit):
+            if hasattr(sub, "validate"):
+                sub.validate()
+        return self
+
+
+# ---------------------------------------------------------------------- one episode
+@dataclass
+class EpisodeRun:
+    record: EpisodeRecord
+    trajectory: np.ndarray  # (T, 3) poses, world frame
+    via_points: np.ndarray  # (K, 2) every via-point handed out, in order
+
+
+def run_episode(env, controller: Controller, spec: EpisodeSpec, scenario: str, ref_length: float) -> EpisodeRun:
+    """Drive one episode of ``env`` (decoupled wheel-speed actions) with ``controller``."""
+    robot = env.config.robot
+    _, info = env.reset(seed=spec.seed, options=spec.options or None)
+    zero = np.zeros(2)
+    state = NavState(info["robot_pose"], zero, zero, env.ranges.copy(), info["goal"], 0.0)
+    controller.reset(state)
+    vias = [controller.navigator.target.copy()] if controller.navigator else []
+    min_ped = info["min_pedestrian_distance"]
+    discomfort = 0
+    terminated = truncated = False
+    while not (terminated or truncated):
+        wheels = controller.act(state)
+        _, _, terminated, truncated, info = env.step(wheels)
+        v, omega = body_velocity(wheels[0], wheels[1], robot)
+        state = NavState(info["robot_pose"], np.asarray(wheels, np.float64), np.array([v, omega]),
+                         env.ranges.copy(), info["goal"], info["time"])
+        min_ped = min(min_ped, info["min_pedestrian_distance"])
+        discomfort += info["min_pedestrian_distance"] < DISCOMFORT_DISTANCE
+        if controller.navigator is not None:
+            target = controller.navigator.target
+            if not np.array_equal(target, vias[-1]):
+                vias.append(target.copy())
+    trajectory = np.asarray(env.trajectory)
+    layout = env.layout
+    record = EpisodeRecord(
+        controller=controller.name, world=env.config.world, scenario=scenario, episode=spec.index, seed=spec.seed,
+        outcome=outcome_of(info, terminated, truncated), steps=env.steps, time=float(info["time"]),
+        path_length=path_length(trajectory), reference_length=ref_length,
+        start_goal_distance=float(np.hypot(*(layout.goal - layout.start[:2]))),
+        min_pedestrian_distance=float(min_ped), discomfort_steps=int(discomfort),
+        replans=controller.navigator.replans if controller.navigator else 0,
+        final_distance=float(info["distance_to_goal"]))
+    return EpisodeRun(record, trajectory, np.asarray(vias).reshape(-1, 2))
+
+
+# ---------------------------------------------------------------------- the evaluation
+def evaluation_env_config(env_raw: dict[str, Any], policy=None) -> EnvConfig:
+    """The env of the evaluation: the world's config with wheel-speed (decoupled) actions; for a
+    policy, its robot, lidar and control rate must match (the observation is the policy's own)."""
+    env_config = env_config_from_dict(env_raw, action={"mode": "decoupled"})
+    if policy is not None:
+        trained = policy.env_config
+        keys = ("robot", "lidar", "control_hz", "physics_hz")
+        wrong = [f"{k}: checkpoint {getattr(trained, k)!r}, evaluation {getattr(env_config, k)!r}"
+                 for k in keys if getattr(trained, k) != getattr(env_config, k)]
+        if wrong:
+            raise CheckpointError(f"checkpoint {policy.path} does not fit this evaluation env: " + "; ".join(wrong)
+                                  + " (override env.<key> to match the training run)")
+    return env_config
+
+
+def evaluate(config: EvaluateConfig, env_raw: dict[str, Any], progress: bool = True) -> dict[str, Any]:
+    """Run every controller of ``config`` on the test set; write and return the results."""
+    from sacnav.envs.nav_env import SkidSteerNavEnv
+
+    config.validate()
+    policy = None
+    if any(c in SAC_CONTROLLERS for c in config.controller):
+        from sacnav.policy import load_policy
+
+        policy = load_policy(config.checkpoint)
+        if policy.env_config is None:
+            raise CheckpointError(f"checkpoint {config.checkpoint} was trained on a Gymnasium env "
+                                  f"({policy.env_raw.get('id')}), not a sacnav world")
+    env_config = evaluation_env_config(env_raw, policy)
+    env = SkidSteerNavEnv(config=env_config)
+    specs = make_test_set(env, config.scenario, config.episodes, config.seed, config.min_distance)
+    refs = []
+    for spec in specs:
+        env.reset(seed=spec.seed, options=spec.options or None)
+        refs.append(reference_length(env.layout, env_config.robot.circumscribed_radius)[0])
+
+    out = Path(config.out)
+    runs: dict[str, list[EpisodeRun]] = {}
+    for name in config.controller:
+        controller = make_controller(name, env_config, policy, config.navigator, config.dwa, config.pure_pursuit)
+        iterator = zip(specs, refs, strict=True)
+        if progress:
+            from tqdm import tqdm
+
+            iterator = tqdm(iterator, total=len(specs), desc=f"{name} {env_config.world}", leave=False)
+        runs[name] = [run_episode(env, controller, spec, config.scenario, ref) for spec, ref in iterator]
+
+    records = [r.record for rs in runs.values() for r in rs]
+    summary = {name: summary_json(summarize(r.record for r in rs)) for name, rs in runs.items()}
+    write_results(out, records, summary, env_config.world, config.scenario)
+    if config.figures:
+        from sacnav.navigation.figures import plot_summary, plot_trajectories
+
+        fig_dir = out / "figures"
+        tag = f"{env_config.world}_{config.scenario}"
+        for k in range(min(config.figure_episodes, len(specs))):
+            env.reset(seed=specs[k].seed, options=specs[k].options or None)
+            plot_trajectories(env.layout, {n: {"trajectory": rs[k].trajectory, "via_points": rs[k].via_points,
+                                               "outcome": rs[k].record.outcome} for n, rs in runs.items()},
+                              fig_dir / f"trajectories_{tag}_ep{k}.png",
+                              f"{env_config.world}, {config.scenario}, episode {k} (seed {specs[k].seed})")
+        plot_summary(summary, fig_dir / f"summary_{tag}.png",
+                     f"{env_config.world}, {config.scenario}, {len(specs)} episodes (95 % intervals)")
+    return {"records": records, "summary": summary, "runs": runs}
+
+
+SUMMARY_COLUMNS = ("success_rate", "collision_static_rate", "collision_pedestrian_rate", "timeout_rate",
+                   "navigation_time", "path_length", "spl", "min_pedestrian_distance", "discomfort_frequency")
+
+
+def summary_table(summary: dict[str, dict], world: str, scenario: str) -> str:
+    """A markdown table of the summary: value [95 % interval] per metric."""
+
+    def cell(e: dict) -> str:
+        if not e["n"]:
+            return "-"
+        return f"{e['value']:.3g} [{e['low']:.3g}, {e['high']:.3g}]"
+
+    head = "| controller | " + " | ".join(c.replace("_", " ") for c in SUMMARY_COLUMNS) + " |"
+    lines = [f"{world}, {scenario}:", "", head, "|---" * (len(SUMMARY_COLUMNS) + 1) + "|"]
+    for name, s in summary.items():
+        n_ok = s["navigation_time"]["n"]
+        cells = [cell(s[c]) + (f" (n={n_ok})" if c == "navigation_time" else "") for c in SUMMARY_COLUMNS]
+        lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def write_results(out: Path, records: list[EpisodeRecord], summary: dict[str, dict], world: str,
+                  scenario: str) -> None:
+    """Merge into ``out/episodes.csv`` and ``out/summary.json``; write ``summary.md``."""
+    out.mkdir(parents=True, exist_ok=True)
+    keys = {(r.controller, r.world, r.scenario) for r in records}
+    csv_path = out / "episodes.csv"
+    rows = []
+    if csv_path.exists():
+        with csv_path.open() as f:
+            rows = [r for r in csv.DictReader(f) if (r["controller"], r["world"], r["scenario"]) not in keys]
+    rows += [r.row() for r in records]
+    columns = [f.name for f in fields(EpisodeRecord)] + ["spl", "discomfort_frequency"]
+    tmp = csv_path.with_suffix(".csv.tmp")
+    with tmp.open("w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=columns)
+        writer.writeheader()
+        writer.writerows(rows)
+    tmp.replace(csv_path)
+
+    json_path = out / "summary.json"
+    entries = json.loads(json_path.read_text()) if json_path.exists() else []
+    entries = [e for e in entries if (e["controller"], e["world"], e["scenario"]) not in keys]
+    entries += [{"controller": name, "world": world, "scenario": scenario,
+                 "episodes": s["success_rate"]["n"], "metrics": s} for name, s in summary.items()]
+    tmp = json_path.with_suffix(".json.tmp")
+    tmp.write_text(json.dumps(entries, indent=2))
+    tmp.replace(json_path)
+    table = summary_table(summary, world, scenario)
+    (out / "summary.md").open("a").write(table + "\n\n")
+    print(table)
+
+
+# ---------------------------------------------------------------------- CLI
+def config_from_hydra(cfg) -> tuple[EvaluateConfig, dict[str, Any]]:
+    from omegaconf import OmegaConf
+
+    raw = OmegaConf.to_container(cfg, resolve=True)
+    raw.pop("hydra", None)
+    env_raw = raw.pop("env", {})
+    return from_dict(EvaluateConfig, raw), env_raw
+
+
+def _main(cfg) -> None:
+    try:
+        config, env_raw = config_from_hydra(cfg)
+        evaluate(config, env_raw)
+    except (ConfigError, CheckpointError) as err:
+        print(f"sacnav.evaluate: error: {err}", file=sys.stderr)
+        raise SystemExit(2) from None
+    print(f"results in {config.out}")
+
+
+@dataclass
+class _EvaluateSchema(EvaluateConfig):
+    """The Hydra schema of ``conf/evaluate.yaml``: the options plus the world's ``env`` group."""
+
+    env: Any = None
+
+
+def main() -> None:
+    import hydra
+    from hydra.core.config_store import ConfigStore
+
+    from sacnav.conf_store import register_configs
+
+    register_configs()
+    ConfigStore.instance().store(name="evaluate_schema", node=_EvaluateSchema)
+    hydra.main(config_path="../conf", config_name="evaluate", version_base="1.3")(_main)()
+
+
+if __name__ == "__main__":
+    main()

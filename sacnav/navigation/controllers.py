@@ -1,0 +1,140 @@
+"""The controllers compared by ``python -m sacnav.evaluate``, behind one interface.
+
+A :class:`Controller` gets a :class:`~sacnav.navigation.state.NavState` each control step (pose,
+previous wheel command, scan, goal) and returns the (left, right) wheel speeds in rad/s. None of
+them sees the map or the people directly: the planners build their map from the scan.
+
+- ``sac``: the trained policy alone, its goal the final goal.
+- ``sac_astar``: the thesis's approach: :class:`~sacnav.navigation.navigator.ViaPointNavigator`
+  hands the policy the current via-point as its goal.
+- ``dwa_astar``: the same A* and via-points with a Dynamic Window Approach local controller that
+  avoids the obstacles in the current scan.
+- ``pure_pursuit_astar``: the same A* followed by pure pursuit, which ignores anything not yet in
+  the map: the lower bound.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+
+import numpy as np
+
+from sacnav.config import ConfigError, EnvConfig, RobotConfig
+from sacnav.envs.observation import ObservationBuilder
+from sacnav.navigation.navigator import NavigatorConfig, ViaPointNavigator
+from sacnav.navigation.state import NavState, ScanGeometry
+from sacnav.planning import DWAConfig, DWAController, PurePursuit, PurePursuitConfig
+from sacnav.policy import Policy
+from sacnav.sim.kinematics import action_to_wheels, wheel_speeds
+
+CONTROLLERS = ("sac", "sac_astar", "dwa_astar", "pure_pursuit_astar")
+SAC_CONTROLLERS = ("sac", "sac_astar")
+
+
+class Controller(ABC):
+    """Observation/world state in, wheel speeds (left, right) in rad/s out."""
+
+    name: str
+    navigator: ViaPointNavigator | None = None
+
+    @abstractmethod
+    def reset(self, state: NavState) -> None:
+        """Start an episode from ``state``."""
+
+    @abstractmethod
+    def act(self, state: NavState) -> np.ndarray:
+        """Wheel speeds (left, right), rad/s, for this step."""
+
+    def _target(self, state: NavState, first: bool) -> np.ndarray:
+        if self.navigator is None:
+            return np.asarray(state.goal, np.float64)
+        if first:
+            return self.navigator.reset(state.pose, state.goal, state.ranges, state.time)
+        return self.navigator.update(state.pose, state.ranges, state.time)
+
+
+class SACController(Controller):
+    """A trained policy; with a navigator its goal is the current via-point.
+
+    The observation is built by the env's own :class:`~sacnav.envs.observation.ObservationBuilder`
+    with the policy's observation and lidar settings, from the state's pose, the previous wheel
+    command (the thesis's encoder stand-in) and the scan, so with the final goal it is exactly what
+    the policy saw in training.
+    """
+
+    def __init__(self, policy: Policy, navigator: ViaPointNavigator | None = None):
+        if policy.env_config is None:
+            raise ConfigError(f"checkpoint {policy.path} was trained on a Gymnasium env, not a sacnav world")
+        cfg = policy.env_config
+        self.name = "sac_astar" if navigator is not None else "sac"
+        self.policy, self.navigator = policy, navigator
+        limit = cfg.robot.max_wheel_speed
+        encoder_bound = limit if cfg.observation.encoders == "previous_action" else 2 * limit
+        self.observations = ObservationBuilder(cfg.observation, cfg.lidar, limit, encoder_bound)
+        if self.observations.size != policy.obs_dim:
+            raise ConfigError(f"the policy takes {policy.obs_dim} inputs but its observation config gives "
+                              f"{self.observations.size}")
+        if cfg.observation.encoders != "previous_action":
+            raise ConfigError("SAC controllers need a policy trained with observation.encoders=previous_action "
+                              f"(the planner passes the previous command), got {cfg.observation.encoders!r}")
+        self.action_mode, self.limit = cfg.action.mode, limit
+
+    def _frame(self, state: NavState, target: np.ndarray) -> np.ndarray:
+        return self.observations.frame(state.pose, target, state.wheels, state.ranges)
+
+    def reset(self, state: NavState) -> None:
+        self.observations.reset(self._frame(state, self._target(state, first=True)))
+        self._started = True
+
+    def act(self, state: NavState) -> np.ndarray:
+        if not self._started:
+            self.observations.push(self._frame(state, self._target(state, first=False)))
+        self._started = False
+        action = self.policy(self.observations.observation())
+        return action_to_wheels(action, self.action_mode, self.limit)
+
+
+class LocalPlannerController(Controller):
+    """A* via-points followed by a classic local controller (DWA or pure pursuit)."""
+
+    def __init__(self, name: str, navigator: ViaPointNavigator, robot: RobotConfig, scan: ScanGeometry,
+                 local: DWAController | PurePursuit):
+        self.name, self.navigator, self.robot, self.scan, self.local = name, navigator, robot, scan, local
+        self.limit = robot.max_wheel_speed
+
+    def reset(self, state: NavState) -> None:
+        self._target(state, first=True)
+        self._started = True
+
+    def act(self, state: NavState) -> np.ndarray:
+        if not self._started:
+            self._target(state, first=False)
+        self._started = False
+        path = self.navigator.remaining_path(state.pose)
+        if isinstance(self.local, DWAController):
+            points = self.scan.points(state.pose, state.ranges)
+            v, omega = self.local.compute(state.pose, state.velocity, path, points)
+        else:
+            v, omega = self.local.compute(state.pose, path)
+        wl, wr = wheel_speeds(v, omega, self.robot)
+        return np.clip(np.array([wl, wr], dtype=np.float64), -self.limit, self.limit)
+
+
+def make_controller(name: str, env_config: EnvConfig, policy: Policy | None = None,
+                    navigator: NavigatorConfig | None = None, dwa: DWAConfig | None = None,
+                    pure_pursuit: PurePursuitConfig | None = None) -> Controller:
+    """The controller called ``name`` (one of :data:`CONTROLLERS`) for the env described by
+    ``env_config``; SAC controllers need ``policy``."""
+    if name not in CONTROLLERS:
+        raise ConfigError(f"unknown controller {name!r}; valid choices: {', '.join(CONTROLLERS)}")
+    robot, lidar = env_config.robot, env_config.lidar
+    scan = ScanGeometry.uniform(lidar.n_rays, lidar.range_min, lidar.range_max)
+    nav = None if name == "sac" else ViaPointNavigator(navigator or NavigatorConfig(), robot, scan)
+    if name in SAC_CONTROLLERS:
+        if policy is None:
+            raise ConfigError(f"controller {name!r} needs a trained policy: pass checkpoint=PATH")
+        return SACController(policy, nav)
+    if name == "dwa_astar":
+        return LocalPlannerController(name, nav, robot, scan, DWAController(dwa or DWAConfig(), robot,
+                                                                           1.0 / env_config.control_hz))
+    return LocalPlannerController(name, nav, robot, scan, PurePursuit(pure_pursuit or PurePursuitConfig(), robot))

@@ -1,0 +1,185 @@
+"""The thesis's upper-level controller: an online map, A*, and via-points for a local controller.
+
+Each control step the scan is folded into a log-odds occupancy grid at the robot's pose (the
+true pose in simulation, a SLAM pose on the robot). A* plans over that grid, inflated by the
+robot's circumscribed radius plus a margin, with unknown cells counted as free (so the first plan
+runs straight through unexplored space, as in the thesis). The path is cut into via-points every
+``via_spacing`` m of arc length, the last one the goal; the current via-point is the goal the
+low-level controller sees.
+
+Replanning happens
+
+- when the robot comes within ``reach_radius`` of the current (not final) via-point: the map is
+  updated, A* runs again from the robot's pose and the first via-point of the new path is taken
+  (the thesis's rule);
+- every ``check_every`` steps, if a cell of the rest of the path has become lethal in the
+  freshly inflated map (the path turned out blocked, e.g. by a wall first seen now).
+
+A failed plan keeps the previous path (or, before any, heads for the goal directly) and is
+counted in :attr:`ViaPointNavigator.plan_failures`; it never raises.
+"""
+
+from __future__ import annotations
+
+import functools
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from sacnav.config import ConfigError, RobotConfig
+from sacnav.navigation.state import ScanGeometry
+from sacnav.planning import Costmap, CostmapConfig, GridConfig, OccupancyGrid, PlannerConfig, plan_path, via_points
+
+
+@dataclass
+class NavigatorConfig:
+    """Map, planner and via-point settings of :class:`ViaPointNavigator`."""
+
+    resolution: float = 0.05  # m per grid cell
+    map_size: tuple[float, float] = (24.0, 24.0)  # m, the grid, centred on the start pose
+    via_spacing: float = 4.0  # m of path between via-points (thesis: 4 m)
+    reach_radius: float = 0.5  # m, a via-point closer than this counts as reached
+    check_every: int = 5  # control steps between checks that the path is still free
+    margin: float = 0.05  # m, added to the robot's circumscribed radius for the lethal zone
+    inflation_radius: float = 0.6  # m, graded cost reaches this far from obstacles
+    cost_scaling: float = 5.0  # 1/m, decay of the graded cost (Nav2's cost_scaling_factor)
+    graded_cost: bool = True  # False: only lethal cells, shortest paths hug the inflated obstacles
+    cost_weight: float = 2.0  # weight of the graded cost in A*'s step cost (0: shortest path)
+
+    def validate(self) -> NavigatorConfig:
+        for name in ("resolution", "via_spacing", "reach_radius", "cost_scaling"):
+            if not getattr(self, name) > 0:
+                raise ConfigError(f"navigator.{name} must be > 0, got {getattr(self, name)!r}")
+        for name in ("margin", "cost_weight"):
+            if not getattr(self, name) >= 0:
+                raise ConfigError(f"navigator.{name} must be >= 0, got {getattr(self, name)!r}")
+        if len(self.map_size) != 2 or min(self.map_size) <= 0:
+            raise ConfigError(f"navigator.map_size must be two positive lengths (m), got {self.map_size!r}")
+        if self.check_every < 1:
+            raise ConfigError(f"navigator.check_every must be >= 1, got {self.check_every!r}")
+        return self
+
+
+@dataclass
+class PlanEvent:
+    """One planning call, for logs and figures."""
+
+    time: float  # s, episode time
+    reason: str  # "start", "reached" or "blocked"
+    found: bool
+    duration: float  # s, wall-clock time of the A* call with the costmap
+    via_points: np.ndarray = field(repr=False)
+
+
+class ViaPointNavigator:
+    """Online occupancy grid + A* + via-points (see the module docstring)."""
+
+    def __init__(self, config: NavigatorConfig, robot: RobotConfig, scan: ScanGeometry):
+        self.config = config.validate()
+        self.robot = robot
+        self.scan = scan
+        self.costmap_config = CostmapConfig(
+            robot_radius=robot.circumscribed_radius, margin=config.margin,
+            inflation_radius=max(config.inflation_radius, robot.circumscribed_radius + config.margin),
+            cost_scaling=config.cost_scaling if config.graded_cost else 0.0, unknown_is_free=True)
+        self.planner_config = PlannerConfig(cost_weight=config.cost_weight if config.graded_cost else 0.0)
+        self.grid: OccupancyGrid | None = None
+        self.events: list[PlanEvent] = []
+
+    # ------------------------------------------------------------------ episode
+    def reset(self, pose: np.ndarray, goal: np.ndarray, ranges: np.ndarray, t: float = 0.0) -> np.ndarray:
+        """Start an episode at ``pose`` (world frame) towards ``goal``; returns the first target."""
+        c = self.config
+        size = np.asarray(c.map_size, dtype=np.float64)
+        origin = np.asarray(pose[:2], dtype=np.float64) - size / 2
+        self.grid = OccupancyGrid(GridConfig(resolution=c.resolution, size=tuple(size), origin=tuple(origin)))
+        self.goal = np.asarray(goal, dtype=np.float64)
+        self.events = []
+        self.plan_failures = 0
+        self.path = np.asarray([pose[:2], self.goal], dtype=np.float64)
+        self.vias = self.goal[None].copy()
+        self._steps = 0
+        self.grid.update(np.asarray(pose, np.float64), ranges, self.scan.angles, self.scan.range_max)
+        self._replan(pose, "start", t)
+        return self.target
+
+    @property
+    def target(self) -> np.ndarray:
+        """The current via-point (x, y), world frame: the goal the low-level controller sees."""
+        return self.vias[0]
+
+    @property
+    def replans(self) -> int:
+        return len(self.events)
+
+    def remaining_path(self, pose: np.ndarray) -> np.ndarray:
+        """The path (N, 2) from its point nearest the robot on."""
+        i = int(np.argmin(np.hypot(*(self.path - pose[:2]).T)))
+        return self.path[i:]
+
+    def update(self, pose: np.ndarray, ranges: np.ndarray, t: float = 0.0) -> np.ndarray:
+        """Fold in a scan taken at ``pose``; replan if a via-point was reached or the path is
+        blocked. Returns the current target."""
+        if self.grid is None:
+            raise RuntimeError("call reset() before update()")
+        pose = np.asarray(pose, np.float64)
+        self.grid.update(pose, ranges, self.scan.angles, self.scan.range_max)
+        self._steps += 1
+        final = len(self.vias) == 1
+        if not final and np.hypot(*(self.target - pose[:2])) < self.config.reach_radius:
+            self._replan(pose, "reached", t)
+        elif self._steps % self.config.check_every == 0 and self._blocked(pose):
+            self._replan(pose, "blocked", t)
+        return self.target
+
+    # ------------------------------------------------------------------ planning
+    def _costmap(self) -> Costmap:
+        return Costmap.from_grid(self.grid, self.costmap_config)
+
+    def _replan(self, pose: np.ndarray, reason: str, t: float) -> None:
+        t0 = time.perf_counter()
+        result = plan_path(self._costmap(), pose[:2], self.goal, self.planner_config)
+        duration = time.perf_counter() - t0
+        if result.found:
+            self.path = result.path
+            vias = via_points(result.path, self.config.via_spacing)
+            # A via-point already within reach would be "reached" at once; skip it.
+            while len(vias) > 1 and np.hypot(*(vias[0] - pose[:2])) < self.config.reach_radius:
+                vias = vias[1:]
+            self.vias = vias
+        else:
+            self.plan_failures += 1
+        self.events.append(PlanEvent(t, reason, result.found, duration, self.vias.copy()))
+
+    def _blocked(self, pose: np.ndarray) -> bool:
+        """Whether an occupied cell lies within the lethal radius of the rest of the path.
+
+        The same test as the costmap's lethal zone, but only around the path's cells, so the check
+        costs a gather instead of a distance transform of the whole map."""
+        ahead = self.remaining_path(pose)
+        r = self.costmap_config.inscribed
+        # The cells right around the robot may be lethal while it squeezes past an obstacle;
+        # only the path beyond the robot's own footprint counts.
+        ahead = ahead[np.hypot(*(ahead - pose[:2]).T) > r]
+        if not len(ahead):
+            return False
+        grid = self.grid
+        cells = grid.world_to_cell(ahead)
+        cells = cells[grid.in_bounds(cells)]
+        occupied = grid.occupied()
+        # Costmap.lethal: clearance (centre distance less half a cell) below the inscribed radius.
+        idx = cells[:, None, :] + self._disc(r + 0.5 * grid.resolution, grid.resolution)[None]
+        ny, nx = occupied.shape
+        idx = idx.reshape(-1, 2)
+        idx = idx[(idx[:, 0] >= 0) & (idx[:, 0] < ny) & (idx[:, 1] >= 0) & (idx[:, 1] < nx)]
+        return bool(occupied[idx[:, 0], idx[:, 1]].any())
+
+    @staticmethod
+    @functools.lru_cache(maxsize=8)
+    def _disc(radius: float, resolution: float) -> np.ndarray:
+        """Cell offsets (K, 2) whose centres lie within ``radius`` (m) of a cell's centre."""
+        n = int(np.ceil(radius / resolution))
+        di, dj = np.mgrid[-n : n + 1, -n : n + 1]
+        inside = np.hypot(di, dj) * resolution < radius
+        return np.stack([di[inside], dj[inside]], axis=1)

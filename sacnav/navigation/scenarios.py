@@ -1,0 +1,96 @@
+"""Fixed, seeded test sets: the same episodes for every controller, so results pair up.
+
+Episode ``k`` of a test set with base seed ``S`` is the env reset with ``seed=S + k``: that seed
+fixes the layout (obstacles re-placed, restaurant furniture jittered), the start, the goal, the
+pedestrians' starts and their random walk. Scenarios:
+
+- ``standard``: start and goal as the world samples them (the training distribution).
+- ``long_range``: start and goal more than ``min_distance`` m apart (default 8 m) on the same
+  layout; in ``two_rooms`` in different rooms, so the path leads through the door (thesis
+  Fig. 4.13); drawn from a generator seeded with the episode seed, then passed to
+  ``reset(options=...)``.
+
+Reference paths for SPL are A* on the true map (walls and furniture, no people) inflated by the
+robot's circumscribed radius, at 0.05 m.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from sacnav.config import ConfigError
+from sacnav.sim.layouts import Layout
+
+SCENARIOS = ("standard", "long_range")
+
+
+@dataclass
+class EpisodeSpec:
+    """One test episode: the reset seed and, for some scenarios, the start and goal."""
+
+    index: int
+    seed: int
+    options: dict = field(default_factory=dict)
+
+
+def make_test_set(env, scenario: str, episodes: int, seed: int, min_distance: float = 8.0) -> list[EpisodeSpec]:
+    """The ``episodes`` episodes of ``scenario`` for ``env`` (a :class:`SkidSteerNavEnv`)."""
+    if scenario not in SCENARIOS:
+        raise ConfigError(f"unknown scenario {scenario!r}; valid choices: {', '.join(SCENARIOS)}")
+    if episodes < 1:
+        raise ConfigError(f"episodes must be >= 1, got {episodes!r}")
+    specs = []
+    for k in range(episodes):
+        s = seed + k
+        options: dict = {}
+        if scenario == "long_range":
+            env.reset(seed=s)
+            start, goal = long_range_pair(env, env.layout, np.random.default_rng(s), min_distance)
+            options = {"start": start, "goal": goal}
+        specs.append(EpisodeSpec(k, s, options))
+    return specs
+
+
+def long_range_pair(env, layout: Layout, rng: np.random.Generator, min_distance: float,
+                    tries: int = 50) -> tuple[np.ndarray, np.ndarray]:
+    """A free start (x, y, heading) and goal (x, y) at least ``min_distance`` m apart, in
+    different rooms of ``two_rooms``, reachable from each other."""
+    gen = env.generator
+    sx, sy = layout.size
+    if np.hypot(sx, sy) <= min_distance:
+        raise ConfigError(f"long_range needs {min_distance} m between start and goal but {env.config.world!r} "
+                          f"is only {sx} x {sy} m")
+    for _ in range(tries):
+        pts = rng.uniform((0.0, 0.0), (sx, sy), size=(400, 2))
+        free = pts[gen._free(pts, layout.static_solids, layout.footprints)]
+        if len(free) < 2:
+            continue
+        a, b = free[: len(free) // 2], free[len(free) // 2:]
+        n = min(len(a), len(b))
+        a, b = a[:n], b[:n]
+        ok = np.hypot(*(a - b).T) > min_distance
+        if env.config.world == "two_rooms":
+            ok &= (a[:, 0] < sx / 2) != (b[:, 0] < sx / 2)
+        for i in np.flatnonzero(ok):
+            start = np.array([a[i, 0], a[i, 1], rng.uniform(-np.pi, np.pi)])
+            candidate = Layout(layout.size, layout.walls, layout.solids, layout.footprints, start, b[i].copy())
+            if gen.reachable(candidate):
+                return start, b[i].copy()
+    raise RuntimeError(f"no reachable start and goal {min_distance} m apart found in this {env.config.world} layout")
+
+
+def reference_length(layout: Layout, robot_radius: float, resolution: float = 0.05) -> tuple[float, bool]:
+    """Length (m) of the A* path from start to goal on the true map inflated by ``robot_radius``,
+    and whether one was found (if not, the straight-line distance is returned)."""
+    from sacnav.planning import Costmap, CostmapConfig, OccupancyGrid, PlannerConfig, plan_path
+
+    grid = OccupancyGrid.from_layout(layout, resolution)  # walls (outside [0, size]) included
+    costmap = Costmap.from_grid(grid, CostmapConfig(robot_radius=robot_radius, margin=0.0,
+                                                    inflation_radius=robot_radius, cost_scaling=0.0,
+                                                    unknown_is_free=False))
+    result = plan_path(costmap, layout.start[:2], layout.goal, PlannerConfig(cost_weight=0.0, goal_snap_radius=0.0))
+    if result.found:
+        return float(result.length), True
+    return float(np.hypot(*(layout.goal - layout.start[:2]))), False

@@ -1,0 +1,186 @@
+"""The navigation benchmark: controllers, test sets, and the evaluation CLI end to end."""
+
+import csv
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hydra import compose, initialize_config_dir
+
+from sacnav.conf_store import register_configs
+from sacnav.config import ConfigError, env_config_from_dict
+from sacnav.envs.nav_env import SkidSteerNavEnv
+from sacnav.evaluate import EvaluateConfig, evaluate, run_episode
+from sacnav.navigation.controllers import CONTROLLERS, SACController, make_controller
+from sacnav.navigation.scenarios import EpisodeSpec, make_test_set, reference_length
+from sacnav.navigation.state import NavState
+from sacnav.policy import load_policy
+from sacnav.workspace import Workspace, run_config_from_hydra
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def checkpoint(tmp_path_factory) -> Path:
+    """A tiny SAC trained for a few steps on two_rooms with the thesis observation."""
+    register_configs()
+    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+        cfg = compose(config_name="config", overrides=[
+            "+experiment=action_freq_5hz", "agent.hidden=[16,16]", "agent.learning_starts=40", "agent.batch_size=16",
+            "agent.buffer_size=400", "total_steps=80", "eval.episodes=1", "logging.progress=false",
+            "logging.tensorboard=false", "threads=1", "env.task.max_episode_steps=40"])
+    run = tmp_path_factory.mktemp("run")
+    Workspace(run_config_from_hydra(cfg), run).train()
+    return run / "checkpoints" / "last.pt"
+
+
+def test_sac_controller_builds_the_env_observation(checkpoint):
+    """With the final goal, the controller's own observation is exactly the env's."""
+    policy = load_policy(checkpoint)
+    env = SkidSteerNavEnv(config=policy.env_config)
+    controller = SACController(policy)
+    obs, info = env.reset(seed=3)
+    state = NavState(info["robot_pose"], np.zeros(2), np.zeros(2), env.ranges.copy(), info["goal"])
+    controller.reset(state)
+    for _ in range(15):
+        wheels = controller.act(state)
+        np.testing.assert_array_equal(controller.observations.observation(), obs)
+        obs, _, terminated, truncated, info = env.step(policy(obs))
+        # The env's coupled mapping and the controller's agree on the wheel speeds.
+        np.testing.assert_allclose(env.wheels, wheels)
+        state = NavState(info["robot_pose"], env.wheels.copy(), np.zeros(2), env.ranges.copy(), info["goal"])
+        if terminated or truncated:
+            break
+
+
+def test_test_sets_are_fixed_and_long_range_crosses_the_door():
+    env = SkidSteerNavEnv(world="two_rooms")
+    a = make_test_set(env, "long_range", 4, seed=77)
+    b = make_test_set(env, "long_range", 4, seed=77)
+    for x, y in zip(a, b, strict=True):
+        np.testing.assert_array_equal(x.options["start"], y.options["start"])
+    half = env.generator.size[0] / 2
+    for spec in a:
+        start, goal = spec.options["start"], spec.options["goal"]
+        assert np.hypot(*(goal - start[:2])) > 8.0
+        assert (start[0] < half) != (goal[0] < half)
+        env.reset(seed=spec.seed, options=spec.options)
+        np.testing.assert_array_equal(env.layout.goal, goal)
+    with pytest.raises(ConfigError, match="episodes must be >= 1"):
+        make_test_set(env, "standard", 0, seed=0)
+    with pytest.raises(ConfigError, match="unknown scenario"):
+        make_test_set(env, "marathon", 3, seed=0)
+
+
+def test_reference_length_straight_line_in_the_empty_world():
+    env = SkidSteerNavEnv(world="empty")
+    env.reset(seed=0, options={"start": [1.0, 1.0, 0.0], "goal": [7.0, 5.0]})
+    length, found = reference_length(env.layout, env.config.robot.circumscribed_radius)
+    assert found
+    # 8-connected moves on a 0.05 m grid: between the straight line and its octile bound.
+    straight = np.hypot(6.0, 4.0)
+    assert straight - 0.1 <= length <= (4.0 * np.sqrt(2) + 2.0) + 0.1
+
+
+def test_reference_length_goes_round_the_dividing_wall():
+    env = SkidSteerNavEnv(world="two_rooms", map={"n_obstacles": 0})
+    # Start and goal level with each other, 1 m either side of the wall, 2 m from the door's axis.
+    env.reset(seed=0, options={"start": [5.0, 1.0, 0.0], "goal": [7.0, 1.0]})
+    length, found = reference_length(env.layout, env.config.robot.circumscribed_radius)
+    assert found
+    # Through the door at y = 3: at least the two straight legs to the door's centre line.
+    assert length >= 2 * np.hypot(1.0, 2.0 - 0.4 + env.config.robot.circumscribed_radius) - 0.2
+    assert length > 2.5
+
+
+def test_pure_pursuit_with_astar_crosses_the_door():
+    """A* with unknown-as-free, replanning as the map fills in, gets through the door."""
+    env = SkidSteerNavEnv(world="two_rooms", map={"n_obstacles": 0}, action={"mode": "decoupled"},
+                          task={"max_episode_steps": 400})
+    controller = make_controller("pure_pursuit_astar", env.config)
+    spec = EpisodeSpec(0, 5, {"start": np.array([3.0, 1.5, 0.0]), "goal": np.array([9.0, 4.5])})
+    run = run_episode(env, controller, spec, "standard", 7.0)
+    assert run.record.outcome == "success", run.record
+    assert run.record.replans >= 2
+    assert np.allclose(run.via_points[-1], spec.options["goal"])
+
+
+def test_dwa_with_astar_reaches_goals_in_two_rooms():
+    env = SkidSteerNavEnv(world="two_rooms", action={"mode": "decoupled"},
+                          task={"max_episode_steps": 400, "goal_distance": [2.0, 4.0]})
+    controller = make_controller("dwa_astar", env.config)
+    outcomes = [run_episode(env, controller, EpisodeSpec(k, 100 + k), "standard", 1.0).record.outcome
+                for k in range(4)]
+    assert outcomes.count("success") >= 3, outcomes
+    assert "collision_static" not in outcomes, outcomes
+
+
+def evaluate_cli(*args, cwd=ROOT):
+    return subprocess.run([sys.executable, "-m", "sacnav.evaluate", *args], cwd=cwd, capture_output=True, text=True,
+                          timeout=600)
+
+
+def test_cli_end_to_end_every_controller(checkpoint, tmp_path):
+    out = tmp_path / "eval"
+    proc = evaluate_cli("controller=all", f"checkpoint={checkpoint}", "env=two_rooms", "episodes=2",
+                        "env.task.max_episode_steps=30", f"out={out}", "figure_episodes=1")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    rows = list(csv.DictReader((out / "episodes.csv").open()))
+    assert sorted({r["controller"] for r in rows}) == sorted(CONTROLLERS)
+    assert len(rows) == 2 * len(CONTROLLERS)
+    # Paired: every controller saw the same seeds, and the same reference paths.
+    for k in range(2):
+        same = [r for r in rows if r["episode"] == str(k)]
+        assert len({r["seed"] for r in same}) == 1 and len({r["reference_length"] for r in same}) == 1
+    summary = json.loads((out / "summary.json").read_text())
+    assert {e["controller"] for e in summary} == set(CONTROLLERS)
+    for e in summary:
+        m = e["metrics"]
+        total = sum(m[k]["value"] for k in ("success_rate", "collision_static_rate", "collision_pedestrian_rate",
+                                            "timeout_rate"))
+        assert total == pytest.approx(1.0)
+    assert (out / "figures" / "trajectories_two_rooms_standard_ep0.png").stat().st_size > 1000
+    assert (out / "figures" / "summary_two_rooms_standard.png").stat().st_size > 1000
+    assert "| sac_astar |" in proc.stdout
+
+    # A second world into the same directory adds to the files.
+    proc = evaluate_cli("controller=dwa_astar", "env=restaurant", "episodes=1", "env.task.max_episode_steps=20",
+                        f"out={out}", "figures=false")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    summary = json.loads((out / "summary.json").read_text())
+    assert {(e["controller"], e["world"]) for e in summary} >= {("dwa_astar", "restaurant"), ("sac", "two_rooms")}
+
+
+@pytest.mark.parametrize("args, message", [
+    (["controller=teleport"], "unknown controller 'teleport'"),
+    (["controller=sac"], "needs a trained policy: pass checkpoint=PATH"),
+    (["controller=sac", "checkpoint=/no/such/file.pt"], "no checkpoint at /no/such/file.pt"),
+    (["controller=dwa_astar", "episodes=0"], "episodes must be >= 1"),
+    (["controller=dwa_astar", "scenario=marathon"], "unknown scenario 'marathon'"),
+])
+def test_cli_bad_input_is_named(args, message, tmp_path):
+    proc = evaluate_cli(*args, f"out={tmp_path}")
+    assert proc.returncode != 0
+    assert message in proc.stderr, proc.stderr[-2000:]
+    assert "Traceback" not in proc.stderr
+
+
+def test_cli_unknown_world(tmp_path):
+    proc = evaluate_cli("controller=dwa_astar", "env=mars", f"out={tmp_path}")
+    assert proc.returncode != 0 and "env/mars" in proc.stderr
+
+
+def test_incompatible_checkpoint_is_named(checkpoint, tmp_path):
+    config = EvaluateConfig(controller=["sac"], episodes=1, checkpoint=str(checkpoint), out=str(tmp_path))
+    with pytest.raises(Exception, match="does not fit this evaluation env: control_hz"):
+        evaluate(config, {"world": "two_rooms", "control_hz": 20.0}, progress=False)
+
+
+def test_evaluation_env_uses_wheel_speed_actions():
+    from sacnav.evaluate import evaluation_env_config
+
+    assert evaluation_env_config({"world": "empty"}).action.mode == "decoupled"
+    assert env_config_from_dict({"world": "empty"}).action.mode == "coupled"

@@ -1,0 +1,95 @@
+"""The via-point navigator: replanning rules and the cheap blocked-path check."""
+
+import numpy as np
+import pytest
+
+from sacnav.config import ConfigError, RobotConfig
+from sacnav.navigation.navigator import NavigatorConfig, ViaPointNavigator
+from sacnav.navigation.state import ScanGeometry
+from sacnav.planning import Costmap, GridConfig, OccupancyGrid
+
+ROBOT = RobotConfig()
+SCAN = ScanGeometry.uniform(360, 0.15, 8.0)
+
+
+def free_scan() -> np.ndarray:
+    return np.full(360, SCAN.range_max)
+
+
+def navigator(**kw) -> ViaPointNavigator:
+    return ViaPointNavigator(NavigatorConfig(map_size=(16.0, 16.0), **kw), ROBOT, SCAN)
+
+
+def test_via_points_advance_to_the_goal_as_each_is_reached():
+    nav = navigator(via_spacing=2.0)
+    start, goal = np.array([0.0, 0.0, 0.0]), np.array([7.0, 0.0])
+    target = nav.reset(start, goal, free_scan())
+    # In open space the first via-point is 2 m along a straight path.
+    assert np.hypot(*target) == pytest.approx(2.0, abs=0.1)
+    targets = [target.copy()]
+    for _ in range(10):
+        # Teleport the robot onto its target: each arrival replans and hands out the next one.
+        pose = np.array([*nav.target, 0.0])
+        targets.append(nav.update(pose, free_scan()).copy())
+        if np.allclose(nav.target, goal):
+            break
+    np.testing.assert_allclose(targets[-1], goal)
+    gaps = np.hypot(*np.diff(np.array(targets), axis=0).T)
+    assert np.all(gaps <= 2.0 + 0.1)
+    assert [e.reason for e in nav.events][:2] == ["start", "reached"]
+
+
+def test_a_wall_seen_on_the_path_triggers_a_replan_around_it():
+    nav = navigator(check_every=1)
+    start, goal = np.array([0.0, 0.0, 0.0]), np.array([6.0, 0.0])
+    nav.reset(start, goal, free_scan())
+    assert np.abs(nav.path[:, 1]).max() < 0.1  # straight through unknown space
+    # A 2 m wall across the path at x = 3 appears in the scan.
+    ranges = free_scan()
+    angles = SCAN.angles
+    ahead = np.abs(np.arctan2(np.sin(angles), np.cos(angles))) < np.arctan2(1.0, 3.0)
+    ranges[ahead] = 3.0 / np.cos(angles[ahead])
+    # The first free scan left those cells a little free; two hits make them occupied.
+    nav.update(start, ranges)
+    nav.update(start, ranges)
+    assert nav.events[-1].reason == "blocked" and nav.events[-1].found
+    # The new path goes round the end of the wall.
+    assert np.abs(nav.path[:, 1]).max() > 1.0
+
+
+def test_blocked_check_agrees_with_the_costmap():
+    rng = np.random.default_rng(4)
+    nav = navigator()
+    nav.reset(np.array([0.0, 0.0, 0.0]), np.array([5.0, 5.0]), free_scan())
+    config = nav.grid.config
+    for _ in range(20):
+        occupied = rng.random(nav.grid.shape) < 0.002
+        nav.grid = OccupancyGrid.from_occupied(occupied, config)
+        nav.path = np.cumsum(rng.normal(0.0, 0.3, (30, 2)), axis=0)
+        pose = np.array([*nav.path[0], 0.0])
+        costmap = Costmap.from_grid(nav.grid, nav.costmap_config)
+        ahead = nav.path[np.hypot(*(nav.path - pose[:2]).T) > nav.costmap_config.inscribed]
+        cells = costmap.world_to_cell(ahead)
+        cells = cells[costmap.in_bounds(cells)]
+        assert nav._blocked(pose) == bool(costmap.lethal[cells[:, 0], cells[:, 1]].any())
+
+
+def test_no_path_is_counted_not_raised():
+    nav = navigator()
+    # The goal is walled in on the map: planning fails, the robot keeps heading for the goal.
+    occupied = np.zeros(OccupancyGrid(GridConfig(size=(16.0, 16.0), origin=(-8.0, -8.0))).shape, bool)
+    occupied[150:170, 150:170] = True
+    occupied[155:165, 155:165] = False
+    nav.reset(np.array([0.0, 0.0, 0.0]), np.array([-0.0, 0.0]), free_scan())
+    nav.grid = OccupancyGrid.from_occupied(occupied, nav.grid.config)
+    goal_cell = nav.grid.cell_to_world(np.array([160, 160]))
+    nav.goal = goal_cell
+    nav._replan(np.array([0.0, 0.0, 0.0]), "blocked", 1.0)
+    assert nav.plan_failures == 1 and not nav.events[-1].found
+
+
+def test_bad_navigator_config_is_named():
+    with pytest.raises(ConfigError, match=r"navigator\.via_spacing"):
+        NavigatorConfig(via_spacing=0).validate()
+    with pytest.raises(ConfigError, match=r"navigator\.map_size"):
+        NavigatorConfig(map_size=(10.0, -1.0)).validate()
