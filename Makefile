@@ -6,7 +6,7 @@ BIN := $(VENV)/bin
 # Pinned so that pip takes the local CPU wheel instead of a multi-GB CUDA build.
 TORCH_PIN ?= torch==2.13.0
 
-.PHONY: setup train demo test lint bench-env bench-sac clean
+.PHONY: setup train demo test lint bench-env bench-sac bench-planner robot-dry-run clean
 
 $(BIN)/activate:
 	$(PYTHON) -m venv $(VENV)
@@ -38,6 +38,17 @@ bench-env: setup
 bench-sac: setup
 	$(BIN)/pip install -e ".[bench]"
 	$(BIN)/python benchmarks/sac_throughput.py
+
+bench-planner: setup
+	$(BIN)/python benchmarks/planner.py
+
+# The newest training run's best checkpoint, unless CHECKPOINT=path/to/best.pt is given.
+CHECKPOINT ?= $(lastword $(sort $(wildcard outputs/train/*/*/checkpoints/best.pt)))
+
+robot-dry-run: setup
+	@test -n "$(CHECKPOINT)" || { echo "no checkpoint: run make train first, or pass CHECKPOINT=path/to/best.pt"; exit 2; }
+	$(BIN)/python -m sacnav.export checkpoint=$(CHECKPOINT) format=npz out=outputs/robot/policy.npz
+	$(BIN)/python -m sacnav.robot policy=outputs/robot/policy.npz dry_run=true
 
 clean:
 	rm -rf $(VENV) outputs multirun .pytest_cache

@@ -66,11 +66,8 @@ class SkidSteerNavEnv(gym.Env):
 
         limit = cfg.robot.max_wheel_speed
         self.action_space = spaces.Box(-limit, limit, shape=(2,), dtype=np.float32)
-        # Measured wheel speeds can exceed the command briefly when something pushes the robot.
-        encoder_bound = limit if cfg.observation.encoders == "previous_action" else 2 * limit
         self.generator = WorldGenerator(cfg)
-        self.observations = ObservationBuilder(cfg.observation, cfg.lidar, limit, encoder_bound,
-                                               goal_bound=float(np.hypot(*self.generator.size)))
+        self.observations = ObservationBuilder.from_env_config(cfg, goal_bound=float(np.hypot(*self.generator.size)))
         self.observation_space = self.observations.space()
 
         self.lidar = Lidar(cfg.lidar)

@@ -18,7 +18,7 @@ from collections import deque
 import numpy as np
 from gymnasium import spaces
 
-from sacnav.config import LidarConfig, ObservationConfig
+from sacnav.config import EnvConfig, LidarConfig, ObservationConfig
 from sacnav.sim.lidar import pool_min_bins
 
 
@@ -49,6 +49,21 @@ class ObservationBuilder:
         self.frame_size = 2 + n_orient + 4 + self.n_bins
         self.size = self.frame_size * config.frame_stack
         self._stack: deque[np.ndarray] = deque(maxlen=config.frame_stack)
+
+    @classmethod
+    def from_env_config(cls, config: EnvConfig, goal_bound: float = 100.0) -> ObservationBuilder:
+        """The builder of the env described by ``config``, as the env itself and the robot runtime
+        use it: wheel speeds bounded by the robot's limit for the previous-command encoders, by
+        twice that for measured wheel speeds, which can exceed the command briefly when something
+        pushes the robot."""
+        limit = config.robot.max_wheel_speed
+        encoder_bound = limit if config.observation.encoders == "previous_action" else 2 * limit
+        return cls(config.observation, config.lidar, limit, encoder_bound, goal_bound=goal_bound)
+
+    def frame_names(self) -> list[str]:
+        """Names of the entries of one frame, in order (for logs)."""
+        orient = ["alpha"] if self.config.orientation == "angle" else ["sin_alpha", "cos_alpha"]
+        return ["goal_x", "goal_y", *orient, "e_fl", "e_rl", "e_fr", "e_rr", *(f"bin_{k}" for k in range(self.n_bins))]
 
     def space(self) -> spaces.Box:
         """Observation space: goal offsets within ``goal_bound`` (m, the map's diagonal in

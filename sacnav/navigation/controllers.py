@@ -69,8 +69,7 @@ class SACController(Controller):
         self.name = "sac_astar" if navigator is not None else "sac"
         self.policy, self.navigator = policy, navigator
         limit = cfg.robot.max_wheel_speed
-        encoder_bound = limit if cfg.observation.encoders == "previous_action" else 2 * limit
-        self.observations = ObservationBuilder(cfg.observation, cfg.lidar, limit, encoder_bound)
+        self.observations = ObservationBuilder.from_env_config(cfg)
         if self.observations.size != policy.obs_dim:
             raise ConfigError(f"the policy takes {policy.obs_dim} inputs but its observation config gives "
                               f"{self.observations.size}")

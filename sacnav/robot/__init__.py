@@ -1,0 +1,16 @@
+"""The robot side of sacnav: run a policy trained in simulation on the thesis's robot.
+
+- :mod:`sacnav.robot.calibration`: the PWM to wheel-speed polynomial (thesis eq. 5.1), its fit from
+  measurements and its inverse for the controller.
+- :mod:`sacnav.robot.packet` and :mod:`sacnav.robot.motors`: the I2C command packet to the two
+  Arduino Nanos (``hardware/arduino``) and the motor bus behind it, with a fake for tests.
+- :mod:`sacnav.robot.lidar`: the RPLIDAR A1 adapter, the device-to-robot angle convention, and a
+  replayed recording.
+- :mod:`sacnav.robot.exported`: exported policies (ONNX, or numpy ``.npz`` for boards without
+  torch) with the env config they were trained in.
+- :mod:`sacnav.robot.runtime`: the control loop, its safety stops and logs, and the dry run
+  (``python -m sacnav.robot``); :mod:`sacnav.robot.record` makes the recordings it replays.
+
+Nothing here imports torch; hardware packages (smbus2, rplidar) are imported only by the real
+adapters.
+"""

@@ -1,0 +1,218 @@
+"""Exported policies: the actor without torch, with the env config it was trained in.
+
+``python -m sacnav.export`` writes a policy as ONNX (run here with onnxruntime) or as a numpy
+``.npz`` with the tiny forward pass below, for boards without torch or onnxruntime. Both carry
+:class:`PolicyMetadata` as JSON (the ONNX model's ``sacnav`` metadata property, the npz's
+``metadata`` entry): sizes, action bounds (rad/s) and the full sacnav
+:class:`~sacnav.config.EnvConfig` (observation, lidar, robot, action mode, control rate), from
+which the robot runtime rebuilds the exact observation builder and action mapping. Non-finite
+floats in it (e.g. ``task.goal_distance = (1.0, inf)``) are written as the strings ``"inf"``,
+``"-inf"``, ``"nan"``, so the JSON stays standard.
+
+The network: ``x = relu(W_i x + b_i)`` for each trunk layer, ``mean = (W_h x + b_h)[:act_dim]``,
+``action = tanh(mean) * (high - low) / 2 + (high + low) / 2``: the deterministic action of
+:class:`sacnav.agents.networks.SquashedGaussianActor` in env units. Computed in float32.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from sacnav.config import EnvConfig, env_config_from_dict
+
+FORMAT = "sacnav-policy"
+VERSION = 1
+ONNX_METADATA_KEY = "sacnav"
+_NON_FINITE = {"inf": math.inf, "-inf": -math.inf, "nan": math.nan}
+
+
+class ExportError(ValueError):
+    """An exported policy file is missing, malformed, or does not match its metadata."""
+
+
+@dataclass
+class PolicyMetadata:
+    """What the robot needs besides the weights.
+
+    ``env`` is ``None`` for a policy trained on a Gymnasium env (then ``env_raw`` has its id and
+    kwargs); ``source`` records where it came from (checkpoint path, its SHA-256, sacnav version).
+    """
+
+    obs_dim: int
+    act_dim: int
+    hidden: list[int]
+    action_low: list[float]  # env units (rad/s for sacnav worlds)
+    action_high: list[float]
+    env: EnvConfig | None
+    env_raw: dict[str, Any] = field(default_factory=dict)
+    source: dict[str, Any] = field(default_factory=dict)
+
+    def to_json(self) -> str:
+        data = {"format": FORMAT, "version": VERSION, **{f.name: getattr(self, f.name)
+                                                         for f in dataclasses.fields(self)}}
+        data["env"] = dataclasses.asdict(self.env) if self.env is not None else None
+        return json.dumps(_encode_non_finite(data), allow_nan=False, sort_keys=True)
+
+    @classmethod
+    def from_json(cls, text: str) -> PolicyMetadata:
+        try:
+            data = _decode_non_finite(json.loads(text))
+        except json.JSONDecodeError as err:
+            raise ExportError(f"policy metadata is not JSON: {err}") from err
+        if data.get("format") != FORMAT or data.get("version") != VERSION:
+            raise ExportError(f"not {FORMAT} version {VERSION} metadata (format {data.get('format')!r}, version "
+                              f"{data.get('version')!r})")
+        try:
+            env = env_config_from_dict(data["env"]) if data["env"] is not None else None
+            return cls(int(data["obs_dim"]), int(data["act_dim"]), [int(h) for h in data["hidden"]],
+                       [float(v) for v in data["action_low"]], [float(v) for v in data["action_high"]], env,
+                       dict(data.get("env_raw", {})), dict(data.get("source", {})))
+        except KeyError as err:
+            raise ExportError(f"policy metadata is missing {err}") from err
+
+
+def _encode_non_finite(value: Any) -> Any:
+    if isinstance(value, float) and not math.isfinite(value):
+        return "nan" if math.isnan(value) else ("inf" if value > 0 else "-inf")
+    if isinstance(value, dict):
+        return {k: _encode_non_finite(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_encode_non_finite(v) for v in value]
+    return value
+
+
+def _decode_non_finite(value: Any) -> Any:
+    if isinstance(value, str) and value in _NON_FINITE:
+        return _NON_FINITE[value]
+    if isinstance(value, dict):
+        return {k: _decode_non_finite(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_decode_non_finite(v) for v in value]
+    return value
+
+
+class ExportedPolicy:
+    """Common part of the exported policies: metadata, bounds and input checks."""
+
+    def __init__(self, metadata: PolicyMetadata, path: Path | None = None):
+        self.metadata = metadata
+        self.path = path
+        self.obs_dim, self.act_dim = metadata.obs_dim, metadata.act_dim
+        self.action_low = np.asarray(metadata.action_low, dtype=np.float64)
+        self.action_high = np.asarray(metadata.action_high, dtype=np.float64)
+        self._scale = (self.action_high - self.action_low) / 2
+        self._bias = (self.action_high + self.action_low) / 2
+
+    @property
+    def env_config(self) -> EnvConfig | None:
+        return self.metadata.env
+
+    def _check(self, obs: np.ndarray) -> np.ndarray:
+        obs = np.asarray(obs, dtype=np.float32)
+        if obs.shape[-1:] != (self.obs_dim,) or obs.ndim > 2:
+            raise ValueError(f"observation must have shape ({self.obs_dim},) or (B, {self.obs_dim}), got {obs.shape}")
+        return obs
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        """Deterministic action in env units (rad/s) for one observation or a batch."""
+        raise NotImplementedError
+
+
+class NumpyPolicy(ExportedPolicy):
+    """The actor as numpy arrays (``.npz``); needs nothing but numpy."""
+
+    def __init__(self, trunk: list[tuple[np.ndarray, np.ndarray]], head: tuple[np.ndarray, np.ndarray],
+                 metadata: PolicyMetadata, path: Path | None = None):
+        super().__init__(metadata, path)
+        self.trunk = [(np.ascontiguousarray(w, np.float32), np.asarray(b, np.float32)) for w, b in trunk]
+        self.head = (np.ascontiguousarray(head[0], np.float32), np.asarray(head[1], np.float32))
+        sizes = [metadata.obs_dim, *metadata.hidden]
+        shapes = [w.shape for w, _ in self.trunk]
+        expected = [(b, a) for a, b in itertools.pairwise(sizes)]
+        if shapes != expected or any(b.shape != (w.shape[0],) for w, b in self.trunk):
+            raise ExportError(f"trunk weights {shapes} do not match metadata sizes {sizes} (expected {expected})")
+        if self.head[0].shape != (2 * metadata.act_dim, sizes[-1]) or self.head[1].shape != (2 * metadata.act_dim,):
+            raise ExportError(f"head weight {self.head[0].shape} does not match 2 x act_dim = {2 * metadata.act_dim} "
+                              f"outputs from {sizes[-1]} inputs")
+
+    def normalised(self, obs: np.ndarray) -> np.ndarray:
+        """``tanh(mean)`` in [-1, 1]^act_dim."""
+        x = self._check(obs)
+        for w, b in self.trunk:
+            x = np.maximum(x @ w.T + b, 0.0)
+        w, b = self.head
+        return np.tanh(x @ w[: self.act_dim].T + b[: self.act_dim])
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        return self.normalised(obs).astype(np.float64) * self._scale + self._bias
+
+    def save(self, path: str | Path) -> Path:
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        arrays = {"metadata": np.array(self.metadata.to_json())}
+        for i, (w, b) in enumerate(self.trunk):
+            arrays[f"trunk_{i}_weight"], arrays[f"trunk_{i}_bias"] = w, b
+        arrays["head_weight"], arrays["head_bias"] = self.head
+        with path.open("wb") as f:  # a file object: np.savez would append .npz to other suffixes
+            np.savez(f, **arrays)
+        return path
+
+    @classmethod
+    def load(cls, path: str | Path) -> NumpyPolicy:
+        path = Path(path)
+        if not path.is_file():
+            raise ExportError(f"no exported policy at {path}")
+        try:
+            with np.load(path, allow_pickle=False) as f:
+                metadata = PolicyMetadata.from_json(str(f["metadata"]))
+                n = len(metadata.hidden)
+                trunk = [(f[f"trunk_{i}_weight"], f[f"trunk_{i}_bias"]) for i in range(n)]
+                head = (f["head_weight"], f["head_bias"])
+        except (KeyError, ValueError, OSError) as err:
+            if isinstance(err, ExportError):
+                raise
+            raise ExportError(f"{path} is not a sacnav npz policy: {err}") from err
+        return cls(trunk, head, metadata, path)
+
+
+class OnnxPolicy(ExportedPolicy):
+    """An ONNX policy run with onnxruntime on the CPU; input ``obs`` (B, obs_dim), output
+    ``action`` (B, act_dim) in env units."""
+
+    def __init__(self, path: str | Path, providers: list[str] | None = None):
+        path = Path(path)
+        if not path.is_file():
+            raise ExportError(f"no exported policy at {path}")
+        import onnxruntime as ort
+
+        options = ort.SessionOptions()
+        options.intra_op_num_threads = 1  # one small MLP per control step
+        self.session = ort.InferenceSession(str(path), options, providers=providers or ["CPUExecutionProvider"])
+        props = self.session.get_modelmeta().custom_metadata_map
+        if ONNX_METADATA_KEY not in props:
+            raise ExportError(f"{path} has no '{ONNX_METADATA_KEY}' metadata; export it with python -m sacnav.export")
+        super().__init__(PolicyMetadata.from_json(props[ONNX_METADATA_KEY]), path)
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        x = self._check(obs)
+        out = self.session.run(["action"], {"obs": np.atleast_2d(x)})[0].astype(np.float64)
+        return out if x.ndim == 2 else out[0]
+
+
+def load_exported(path: str | Path) -> ExportedPolicy:
+    """An exported policy by file suffix: ``.npz`` (numpy) or ``.onnx`` (onnxruntime)."""
+    path = Path(path)
+    if path.suffix == ".npz":
+        return NumpyPolicy.load(path)
+    if path.suffix == ".onnx":
+        return OnnxPolicy(path)
+    raise ExportError(f"unknown policy file type {path.suffix!r} ({path}); expected .npz or .onnx from "
+                      f"python -m sacnav.export")
