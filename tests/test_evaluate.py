@@ -15,7 +15,7 @@ from sacnav.config import ConfigError, env_config_from_dict
 from sacnav.envs.nav_env import SkidSteerNavEnv
 from sacnav.evaluate import EvaluateConfig, evaluate, run_episode
 from sacnav.navigation.controllers import CONTROLLERS, SACController, make_controller
-from sacnav.navigation.scenarios import EpisodeSpec, make_test_set, reference_length
+from sacnav.navigation.scenarios import EpisodeSpec, long_range_pair, make_test_set, reference_length
 from sacnav.navigation.state import NavState
 from sacnav.policy import load_policy
 from sacnav.workspace import Workspace, run_config_from_hydra
@@ -71,6 +71,23 @@ def test_test_sets_are_fixed_and_long_range_crosses_the_door():
         np.testing.assert_array_equal(env.layout.goal, goal)
     with pytest.raises(ConfigError, match="episodes must be >= 1"):
         make_test_set(env, "standard", 0, seed=0)
+
+
+def test_long_range_skips_layouts_with_the_door_closed():
+    """Obstacles may close the door of a two_rooms layout; such seeds are skipped, the rest kept
+    in order."""
+    env = SkidSteerNavEnv(world="two_rooms")
+    specs = make_test_set(env, "long_range", 20, seed=2_000_000)
+    seeds = [s.seed for s in specs]
+    assert seeds == sorted(set(seeds)) and [s.index for s in specs] == list(range(20))
+    skipped = sorted(set(range(2_000_000, seeds[-1])) - set(seeds))
+    assert skipped, "expected at least one layout with the door blocked in this range"
+    for seed in skipped:
+        env.reset(seed=seed)
+        assert long_range_pair(env, env.layout, np.random.default_rng(seed), 8.0) is None
+    for spec in specs[:5]:
+        env.reset(seed=spec.seed, options=spec.options)
+        assert reference_length(env.layout, env.config.robot.circumscribed_radius)[1]
     with pytest.raises(ConfigError, match="unknown scenario"):
         make_test_set(env, "marathon", 3, seed=0)
 

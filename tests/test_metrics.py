@@ -50,6 +50,7 @@ def test_wilson_interval_known_values():
     # All successes: the upper end stays at 1, the lower end below it.
     e = wilson_interval(20, 20)
     assert e.high == 1.0 and e.low == pytest.approx(0.8389, abs=1e-4)
+    assert wilson_interval(0, 20).low == 0.0
     assert math.isnan(wilson_interval(0, 0).value)
 
 

@@ -8,7 +8,8 @@ pedestrians' starts and their random walk. Scenarios:
 - ``long_range``: start and goal more than ``min_distance`` m apart (default 8 m) on the same
   layout; in ``two_rooms`` in different rooms, so the path leads through the door (thesis
   Fig. 4.13); drawn from a generator seeded with the episode seed, then passed to
-  ``reset(options=...)``.
+  ``reset(options=...)``. Layouts without such a pair (an obstacle closing the door) are skipped,
+  so episode ``k`` has the ``k``-th usable seed from ``S`` on (the seed is in every record).
 
 Reference paths for SPL are A* on the true map (walls and furniture, no people) inflated by the
 robot's circumscribed radius, at 0.05 m.
@@ -41,22 +42,27 @@ def make_test_set(env, scenario: str, episodes: int, seed: int, min_distance: fl
         raise ConfigError(f"unknown scenario {scenario!r}; valid choices: {', '.join(SCENARIOS)}")
     if episodes < 1:
         raise ConfigError(f"episodes must be >= 1, got {episodes!r}")
-    specs = []
-    for k in range(episodes):
-        s = seed + k
-        options: dict = {}
-        if scenario == "long_range":
-            env.reset(seed=s)
-            start, goal = long_range_pair(env, env.layout, np.random.default_rng(s), min_distance)
-            options = {"start": start, "goal": goal}
-        specs.append(EpisodeSpec(k, s, options))
+    if scenario == "standard":
+        return [EpisodeSpec(k, seed + k) for k in range(episodes)]
+    specs: list[EpisodeSpec] = []
+    s = seed
+    while len(specs) < episodes:
+        if s - seed >= 10 * episodes + 100:
+            raise RuntimeError(f"found only {len(specs)} of {episodes} {env.config.world} layouts with a "
+                               f"reachable start and goal {min_distance} m apart")
+        env.reset(seed=s)
+        pair = long_range_pair(env, env.layout, np.random.default_rng(s), min_distance)
+        if pair is not None:
+            specs.append(EpisodeSpec(len(specs), s, {"start": pair[0], "goal": pair[1]}))
+        s += 1
     return specs
 
 
 def long_range_pair(env, layout: Layout, rng: np.random.Generator, min_distance: float,
-                    tries: int = 50) -> tuple[np.ndarray, np.ndarray]:
+                    tries: int = 20) -> tuple[np.ndarray, np.ndarray] | None:
     """A free start (x, y, heading) and goal (x, y) at least ``min_distance`` m apart, in
-    different rooms of ``two_rooms``, reachable from each other."""
+    different rooms of ``two_rooms``, reachable from each other; ``None`` if ``tries`` batches of
+    candidates hold none (an obstacle may close the door of a two_rooms layout)."""
     gen = env.generator
     sx, sy = layout.size
     if np.hypot(sx, sy) <= min_distance:
@@ -78,7 +84,7 @@ def long_range_pair(env, layout: Layout, rng: np.random.Generator, min_distance:
             candidate = Layout(layout.size, layout.walls, layout.solids, layout.footprints, start, b[i].copy())
             if gen.reachable(candidate):
                 return start, b[i].copy()
-    raise RuntimeError(f"no reachable start and goal {min_distance} m apart found in this {env.config.world} layout")
+    return None
 
 
 def reference_length(layout: Layout, robot_radius: float, resolution: float = 0.05) -> tuple[float, bool]:
