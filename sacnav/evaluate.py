@@ -8,7 +8,8 @@
 Every controller faces the same episodes (see :mod:`sacnav.navigation.scenarios`), so results
 pair up. ``out`` receives ``episodes.csv`` (one row per controller and episode),
 ``summary.json`` (one entry per controller, world and scenario, every metric of
-:mod:`sacnav.metrics` with its 95 % interval), ``summary.md`` (the printed table) and
+:mod:`sacnav.metrics` with its 95 % interval), ``comparisons.json`` (every two controllers'
+success paired by episode, with McNemar's exact test), ``summary.md`` (the printed tables) and
 ``figures/``: the trajectories of every controller on the first ``figure_episodes`` episodes and
 a bar chart of the summary. Running again with the same ``out`` and another world or scenario
 adds to both files; rows of the same controller, world and scenario are replaced.
@@ -19,7 +20,7 @@ from __future__ import annotations
 import csv
 import json
 import sys
-from dataclasses import dataclass, field, fields
+from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
@@ -27,7 +28,15 @@ import numpy as np
 
 from sacnav.checkpoint import CheckpointError
 from sacnav.config import ConfigError, EnvConfig, env_config_from_dict, from_dict
-from sacnav.metrics import DISCOMFORT_DISTANCE, EpisodeRecord, outcome_of, path_length, summarize, summary_json
+from sacnav.metrics import (
+    DISCOMFORT_DISTANCE,
+    EpisodeRecord,
+    outcome_of,
+    paired_success,
+    path_length,
+    summarize,
+    summary_json,
+)
 from sacnav.navigation.controllers import CONTROLLERS, SAC_CONTROLLERS, Controller, make_controller
 from sacnav.navigation.navigator import NavigatorConfig
 from sacnav.navigation.scenarios import SCENARIOS, EpisodeSpec, make_test_set, reference_length
@@ -171,7 +180,10 @@ def evaluate(config: EvaluateConfig, env_raw: dict[str, Any], progress: bool = T
 
     records = [r.record for rs in runs.values() for r in rs]
     summary = {name: summary_json(summarize(r.record for r in rs)) for name, rs in runs.items()}
-    write_results(out, records, summary, env_config.world, config.scenario)
+    names = list(runs)
+    comparisons = [paired_success([r.record for r in runs[a]], [r.record for r in runs[b]])
+                   for i, a in enumerate(names) for b in names[i + 1:]]
+    write_results(out, records, summary, env_config.world, config.scenario, comparisons)
     if config.figures:
         from sacnav.navigation.figures import plot_summary, plot_trajectories
 
@@ -209,9 +221,24 @@ def summary_table(summary: dict[str, dict], world: str, scenario: str) -> str:
     return "\n".join(lines)
 
 
+def comparison_table(comparisons) -> str:
+    """Paired success of every two controllers: where only one of them succeeded, and McNemar's p."""
+    lines = ["| a | b | both | only a | only b | neither | p (McNemar exact) |", "|---" * 7 + "|"]
+    for c in comparisons:
+        lines.append(f"| {c.a} | {c.b} | {c.both} | {c.only_a} | {c.only_b} | {c.neither} | {c.p_value:.3g} |")
+    return "\n".join(lines)
+
+
+def _write_json(path: Path, entries: list) -> None:
+    tmp = path.with_suffix(".json.tmp")
+    tmp.write_text(json.dumps(entries, indent=2))
+    tmp.replace(path)
+
+
 def write_results(out: Path, records: list[EpisodeRecord], summary: dict[str, dict], world: str,
-                  scenario: str) -> None:
-    """Merge into ``out/episodes.csv`` and ``out/summary.json``; write ``summary.md``."""
+                  scenario: str, comparisons=()) -> None:
+    """Merge into ``out/episodes.csv``, ``out/summary.json`` and ``out/comparisons.json``; append
+    the tables to ``summary.md``."""
     out.mkdir(parents=True, exist_ok=True)
     keys = {(r.controller, r.world, r.scenario) for r in records}
     csv_path = out / "episodes.csv"
@@ -233,11 +260,20 @@ def write_results(out: Path, records: list[EpisodeRecord], summary: dict[str, di
     entries = [e for e in entries if (e["controller"], e["world"], e["scenario"]) not in keys]
     entries += [{"controller": name, "world": world, "scenario": scenario,
                  "episodes": s["success_rate"]["n"], "metrics": s} for name, s in summary.items()]
-    tmp = json_path.with_suffix(".json.tmp")
-    tmp.write_text(json.dumps(entries, indent=2))
-    tmp.replace(json_path)
+    _write_json(json_path, entries)
+
+    cmp_path = out / "comparisons.json"
+    pairs = json.loads(cmp_path.read_text()) if cmp_path.exists() else []
+    pairs = [p for p in pairs if not ((p["world"], p["scenario"]) == (world, scenario)
+                                      and {p["a"], p["b"]} <= {k[0] for k in keys})]
+    pairs += [{"world": world, "scenario": scenario, **asdict(c)} for c in comparisons]
+    _write_json(cmp_path, pairs)
+
     table = summary_table(summary, world, scenario)
-    (out / "summary.md").open("a").write(table + "\n\n")
+    if comparisons:
+        table += "\n\nPaired success (same episodes):\n\n" + comparison_table(comparisons)
+    with (out / "summary.md").open("a") as f:
+        f.write(table + "\n\n")
     print(table)
 
 

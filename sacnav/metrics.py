@@ -167,6 +167,41 @@ def summarize(records: Iterable[EpisodeRecord]) -> dict[str, Estimate]:
     }
 
 
+@dataclass
+class PairedComparison:
+    """Success of controller ``a`` against ``b`` on the same episodes (McNemar's exact test).
+
+    ``only_a``: episodes ``a`` solved and ``b`` did not; ``p_value``: two-sided exact binomial test
+    of ``only_a`` against ``only_b`` (the discordant episodes), the chance of a split at least this
+    uneven if both controllers were equally good."""
+
+    a: str
+    b: str
+    episodes: int
+    both: int
+    only_a: int
+    only_b: int
+    neither: int
+    p_value: float
+
+
+def paired_success(a: Sequence[EpisodeRecord], b: Sequence[EpisodeRecord]) -> PairedComparison:
+    """Compare two controllers episode by episode; both lists must hold the same episodes."""
+    by_episode = {(r.seed, r.episode): r for r in b}
+    if len(a) != len(b) or any((r.seed, r.episode) not in by_episode for r in a):
+        raise ValueError("paired comparison needs the same episodes (seed, index) for both controllers")
+    pairs = [(r.success, by_episode[(r.seed, r.episode)].success) for r in a]
+    only_a = sum(x and not y for x, y in pairs)
+    only_b = sum(y and not x for x, y in pairs)
+    both = sum(x and y for x, y in pairs)
+    n = only_a + only_b
+    k = min(only_a, only_b)
+    # Exact two-sided binomial tail at p = 1/2.
+    p = min(1.0, 2.0 * sum(math.comb(n, i) for i in range(k + 1)) / 2.0**n) if n else 1.0
+    return PairedComparison(a[0].controller if a else "", b[0].controller if b else "", len(a), both, only_a,
+                            only_b, len(a) - both - only_a - only_b, p)
+
+
 def summary_json(summary: dict[str, Estimate]) -> dict[str, dict]:
     return {k: asdict(v) for k, v in summary.items()}
 

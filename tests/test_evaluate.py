@@ -162,6 +162,9 @@ def test_cli_end_to_end_every_controller(checkpoint, tmp_path):
     assert (out / "figures" / "trajectories_two_rooms_standard_ep0.png").stat().st_size > 1000
     assert (out / "figures" / "summary_two_rooms_standard.png").stat().st_size > 1000
     assert "| sac_astar |" in proc.stdout
+    pairs = json.loads((out / "comparisons.json").read_text())
+    assert len(pairs) == len(CONTROLLERS) * (len(CONTROLLERS) - 1) // 2
+    assert all(p["both"] + p["only_a"] + p["only_b"] + p["neither"] == 2 for p in pairs)
 
     # A second world into the same directory adds to the files.
     proc = evaluate_cli("controller=dwa_astar", "env=restaurant", "episodes=1", "env.task.max_episode_steps=20",

@@ -9,6 +9,7 @@ from sacnav.metrics import (
     EpisodeRecord,
     mean_interval,
     outcome_of,
+    paired_success,
     path_length,
     summarize,
     wilson_interval,
@@ -86,6 +87,19 @@ def test_summary_of_hand_made_episodes():
     assert s["min_pedestrian_distance"].n == 4
     assert s["min_pedestrian_distance"].value == pytest.approx((0.5 + 0.1 + 1.0 - 0.01) / 4)
     assert s["discomfort_frequency"].value == pytest.approx((0 + 0.1 + 0 + 0.25) / 4)
+
+
+def test_paired_success_mcnemar_exact():
+    a = [record("success", episode=k) for k in range(10)]
+    # b fails episodes 0-5, solves 6-9; a solves everything: 6 discordant, all for a.
+    b = [record("timeout" if k < 6 else "success", episode=k) for k in range(10)]
+    c = paired_success(a, b)
+    assert (c.both, c.only_a, c.only_b, c.neither) == (4, 6, 0, 0)
+    # Two-sided exact binomial: 2 * 0.5^6 = 0.03125.
+    assert c.p_value == pytest.approx(0.03125)
+    assert paired_success(a, a).p_value == 1.0
+    with pytest.raises(ValueError, match="same episodes"):
+        paired_success(a, b[:5])
 
 
 def test_bad_outcome_rejected():
