@@ -70,7 +70,7 @@ def plot_summary(summary: dict[str, dict], path: Path, title: str = "") -> Path:
     import matplotlib.pyplot as plt
 
     names = list(summary)
-    fig, ax = plt.subplots(figsize=(8, 3.6))
+    fig, ax = plt.subplots(figsize=(9.5, 3.6))
     width = 0.8 / max(len(names), 1)
     x = np.arange(len(BAR_METRICS))
     for k, name in enumerate(names):
@@ -82,7 +82,7 @@ def plot_summary(summary: dict[str, dict], path: Path, title: str = "") -> Path:
                color=COLOURS.get(name), label=name)
     ax.set_xticks(x, [m.replace("_", " ") for m in BAR_METRICS], fontsize=8)
     ax.set_ylim(0, 1.05)
-    ax.legend(fontsize=8, ncol=len(names), loc="upper right", frameon=False)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
     ax.set_title(title, fontsize=10)
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
