@@ -1,5 +1,5 @@
 # @package _global_
-# Thesis section 4.5, setup 2 (Fig. 4.6): as setup 1 with the bearing as (sin, cos), eq. 4.2.
+# Thesis section 4.4, setup 2 (Fig. 4.6): as setup 1 with the bearing as (sin, cos), eq. 4.2.
 # The thesis saw learning start after ~170 episodes, still unstable (decoupled actions).
 #   python -m sacnav.train +experiment=setup2_sincos_decoupled
 defaults:
