@@ -26,7 +26,7 @@ import numpy as np
 from scipy import ndimage
 
 from sacnav.config import ConfigError, RobotConfig
-from sacnav.planning.grid import OccupancyGrid
+from sacnav.planning.grid import CellFrame, OccupancyGrid
 
 LETHAL = 254
 INSCRIBED = 253
@@ -62,7 +62,7 @@ class CostmapConfig:
         return self
 
 
-class Costmap:
+class Costmap(CellFrame):
     """Costs (ny, nx) uint8 on an :class:`OccupancyGrid`'s cells; see the module docstring.
 
     Attributes: ``cost`` (uint8, 0 to 254), ``clearance`` (float64 m, 0 on occupied cells),
@@ -124,23 +124,6 @@ class Costmap:
         if not cfg.unknown_is_free:
             occupied = occupied | ~grid.known()
         return cls(occupied, grid.resolution, grid.origin, cfg)
-
-    # Coordinates as OccupancyGrid's: (i, j) = (row y, column x), origin the corner of cell (0, 0).
-    def world_to_cell(self, xy) -> np.ndarray:
-        xy = np.asarray(xy, float)
-        jx = np.floor((xy[..., 0] - self.origin[0]) / self.resolution).astype(np.int64)
-        iy = np.floor((xy[..., 1] - self.origin[1]) / self.resolution).astype(np.int64)
-        return np.stack([iy, jx], axis=-1)
-
-    def cell_to_world(self, ij) -> np.ndarray:
-        ij = np.asarray(ij, float)
-        return np.stack([self.origin[0] + (ij[..., 1] + 0.5) * self.resolution,
-                         self.origin[1] + (ij[..., 0] + 0.5) * self.resolution], axis=-1)
-
-    def in_bounds(self, ij) -> np.ndarray:
-        ij = np.asarray(ij)
-        ny, nx = self.shape
-        return (ij[..., 0] >= 0) & (ij[..., 0] < ny) & (ij[..., 1] >= 0) & (ij[..., 1] < nx)
 
     def clearance_at(self, xy) -> np.ndarray:
         """Clearance (m) of the cells holding world points ``xy`` (..., 2); 0 off the grid."""

@@ -182,7 +182,38 @@ def _yaw_quaternion(yaw: float) -> dict:
     return {"x": 0.0, "y": 0.0, "z": math.sin(yaw / 2), "w": math.cos(yaw / 2)}
 
 
-class OccupancyGrid:
+class CellFrame:
+    """World <-> cell coordinates of a grid with ``origin`` (m, world position of the corner of
+    cell (0, 0)), ``resolution`` (m per cell) and ``shape`` (ny, nx); cells are ``(i, j)`` =
+    (row y, column x). Shared by :class:`OccupancyGrid` and the costmap built on it."""
+
+    origin: np.ndarray
+    resolution: float
+    shape: tuple[int, int]
+
+    def world_to_cell(self, xy) -> np.ndarray:
+        """Integer ``(i, j)`` (row y, column x) of the cells holding world points ``xy`` (..., 2).
+
+        Points off the grid give indices outside ``[0, ny) x [0, nx)``; see :meth:`in_bounds`.
+        """
+        xy = np.asarray(xy, float)
+        jx = np.floor((xy[..., 0] - self.origin[0]) / self.resolution).astype(np.int64)
+        iy = np.floor((xy[..., 1] - self.origin[1]) / self.resolution).astype(np.int64)
+        return np.stack([iy, jx], axis=-1)
+
+    def cell_to_world(self, ij) -> np.ndarray:
+        """World ``(x, y)`` (m) of the centres of cells ``ij`` (..., 2) given as ``(i, j)``."""
+        ij = np.asarray(ij, float)
+        return np.stack([self.origin[0] + (ij[..., 1] + 0.5) * self.resolution,
+                         self.origin[1] + (ij[..., 0] + 0.5) * self.resolution], axis=-1)
+
+    def in_bounds(self, ij) -> np.ndarray:
+        ij = np.asarray(ij)
+        ny, nx = self.shape
+        return (ij[..., 0] >= 0) & (ij[..., 0] < ny) & (ij[..., 1] >= 0) & (ij[..., 1] < nx)
+
+
+class OccupancyGrid(CellFrame):
     """Log-odds occupancy grid over a world-frame rectangle; see the module docstring."""
 
     def __init__(self, config: GridConfig | None = None):
@@ -213,26 +244,6 @@ class OccupancyGrid:
         """``(x_min, x_max, y_min, y_max)`` in m, for ``imshow(..., origin="lower", extent=...)``."""
         x0, y0 = self.origin
         return x0, x0 + self.nx * self.resolution, y0, y0 + self.ny * self.resolution
-
-    def world_to_cell(self, xy) -> np.ndarray:
-        """Integer ``(i, j)`` (row y, column x) of the cells holding world points ``xy`` (..., 2).
-
-        Points off the grid give indices outside ``[0, ny) x [0, nx)``; see :meth:`in_bounds`.
-        """
-        xy = np.asarray(xy, float)
-        jx = np.floor((xy[..., 0] - self.origin[0]) / self.resolution).astype(np.int64)
-        iy = np.floor((xy[..., 1] - self.origin[1]) / self.resolution).astype(np.int64)
-        return np.stack([iy, jx], axis=-1)
-
-    def cell_to_world(self, ij) -> np.ndarray:
-        """World ``(x, y)`` (m) of the centres of cells ``ij`` (..., 2) given as ``(i, j)``."""
-        ij = np.asarray(ij, float)
-        return np.stack([self.origin[0] + (ij[..., 1] + 0.5) * self.resolution,
-                         self.origin[1] + (ij[..., 0] + 0.5) * self.resolution], axis=-1)
-
-    def in_bounds(self, ij) -> np.ndarray:
-        ij = np.asarray(ij)
-        return (ij[..., 0] >= 0) & (ij[..., 0] < self.ny) & (ij[..., 1] >= 0) & (ij[..., 1] < self.nx)
 
     # ------------------------------------------------------------------ update
     def update(self, pose, ranges, angles, range_max: float) -> None:
