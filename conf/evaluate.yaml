@@ -17,6 +17,7 @@ checkpoint: null          # a training run's checkpoints/best.pt (SAC controller
 out: outputs/eval/${now:%Y-%m-%d_%H-%M-%S}
 figures: true
 figure_episodes: 2
+workers: 1                # processes running episodes side by side (same results)
 
 hydra:
   run:

@@ -58,6 +58,7 @@ class EvaluateConfig:
     out: str = "outputs/eval"
     figures: bool = True
     figure_episodes: int = 2  # trajectory figures for the first this many episodes
+    workers: int = 1  # processes running episodes side by side (results do not depend on it)
     navigator: NavigatorConfig = field(default_factory=NavigatorConfig)
     dwa: DWAConfig = field(default_factory=DWAConfig)
     pure_pursuit: PurePursuitConfig = field(default_factory=PurePursuitConfig)
@@ -73,6 +74,8 @@ class EvaluateConfig:
             raise ConfigError("controller is empty; name at least one of " + ", ".join(CONTROLLERS))
         if self.episodes < 1:
             raise ConfigError(f"episodes must be >= 1, got {self.episodes!r}")
+        if self.workers < 1:
+            raise ConfigError(f"workers must be >= 1, got {self.workers!r}")
         if self.scenario not in SCENARIOS:
             raise ConfigError(f"unknown scenario {self.scenario!r}; valid choices: {', '.join(SCENARIOS)}")
         needs_policy = [c for c in self.controller if c in SAC_CONTROLLERS]
@@ -169,7 +172,11 @@ def evaluate(config: EvaluateConfig, env_raw: dict[str, Any], progress: bool = T
 
     out = Path(config.out)
     runs: dict[str, list[EpisodeRun]] = {}
+    if config.workers > 1:
+        runs = _run_parallel(env_config, config, specs, refs)
     for name in config.controller:
+        if name in runs:
+            continue
         controller = make_controller(name, env_config, policy, config.navigator, config.dwa, config.pure_pursuit)
         iterator = zip(specs, refs, strict=True)
         if progress:
@@ -198,6 +205,40 @@ def evaluate(config: EvaluateConfig, env_raw: dict[str, Any], progress: bool = T
         plot_summary(summary, fig_dir / f"summary_{tag}.png",
                      f"{env_config.world}, {config.scenario}, {len(specs)} episodes (95 % intervals)")
     return {"records": records, "summary": summary, "runs": runs}
+
+
+def _run_chunk(name: str, env_config: EnvConfig, config: EvaluateConfig, specs: list[EpisodeSpec],
+               refs: list[float]) -> list[EpisodeRun]:
+    """A worker process's share of the episodes, with its own env, policy and controller."""
+    import torch
+
+    from sacnav.envs.nav_env import SkidSteerNavEnv
+
+    torch.set_num_threads(1)  # one core per worker
+    policy = None
+    if name in SAC_CONTROLLERS:
+        from sacnav.policy import load_policy
+
+        policy = load_policy(config.checkpoint)
+    env = SkidSteerNavEnv(config=env_config)
+    controller = make_controller(name, env_config, policy, config.navigator, config.dwa, config.pure_pursuit)
+    return [run_episode(env, controller, spec, config.scenario, ref) for spec, ref in zip(specs, refs, strict=True)]
+
+
+def _run_parallel(env_config: EnvConfig, config: EvaluateConfig, specs: list[EpisodeSpec],
+                  refs: list[float]) -> dict[str, list[EpisodeRun]]:
+    """Every controller's episodes dealt round-robin to ``config.workers`` fresh (spawned)
+    processes. Every episode resets its env and controller from its own seed, so the results are
+    those of one process."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    n = min(config.workers, len(specs))
+    with ProcessPoolExecutor(n, mp_context=multiprocessing.get_context("spawn")) as pool:
+        parts = {name: [pool.submit(_run_chunk, name, env_config, config, specs[k::n], refs[k::n]) for k in range(n)]
+                 for name in config.controller}
+        return {name: sorted((r for part in jobs for r in part.result()), key=lambda r: r.record.episode)
+                for name, jobs in parts.items()}
 
 
 SUMMARY_COLUMNS = ("success_rate", "collision_static_rate", "collision_pedestrian_rate", "timeout_rate",

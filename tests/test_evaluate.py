@@ -199,6 +199,15 @@ def test_incompatible_checkpoint_is_named(checkpoint, tmp_path):
         evaluate(config, {"world": "two_rooms", "control_hz": 20.0}, progress=False)
 
 
+def test_parallel_workers_give_the_same_episodes(checkpoint, tmp_path):
+    env = {"world": "two_rooms", "task": {"max_episode_steps": 40}}
+    results = [evaluate(EvaluateConfig(controller=["sac_astar", "dwa_astar"], episodes=4, checkpoint=str(checkpoint),
+                                       out=str(tmp_path / f"w{w}"), figures=False, workers=w), env, progress=False)
+               for w in (1, 2)]
+    one, two = ([r.row() for r in res["records"]] for res in results)
+    assert one == two
+
+
 def test_evaluation_env_uses_wheel_speed_actions():
     from sacnav.evaluate import evaluation_env_config
 
