@@ -83,9 +83,8 @@ class EvaluateConfig:
             raise ConfigError(f"controller {needs_policy[0]!r} needs a trained policy: pass checkpoint=PATH "
                               f"(a run's checkpoints/best.pt)")
         self.navigator.validate()
-        for sub in (self.dwa, self.pure_pursuit):
-            if hasattr(sub, "validate"):
-                sub.validate()
+        self.dwa.validate()
+        self.pure_pursuit.validate()
         return self
 
 

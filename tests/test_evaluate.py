@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 from hydra import compose, initialize_config_dir
 
+from sacnav.checkpoint import CheckpointError
 from sacnav.conf_store import register_configs
 from sacnav.config import ConfigError, env_config_from_dict
 from sacnav.envs.nav_env import SkidSteerNavEnv
@@ -195,7 +196,7 @@ def test_cli_unknown_world(tmp_path):
 
 def test_incompatible_checkpoint_is_named(checkpoint, tmp_path):
     config = EvaluateConfig(controller=["sac"], episodes=1, checkpoint=str(checkpoint), out=str(tmp_path))
-    with pytest.raises(Exception, match="does not fit this evaluation env: control_hz"):
+    with pytest.raises(CheckpointError, match="does not fit this evaluation env: control_hz"):
         evaluate(config, {"world": "two_rooms", "control_hz": 20.0}, progress=False)
 
 

@@ -23,7 +23,7 @@ from sacnav.config import ConfigError, EnvConfig, RobotConfig
 from sacnav.envs.observation import ObservationBuilder
 from sacnav.navigation.navigator import NavigatorConfig, ViaPointNavigator
 from sacnav.navigation.state import NavState, ScanGeometry
-from sacnav.planning import DWAConfig, DWAController, PurePursuit, PurePursuitConfig
+from sacnav.planning import DWAConfig, DWAController, PurePursuit, PurePursuitConfig, scan_to_points
 from sacnav.policy import Policy
 from sacnav.sim.kinematics import action_to_wheels, wheel_speeds
 
@@ -99,7 +99,6 @@ class LocalPlannerController(Controller):
     def __init__(self, name: str, navigator: ViaPointNavigator, robot: RobotConfig, scan: ScanGeometry,
                  local: DWAController | PurePursuit):
         self.name, self.navigator, self.robot, self.scan, self.local = name, navigator, robot, scan, local
-        self.limit = robot.max_wheel_speed
 
     def reset(self, state: NavState) -> None:
         self._target(state, first=True)
@@ -111,12 +110,12 @@ class LocalPlannerController(Controller):
         self._started = False
         path = self.navigator.remaining_path(state.pose)
         if isinstance(self.local, DWAController):
-            points = self.scan.points(state.pose, state.ranges)
+            points = scan_to_points(state.pose, state.ranges, self.scan.angles, self.scan.range_max)
             v, omega = self.local.compute(state.pose, state.velocity, path, points)
         else:
             v, omega = self.local.compute(state.pose, path)
         wl, wr = wheel_speeds(v, omega, self.robot)
-        return np.clip(np.array([wl, wr], dtype=np.float64), -self.limit, self.limit)
+        return np.clip(np.array([wl, wr], dtype=np.float64), -self.robot.max_wheel_speed, self.robot.max_wheel_speed)
 
 
 def make_controller(name: str, env_config: EnvConfig, policy: Policy | None = None,

@@ -12,6 +12,17 @@ COLOURS = {"sac": "tab:orange", "sac_astar": "tab:blue", "dwa_astar": "tab:green
            "pure_pursuit_astar": "tab:purple"}
 
 
+def _save(fig, path: Path) -> Path:
+    """Lay out, write (110 dpi, parent folders made) and close ``fig``."""
+    import matplotlib.pyplot as plt
+
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
 def draw_layout(ax, layout: Layout) -> None:
     """Walls and furniture (world frame, m) as grey patches."""
     from matplotlib.patches import Circle, Polygon
@@ -51,11 +62,7 @@ def plot_trajectories(layout: Layout, runs: dict[str, dict], path: Path, title: 
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_title(title, fontsize=10)
-    fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 BAR_METRICS = ("success_rate", "collision_rate", "timeout_rate", "spl", "discomfort_frequency")
@@ -84,8 +91,4 @@ def plot_summary(summary: dict[str, dict], path: Path, title: str = "") -> Path:
     ax.set_ylim(0, 1.05)
     ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
     ax.set_title(title, fontsize=10)
-    fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(fig, path)

@@ -41,10 +41,3 @@ class ScanGeometry:
     def uniform(cls, n_rays: int, range_min: float, range_max: float) -> ScanGeometry:
         """``n_rays`` rays evenly over 360 degrees, ray 0 straight ahead (the sacnav lidar)."""
         return cls(2 * np.pi * np.arange(n_rays) / n_rays, range_min, range_max)
-
-    def points(self, pose: np.ndarray, ranges: np.ndarray) -> np.ndarray:
-        """World-frame hit points (M, 2) of the rays that returned a hit (range below the maximum)."""
-        hit = ranges < self.range_max - 1e-6
-        a = self.angles[hit] + pose[2]
-        r = ranges[hit]
-        return np.stack([pose[0] + r * np.cos(a), pose[1] + r * np.sin(a)], axis=1)
