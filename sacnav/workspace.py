@@ -66,7 +66,10 @@ class TrainConfig:
     total_steps: int = 100_000
     device: str = "cpu"
     threads: int | None = 2  # torch intra-op threads; None leaves torch's default
-    resume: bool = False  # continue from checkpoints/last.pt of the run directory
+    # true: continue from checkpoints/last.pt of the run directory (an error if there is none);
+    # "auto": continue if it exists, else start afresh (dropping logs of an interrupted start),
+    # the mode for preemptible jobs and studies that re-launch whatever is unfinished.
+    resume: bool | str = False
     init_from: str | None = None  # load network weights from another run's checkpoint
     deterministic: bool = False  # torch.use_deterministic_algorithms
     # torch.set_float32_matmul_precision: "highest" (fp32), or "medium": fp32 tensors whose
@@ -84,6 +87,8 @@ class TrainConfig:
             raise ConfigError(f"checkpoint_every must be >= 1, got {self.checkpoint_every!r}")
         if self.eval.every < 0 or self.eval.episodes < 0:
             raise ConfigError(f"eval.every and eval.episodes must be >= 0, got {self.eval.every}, {self.eval.episodes}")
+        if self.resume not in (True, False, "auto"):
+            raise ConfigError(f"resume must be true, false or auto, got {self.resume!r}")
         if self.matmul_precision not in ("highest", "high", "medium"):
             raise ConfigError(f"unknown matmul_precision {self.matmul_precision!r}; valid choices: highest, high, "
                               f"medium")
@@ -185,11 +190,15 @@ class Workspace:
         self._last_eval: dict[str, float] = {}
 
         resume_step = None
-        if tc.resume:
+        resuming = tc.resume is True or (tc.resume == "auto" and (self.ckpt_dir / "last.pt").exists())
+        if resuming:
             resume_step = self._resume()
         elif tc.init_from:
             self._init_from(tc.init_from)
-        self.logger = Logger(self.run_dir, tc.logging.tensorboard, resume_step)
+        # A fresh start under resume=auto may follow a start killed before its first checkpoint:
+        # truncating its logs at step 0 keeps them free of the dead attempt's rows.
+        log_from = 0 if (tc.resume == "auto" and not resuming) else resume_step
+        self.logger = Logger(self.run_dir, tc.logging.tensorboard, log_from)
         if resume_step is None:
             self.logger.text("config", "```\n" + _yaml(config) + "\n```")
 
@@ -262,10 +271,47 @@ class Workspace:
             # mininterval keeps the bar cheap; disable=None turns it off when stderr is not a terminal.
             bar = tqdm(total=tc.total_steps, initial=self.step, unit="step", dynamic_ncols=True, mininterval=1.0,
                        disable=None)
+        segment = self._start_segment()
         self.train_steps(tc.total_steps - self.step, bar)
         if bar is not None:
             bar.close()
-        return self.finish()
+        result = self.finish()
+        self._end_segment(segment)
+        return result
+
+    # ------------------------------------------------------------------ provenance
+    def _start_segment(self) -> dict[str, Any]:
+        """Record in ``run_info.json`` that training (re)starts here: step, time, code, machine."""
+        segment = {"start_step": self.step, "started": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
+                   "end_step": None, "wall_s": None, "t0": time.perf_counter()}
+        self._write_run_info(segment)
+        return segment
+
+    def _end_segment(self, segment: dict[str, Any]) -> None:
+        segment["end_step"] = self.step
+        segment["wall_s"] = round(time.perf_counter() - segment["t0"], 2)
+        self._write_run_info(segment)
+
+    def _write_run_info(self, segment: dict[str, Any]) -> None:
+        """``run_info.json``: one entry per training segment (a resume starts a new one), each with
+        the code commit and the machine, so every wall time carries the CPU it was measured on."""
+        import json
+
+        from sacnav.provenance import code_commit, machine
+
+        path = self.run_dir / "run_info.json"
+        info = json.loads(path.read_text()) if path.exists() else {"segments": []}
+        if "_index" not in segment:
+            segment["_index"] = len(info["segments"])
+            info["segments"].append(None)
+            segment.update(code=code_commit(), machine=machine())
+        info["segments"][segment["_index"]] = {k: v for k, v in segment.items() if not k.startswith(("_", "t0"))}
+        done = [s for s in info["segments"] if s and s["wall_s"] is not None]
+        info["wall_s"] = round(sum(s["wall_s"] for s in done), 2)
+        info["steps"] = self.step
+        tmp = path.with_suffix(".json.tmp")
+        tmp.write_text(json.dumps(info, indent=2) + "\n")
+        tmp.replace(path)
 
     def train_steps(self, n: int, bar=None) -> None:
         """``n`` more environment steps with their updates, logs, evaluations and checkpoints."""

@@ -1,0 +1,135 @@
+"""Run a study and write its report: ``python -m sacnav.study thesis``.
+
+    python -m sacnav.study thesis                      # every missing run, then the report
+    python -m sacnav.study thesis --claims 3,4 --seeds 0-2
+    python -m sacnav.study thesis --dry-run            # what would run, with the estimated time
+    python -m sacnav.study thesis --report-only        # docs/reproduction.md from results/ alone
+    python -m sacnav.study thesis --launcher submitit_slurm -- hydra.launcher.partition=gpu
+
+Complete runs are skipped and never redone, so the study can be carried forward over several
+sittings and machines; partial ones continue from their last checkpoint. Extra arguments after
+``--`` go to every Hydra multirun (e.g. launcher options). Exit codes: 0 done, 2 bad input,
+1 a run failed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from sacnav.config import ConfigError
+from sacnav.study.spec import Claim, Study, load_study, parse_selection
+
+DEFAULT_RESULTS = Path("results")
+
+
+def _statuses(results: Path, study: Study, claim: Claim, seeds: list[int]):
+    from sacnav.study.runs import run_status
+
+    return [run_status(results, study, claim, arm, seed) for arm in claim.own_arms for seed in seeds]
+
+
+def _hours(seconds: float) -> str:
+    return f"{seconds / 3600:.1f} h"
+
+
+def plan(results: Path, study: Study, claims: list[str], seeds: list[int], jobs: int) -> list[str]:
+    """Lines describing what would run and how long it would take."""
+    from sacnav.study.evaluation import evaluation_status
+    from sacnav.study.runs import estimated_seconds
+
+    lines, total = [], 0.0
+    for key in claims:
+        claim = study.claims[key]
+        if claim.kind == "evaluate":
+            todo = [s for s in evaluation_status(results, study, claim, seeds) if s.state != "complete"]
+            lines.append(f"{key}: {len(todo)} evaluation(s) to run: {', '.join(s.label for s in todo) or 'none'}")
+            continue
+        statuses = _statuses(results, study, claim, seeds)
+        todo = [s for s in statuses if s.state != "complete"]
+        seconds = estimated_seconds(results, study, claim, statuses)
+        total += seconds
+        lines.append(f"{key}: {len(statuses) - len(todo)} of {len(statuses)} runs complete; "
+                     f"to run: {len(todo)} x {claim.budget} steps, about {_hours(seconds)} of compute")
+        lines += [f"  {s.label} ({s.state}{f', evaluated to step {s.last_eval_step}' if s.last_eval_step else ''})"
+                  for s in todo]
+    lines.append(f"total: about {_hours(total)} of compute, {_hours(total / max(jobs, 1))} of wall time with "
+                 f"{jobs} job(s) side by side")
+    return lines
+
+
+def run(results: Path, study: Study, claims: list[str], seeds: list[int], launcher: str, jobs: int, threads: int,
+        extra: list[str]) -> int:
+    from sacnav.study.evaluation import run_evaluations
+    from sacnav.study.runs import clean_partial, launch, missing_inputs, sweep_command, sweeps
+
+    log = results / study.name / "study.log"
+    for key in claims:
+        claim = study.claims[key]
+        if claim.kind == "evaluate":
+            if run_evaluations(results, study, claim, seeds, jobs, log):
+                return 1
+            continue
+        statuses = _statuses(results, study, claim, seeds)
+        for s in statuses:
+            clean_partial(s)
+        for arms, arm_seeds in sweeps(statuses):
+            missing = missing_inputs(results, study, claim, arms, arm_seeds)
+            if missing:
+                print(f"{key}: skipped {', '.join(arms)} x seeds {arm_seeds}: needs "
+                      f"{', '.join(map(str, missing))} (run {', '.join(sorted(set(claim.starts_from.values())))} "
+                      f"first)", file=sys.stderr)
+                continue
+            cmd = sweep_command(study, claim, arms, arm_seeds, results, launcher, jobs, threads, extra)
+            print(f"{key}: training {', '.join(arms)} x seeds {arm_seeds} (log: {log})", flush=True)
+            if launch(cmd, log):
+                print(f"{key}: a run failed; see {log}", file=sys.stderr)
+                return 1
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    extra: list[str] = []
+    if "--" in argv:
+        i = argv.index("--")
+        argv, extra = argv[:i], argv[i + 1:]
+    parser = argparse.ArgumentParser(prog="python -m sacnav.study", description=__doc__.splitlines()[0])
+    parser.add_argument("study", help="a study in conf/study/, e.g. thesis")
+    parser.add_argument("--claims", help="claims to run, e.g. 3,4 (default: all, in the study's order)")
+    parser.add_argument("--seeds", help="seeds, e.g. 0-2 or 0,3 (default: the study's)")
+    parser.add_argument("--results", type=Path, default=DEFAULT_RESULTS, help="results root (default: results)")
+    parser.add_argument("--report", type=Path, default=Path("docs/reproduction.md"), help="report to write")
+    parser.add_argument("--launcher", default="joblib", help="Hydra launcher (joblib, basic, submitit_local, "
+                        "submitit_slurm, ray)")
+    parser.add_argument("--jobs", type=int, default=2, help="runs side by side (joblib; default 2)")
+    parser.add_argument("--threads", type=int, default=1, help="torch threads per run (default 1)")
+    parser.add_argument("--dry-run", action="store_true", help="list what would run, with the estimated time")
+    parser.add_argument("--report-only", action="store_true", help="only rebuild the report from results")
+    args = parser.parse_args(argv)
+    try:
+        if args.jobs < 1 or args.threads < 1:
+            raise ConfigError(f"--jobs and --threads must be >= 1, got {args.jobs} and {args.threads}")
+        study = load_study(args.study)
+        order = [k for k in study.order] + [k for k in study.claims if k not in study.order]
+        claims = parse_selection(args.claims, order, "claims")
+        seeds = parse_selection(args.seeds, study.seeds, "seeds")
+    except ConfigError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    if args.dry_run:
+        print("\n".join(plan(args.results, study, claims, seeds, args.jobs)))
+        return 0
+    code = 0
+    if not args.report_only:
+        code = run(args.results, study, claims, seeds, args.launcher, args.jobs, args.threads, extra)
+    from sacnav.study.report import write_report
+
+    path = write_report(args.results, study, args.report)
+    print(f"report: {path}")
+    return code
+
+
+if __name__ == "__main__":
+    sys.exit(main())

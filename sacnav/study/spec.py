@@ -1,0 +1,164 @@
+"""A study: claims, each with arms trained over seeds (or policies evaluated), and contrasts.
+
+The definition lives in ``conf/study/<name>.yaml``; every training arm is a Hydra config at
+``conf/arm/<study>/<claim>/<arm>.yaml`` (``# @package _global_``, composed with ``+arm=...``), so an
+arm is exactly what ``python -m sacnav.train +arm=<study>/<claim>/<arm> seed=k`` trains.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from sacnav.config import ConfigError
+
+CONF = Path(__file__).resolve().parents[2] / "conf"
+DIRECTIONS = ("positive", "none")
+
+
+@dataclass(frozen=True)
+class Contrast:
+    """``better - worse`` on each metric; the thesis's direction is positive unless ``none``
+    (a contrast the thesis makes no claim about, reported without a verdict)."""
+
+    better: str  # arm key, "<claim>/<arm>"
+    worse: str
+    label: str
+    direction: str = "positive"
+
+
+@dataclass
+class Claim:
+    key: str
+    title: str
+    thesis: str
+    world: str
+    contrasts: list[Contrast]
+    kind: str = "train"  # "train" (arms x seeds) or "evaluate" (controllers on trained policies)
+    budget: int = 0  # env steps per training run
+    milestones: int = 4  # held-out evaluations per run, every budget / milestones steps
+    arms: list[str] = field(default_factory=list)  # arm keys "<claim>/<arm>"
+    # arm -> the arm whose same-seed weights.pt it starts from (its config's init_from)
+    starts_from: dict[str, str] = field(default_factory=dict)
+    # kind == "evaluate"
+    policies: str = ""  # arm key whose seeds' policies are evaluated
+    controllers: list[str] = field(default_factory=list)
+    references: list[str] = field(default_factory=list)  # baselines that need no policy, run once
+    overrides: list[str] = field(default_factory=list)
+
+    @property
+    def own_arms(self) -> list[str]:
+        """Arms trained by this claim (others it only reads)."""
+        return [a for a in self.arms if a.split("/")[0] == self.key]
+
+    @property
+    def eval_every(self) -> int:
+        return self.budget // self.milestones
+
+
+@dataclass
+class Study:
+    name: str
+    seeds: list[int]
+    eval_episodes: int
+    eval_seed: int
+    order: list[str]
+    claims: dict[str, Claim]
+
+    @property
+    def kept_weights(self) -> set[str]:
+        """Arms whose runs keep ``weights.pt``: other arms start from them, or claims evaluate them."""
+        return ({a for c in self.claims.values() for a in c.starts_from.values()}
+                | {c.policies for c in self.claims.values() if c.kind == "evaluate"})
+
+    def arm_config(self, arm: str) -> str:
+        """The ``+arm=`` value of an arm key."""
+        return f"{self.name}/{arm}"
+
+
+def _arm_key(claim: str, arm: str) -> str:
+    return arm if "/" in arm else f"{claim}/{arm}"
+
+
+def load_study(name: str, conf: Path = CONF) -> Study:
+    """Read ``conf/study/<name>.yaml``; :class:`ConfigError` naming what is wrong."""
+    from omegaconf import OmegaConf
+
+    path = conf / "study" / f"{name}.yaml"
+    if not path.exists():
+        known = sorted(p.stem for p in (conf / "study").glob("*.yaml"))
+        raise ConfigError(f"unknown study {name!r}; known studies: {', '.join(known) or 'none'}")
+    raw: dict[str, Any] = OmegaConf.to_container(OmegaConf.load(path), resolve=True)  # type: ignore[assignment]
+    claims: dict[str, Claim] = {}
+    for key, c in raw["claims"].items():
+        c = dict(c)
+        contrasts = []
+        for x in c.pop("contrasts", []):
+            direction = x.get("direction", "positive")
+            if direction not in DIRECTIONS:
+                raise ConfigError(f"{path}: claims.{key} contrast direction {direction!r}; expected one of {DIRECTIONS}")
+            contrasts.append(Contrast(_arm_key(key, x["better"]), _arm_key(key, x["worse"]), x["label"], direction))
+        arms = [_arm_key(key, a) for a in c.pop("arms", [])]
+        starts = {_arm_key(key, a): _arm_key(key, b) for a, b in c.pop("starts_from", {}).items()}
+        try:
+            claims[key] = Claim(key=key, contrasts=contrasts, arms=arms, starts_from=starts, **c)
+        except TypeError as err:
+            raise ConfigError(f"{path}: claims.{key}: {err}") from err
+    study = Study(raw["name"], [int(s) for s in raw["seeds"]], int(raw["eval"]["episodes"]), int(raw["eval"]["seed"]),
+                  list(raw.get("order", claims)), claims)
+    _check(study, conf, path)
+    return study
+
+
+def _check(study: Study, conf: Path, path: Path) -> None:
+    every_arm = {a for c in study.claims.values() for a in c.own_arms}
+    for c in study.claims.values():
+        if c.kind not in ("train", "evaluate"):
+            raise ConfigError(f"{path}: claims.{c.key}.kind {c.kind!r}; expected train or evaluate")
+        if c.kind == "train":
+            if c.budget < 1 or c.milestones < 1 or c.budget % c.milestones:
+                raise ConfigError(f"{path}: claims.{c.key}: budget {c.budget} must be a positive multiple of "
+                                  f"milestones {c.milestones}")
+            for arm in c.arms:
+                if arm not in every_arm:
+                    raise ConfigError(f"{path}: claims.{c.key} arm {arm!r} is trained by no claim")
+                if not (conf / "arm" / study.name / f"{arm}.yaml").exists():
+                    raise ConfigError(f"{path}: arm {arm!r} has no config at conf/arm/{study.name}/{arm}.yaml")
+            names = {x for k in c.contrasts for x in (k.better, k.worse)}
+        else:
+            if c.policies not in every_arm:
+                raise ConfigError(f"{path}: claims.{c.key}.policies {c.policies!r} is trained by no claim")
+            names = {x for k in c.contrasts for x in (k.better, k.worse)}
+            names = {n.split("/", 1)[1] for n in names}
+            if not names <= set(c.controllers):
+                raise ConfigError(f"{path}: claims.{c.key} contrasts name controllers outside {c.controllers}")
+            continue
+        if not names <= set(c.arms):
+            raise ConfigError(f"{path}: claims.{c.key} contrasts name arms outside {c.arms}: {sorted(names - set(c.arms))}")
+    unknown = set(study.order) - set(study.claims)
+    if unknown:
+        raise ConfigError(f"{path}: order names unknown claims {sorted(unknown)}")
+
+
+def parse_selection(text: str | None, valid: list[Any], what: str) -> list[Any]:
+    """``"3,4"`` or ``"0-2"`` (or None: all) as a subset of ``valid``, in ``valid``'s order."""
+    if text is None:
+        return list(valid)
+    chosen: set[str] = set()
+    for part in text.split(","):
+        part = part.strip()
+        if "-" in part:
+            lo, hi = part.split("-", 1)
+            try:
+                chosen |= {str(i) for i in range(int(lo), int(hi) + 1)}
+            except ValueError as err:
+                raise ConfigError(f"bad {what} range {part!r}; expected e.g. 0-2") from err
+        elif part:
+            chosen.add(part)
+    by_name = {str(v).removeprefix("claim"): v for v in valid} | {str(v): v for v in valid}
+    bad = sorted(c for c in chosen if c not in by_name)
+    if bad:
+        raise ConfigError(f"unknown {what} {', '.join(bad)}; valid: {', '.join(str(v) for v in valid)}")
+    picked = {by_name[c] for c in chosen}
+    return [v for v in valid if v in picked]
