@@ -23,7 +23,7 @@ claims:
     milestones: 4
     arms: [setup1_angle_decoupled, setup2_sincos_decoupled]
     contrasts:
-      - {better: setup2_sincos_decoupled, worse: setup1_angle_decoupled, label: sin/cos - angle}
+      - {better: setup2_sincos_decoupled, worse: setup1_angle_decoupled, label: sin/cos - angle, metrics: [final, mean, spread]}
   claim2:
     title: coupled actions learn better than decoupled
     thesis: >-
@@ -47,8 +47,8 @@ claims:
     milestones: 4
     arms: [action_freq_5hz, action_freq_20hz, action_freq_20hz_matched_horizon]
     contrasts:
-      - {better: action_freq_5hz, worse: action_freq_20hz, label: 5 Hz - 20 Hz (the thesis's contrast)}
-      - {better: action_freq_5hz, worse: action_freq_20hz_matched_horizon, label: 5 Hz - 20 Hz at the same horizon (control rate)}
+      - {better: action_freq_5hz, worse: action_freq_20hz, label: 5 Hz - 20 Hz (the thesis's contrast), metrics: [final, mean, spread]}
+      - {better: action_freq_5hz, worse: action_freq_20hz_matched_horizon, label: 5 Hz - 20 Hz at the same horizon (control rate), metrics: [final, mean, spread]}
       - {better: action_freq_20hz_matched_horizon, worse: action_freq_20hz, label: 20 Hz long horizon - 20 Hz (horizon), direction: none}
   claim4:
     title: transfer static -> dynamic learns in ~70 episodes, from scratch learns nothing

@@ -31,7 +31,7 @@ def _statuses(results: Path, study: Study, claim: Claim, seeds: list[int]):
 
 
 def _hours(seconds: float) -> str:
-    return f"{seconds / 3600:.1f} h"
+    return f"{seconds / 3600:.1f} h" if seconds >= 3600 else f"{seconds / 60:.0f} min"
 
 
 def plan(results: Path, study: Study, claims: list[str], seeds: list[int], jobs: int) -> list[str]:

@@ -15,6 +15,7 @@ from sacnav.config import ConfigError
 
 CONF = Path(__file__).resolve().parents[2] / "conf"
 DIRECTIONS = ("positive", "none")
+METRICS = ("final", "mean", "spread")
 
 
 @dataclass(frozen=True)
@@ -26,6 +27,9 @@ class Contrast:
     worse: str
     label: str
     direction: str = "positive"
+    # Training claims: "final" (success at the budget), "mean" (averaged over the milestones),
+    # "spread" (mean change between consecutive milestones, lower is steadier).
+    metrics: tuple[str, ...] = ("final", "mean")
 
 
 @dataclass
@@ -97,8 +101,14 @@ def load_study(name: str, conf: Path = CONF) -> Study:
         for x in c.pop("contrasts", []):
             direction = x.get("direction", "positive")
             if direction not in DIRECTIONS:
-                raise ConfigError(f"{path}: claims.{key} contrast direction {direction!r}; expected one of {DIRECTIONS}")
-            contrasts.append(Contrast(_arm_key(key, x["better"]), _arm_key(key, x["worse"]), x["label"], direction))
+                raise ConfigError(f"{path}: claims.{key} contrast direction {direction!r}; expected one of "
+                                  f"{DIRECTIONS}")
+            metrics = tuple(x.get("metrics", ("final", "mean")))
+            bad = [m for m in metrics if m not in METRICS]
+            if bad:
+                raise ConfigError(f"{path}: claims.{key} contrast metrics {bad}; expected some of {METRICS}")
+            contrasts.append(Contrast(_arm_key(key, x["better"]), _arm_key(key, x["worse"]), x["label"], direction,
+                                      metrics))
         arms = [_arm_key(key, a) for a in c.pop("arms", [])]
         starts = {_arm_key(key, a): _arm_key(key, b) for a, b in c.pop("starts_from", {}).items()}
         try:
@@ -135,7 +145,8 @@ def _check(study: Study, conf: Path, path: Path) -> None:
                 raise ConfigError(f"{path}: claims.{c.key} contrasts name controllers outside {c.controllers}")
             continue
         if not names <= set(c.arms):
-            raise ConfigError(f"{path}: claims.{c.key} contrasts name arms outside {c.arms}: {sorted(names - set(c.arms))}")
+            raise ConfigError(f"{path}: claims.{c.key} contrasts name arms outside {c.arms}: "
+                              f"{sorted(names - set(c.arms))}")
     unknown = set(study.order) - set(study.claims)
     if unknown:
         raise ConfigError(f"{path}: order names unknown claims {sorted(unknown)}")

@@ -1,0 +1,289 @@
+"""The report of a study, built from ``results/`` alone: ``python -m sacnav.study thesis --report-only``.
+
+Writes ``docs/reproduction.md`` (a summary table, then per claim: the thesis's statement, learning
+curves with 95 % bands over seeds against env steps, training episodes and simulated seconds, the
+final metrics per arm, every contrast with its interval and verdict, the budget and the command)
+and its figures beside it in ``docs/reproduction/``. Claims whose runs are not all there are listed
+as pending with what is missing; their verdicts are not computed.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from omegaconf import OmegaConf
+
+from sacnav.study.runs import run_dir, run_status
+from sacnav.study.spec import Claim, Contrast, Study
+from sacnav.study.stats import (
+    Difference,
+    RunCurve,
+    StudyError,
+    mean_band,
+    paired_difference,
+    read_curve,
+    seeded_values,
+    verdict,
+    welch_difference,
+)
+
+# Metric name -> (how it reads, +1 if higher is the thesis's "better", -1 if lower is).
+TRAIN_METRICS = {"final": ("final success", 1), "mean": ("success averaged over milestones", 1),
+                 "spread": ("spread between milestones (steadiness)", -1)}
+
+
+@dataclass
+class Row:
+    """One line of a verdict table."""
+
+    claim: str
+    contrast: Contrast
+    metric: str
+    diff: Difference | None
+    verdict: str
+    note: str = ""
+
+
+@dataclass
+class ClaimResult:
+    claim: Claim
+    curves: dict[str, dict[int, RunCurve]] = field(default_factory=dict)  # arm -> seed -> curve
+    rows: list[Row] = field(default_factory=list)
+    pending: list[str] = field(default_factory=list)
+    evaluations: dict[int, dict] = field(default_factory=dict)  # seed -> {"summary": ..., "pairs": ...}
+    references: dict = field(default_factory=dict)
+
+
+def _control_hz(run: Path) -> float:
+    cfg = OmegaConf.load(run / ".hydra" / "config.yaml")
+    return float(cfg.env.get("control_hz", 1.0))
+
+
+def collect_training(results: Path, study: Study, claim: Claim) -> ClaimResult:
+    out = ClaimResult(claim)
+    for arm in claim.arms:
+        owner = study.claims[arm.split("/")[0]]
+        curves: dict[int, RunCurve] = {}
+        for seed in study.seeds:
+            status = run_status(results, study, owner, arm, seed)
+            if status.state != "complete":
+                out.pending.append(f"{status.label} ({status.state})")
+                continue
+            try:
+                curves[seed] = read_curve(status.path, claim.budget, claim.milestones, _control_hz(status.path))
+            except StudyError as err:
+                out.pending.append(f"{status.label}: {err}")
+        out.curves[arm] = curves
+    for c in claim.contrasts:
+        for metric in c.metrics:
+            sign = TRAIN_METRICS[metric][1]
+            try:
+                better = seeded_values(c.better, {s: getattr(r, metric) for s, r in out.curves[c.better].items()},
+                                       study.seeds)
+                worse = seeded_values(c.worse, {s: getattr(r, metric) for s, r in out.curves[c.worse].items()},
+                                      study.seeds)
+            except StudyError as err:
+                out.rows.append(Row(claim.key, c, metric, None, "pending", str(err)))
+                continue
+            d = welch_difference(better, worse)
+            if sign < 0:  # lower is better: the verdict reads the negated difference
+                shown = d
+                d = Difference(-d.value, -d.high, -d.low, d.n_better, d.n_worse, d.method)
+                out.rows.append(Row(claim.key, c, metric, shown, verdict(d, c.direction)))
+            else:
+                out.rows.append(Row(claim.key, c, metric, d, verdict(d, c.direction)))
+    return out
+
+
+def collect_evaluation(results: Path, study: Study, claim: Claim) -> ClaimResult:
+    out = ClaimResult(claim)
+    base = results / study.name / claim.key
+    for seed in study.seeds:
+        path = base / f"seed{seed}"
+        if not (path / "summary.json").exists():
+            out.pending.append(f"{claim.key}/seed{seed} (missing)")
+            continue
+        out.evaluations[seed] = {"summary": {e["controller"]: e["metrics"] for e in json.loads(
+            (path / "summary.json").read_text())},
+            "pairs": json.loads((path / "comparisons.json").read_text()) if (path / "comparisons.json").exists()
+            else []}
+    if (base / "references" / "summary.json").exists():
+        out.references = {e["controller"]: e["metrics"] for e in json.loads(
+            (base / "references" / "summary.json").read_text())}
+    for c in claim.contrasts:
+        a, b = c.better.split("/", 1)[1], c.worse.split("/", 1)[1]
+        try:
+            values = {s: e["summary"][a]["success_rate"]["value"] - e["summary"][b]["success_rate"]["value"]
+                      for s, e in out.evaluations.items() if a in e["summary"] and b in e["summary"]}
+            diffs = seeded_values(f"{claim.key} ({a} - {b})", values, study.seeds)
+        except StudyError as err:
+            out.rows.append(Row(claim.key, c, "success", None, "pending", str(err)))
+            continue
+        d = paired_difference(diffs)
+        out.rows.append(Row(claim.key, c, "success", d, verdict(d, c.direction),
+                            "difference of success rates, paired by policy"))
+    return out
+
+
+def collect(results: Path, study: Study) -> dict[str, ClaimResult]:
+    return {key: (collect_evaluation if claim.kind == "evaluate" else collect_training)(results, study, claim)
+            for key, claim in study.claims.items()}
+
+
+# ---------------------------------------------------------------------- figures
+def plot_claim(result: ClaimResult, out: Path) -> Path | None:
+    """Success on the held-out set, mean and 95 % band over seeds, against env steps, training
+    episodes and simulated seconds; one line per arm."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    arms = {a: c for a, c in result.curves.items() if c}
+    if not arms:
+        return None
+    axes_spec = (("milestones", "env steps"), ("episodes", "training episodes"), ("seconds", "simulated seconds"))
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.6), sharey=True)
+    for arm, curves in arms.items():
+        runs = list(curves.values())
+        success = np.stack([r.success for r in runs])
+        m, lo, hi = mean_band(success)
+        lo, hi = np.clip(lo, 0.0, 1.0), np.clip(hi, 0.0, 1.0)
+        for ax, (attr, label) in zip(axes, axes_spec, strict=True):
+            x = np.stack([getattr(r, attr) for r in runs]).astype(float).mean(axis=0)
+            ax.plot(x, m, marker="o", label=f"{arm.split('/')[-1]} (n={len(runs)})")
+            ax.fill_between(x, lo, hi, alpha=0.2)
+            ax.set_xlabel(label + (" (mean over seeds)" if attr != "milestones" else ""))
+    axes[0].set_ylabel("held-out success")
+    axes[0].set_ylim(-0.02, 1.02)
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    axes[-1].legend(fontsize=8, loc="best")
+    fig.suptitle(f"{result.claim.key}: {result.claim.title}", fontsize=10)
+    fig.tight_layout()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return out
+
+
+# ---------------------------------------------------------------------- markdown
+def _fmt_diff(d: Difference | None) -> str:
+    return "-" if d is None else str(d)
+
+
+def _arm_table(result: ClaimResult) -> list[str]:
+    lines = ["| arm | seeds | final success | collision | timeout | averaged over milestones | spread | "
+             "episodes at budget | simulated time at budget |", "|---|---|---|---|---|---|---|---|---|"]
+    for arm, curves in result.curves.items():
+        if not curves:
+            lines.append(f"| {arm} | 0 | - | - | - | - | - | - | - |")
+            continue
+        runs = list(curves.values())
+
+        def band(values) -> str:
+            m, lo, hi = mean_band(np.asarray(values, dtype=float)[:, None])
+            lo, hi = np.clip(lo, 0.0, 1.0), np.clip(hi, 0.0, 1.0)  # rates and their spreads lie in [0, 1]
+            return f"{m[0]:.2f} [{lo[0]:.2f}, {hi[0]:.2f}]" if len(values) > 1 else f"{m[0]:.2f}"
+
+        lines.append(f"| {arm} | {len(runs)} | {band([r.final for r in runs])} | "
+                     f"{band([r.collision[-1] for r in runs])} | {band([r.timeout[-1] for r in runs])} | "
+                     f"{band([r.mean for r in runs])} | {band([r.spread for r in runs])} | "
+                     f"{np.mean([r.episodes[-1] for r in runs]):.0f} | "
+                     f"{np.mean([r.seconds[-1] for r in runs]):.0f} s |")
+    return lines
+
+
+def _evaluation_table(result: ClaimResult) -> list[str]:
+    c = result.claim
+    lines = ["| policy | " + " | ".join(f"{k} success" for k in c.controllers) + " | paired (McNemar) |",
+             "|---" * (len(c.controllers) + 2) + "|"]
+    for seed, e in sorted(result.evaluations.items()):
+        cells = [str(_estimate(e["summary"].get(k, {}).get("success_rate"))) for k in c.controllers]
+        pairs = [f"{p['a']} vs {p['b']}: {p['only_a']}:{p['only_b']} discordant, p = {p['p_value']:.2g}"
+                 for p in e["pairs"]]
+        lines.append(f"| {c.policies} seed {seed} | " + " | ".join(cells) + f" | {'; '.join(pairs) or '-'} |")
+    for k, m in result.references.items():
+        lines.append(f"| reference: {k} (no policy) | {_estimate(m['success_rate'])} |" + " |" * len(c.controllers))
+    return lines
+
+
+def _estimate(e: dict | None) -> str:
+    if not e or not e.get("n"):
+        return "-"
+    return f"{e['value']:.2f} [{e['low']:.2f}, {e['high']:.2f}]"
+
+
+def claim_command(study: Study, claim: Claim) -> str:
+    return f"python -m sacnav.study {study.name} --claims {claim.key.removeprefix('claim')}"
+
+
+def render(results: Path, study: Study, figures: Path, report: Path) -> str:
+    collected = collect(results, study)
+    lines = [f"# Reproduction: the study `{study.name}`", "",
+             "Generated by `python -m sacnav.study " + study.name + " --report-only` from the committed results in "
+             f"`results/{study.name}/`; do not edit by hand. Each claim's arms are trained over seeds "
+             f"{', '.join(map(str, study.seeds))} and evaluated with the deterministic policy on the same "
+             f"{study.eval_episodes} held-out episodes (reset seeds {study.eval_seed} to "
+             f"{study.eval_seed + study.eval_episodes - 1}) at each milestone. Differences are between arm means "
+             "with Welch's 95 % interval over seeds (evaluation claims: Student's t on the differences paired by "
+             "policy); the verdict is read from the interval: **holds** if it excludes 0 in the thesis's "
+             "direction, **contradicted** if it excludes 0 the other way, **inconclusive** otherwise.", "",
+             "## Summary", "",
+             "| claim | contrast | budget | final success | success averaged over milestones | spread (steadiness) |",
+             "|---|---|---|---|---|---|"]
+    for key in study.order:
+        r = collected[key]
+        budget = "evaluation" if r.claim.kind == "evaluate" else f"{r.claim.budget:,} steps"
+        for contrast in r.claim.contrasts:
+            cells = {row.metric: row for row in r.rows if row.contrast == contrast}
+
+            def cell(metric: str, cells: dict[str, Row] = cells) -> str:
+                row = cells.get(metric)
+                return "-" if row is None else f"{_fmt_diff(row.diff)} **{row.verdict}**"
+
+            first = cell("success") if r.claim.kind == "evaluate" else cell("final")
+            lines.append(f"| {key}: {r.claim.title} | {contrast.label} | {budget} | {first} | {cell('mean')} | "
+                         f"{cell('spread')} |")
+    for key in study.order:
+        r = collected[key]
+        c = r.claim
+        lines += ["", f"## {key}: {c.title}", "", f"Thesis: {c.thesis}", "",
+                  f"World: {c.world}. Budget: "
+                  + (f"{c.budget:,} env steps per run, {c.milestones} held-out evaluations (every "
+                     f"{c.eval_every:,} steps)." if c.kind == "train" else "evaluation of trained policies.")
+                  + f" Command: `{claim_command(study, c)}`."]
+        if r.pending:
+            lines += ["", f"Pending ({len(r.pending)}): " + ", ".join(r.pending) + "."]
+        if c.kind == "train":
+            fig = plot_claim(r, figures / f"{key}.png")
+            if fig is not None:
+                lines += ["", f"![{key}]({figures.name}/{fig.name})"]
+            lines += ["", *_arm_table(r)]
+        else:
+            lines += ["", *_evaluation_table(r)]
+        lines += ["", "| contrast | metric | difference [95 % CI] | interval | verdict | note |",
+                  "|---|---|---|---|---|---|"]
+        for row in r.rows:
+            name = TRAIN_METRICS.get(row.metric, (row.metric,))[0]
+            method = "-" if row.diff is None else row.diff.method
+            lines.append(f"| {row.contrast.label} | {name} | {_fmt_diff(row.diff)} | {method} | **{row.verdict}** | "
+                         f"{row.note} |")
+    return "\n".join(lines) + "\n"
+
+
+def write_report(results: Path, study: Study, report: Path) -> Path:
+    figures = report.parent / report.stem
+    text = render(results, study, figures, report)
+    report.parent.mkdir(parents=True, exist_ok=True)
+    report.write_text(text)
+    return report
+
+
+def run_paths(results: Path, study: Study) -> list[Path]:
+    """Every training run folder of the study, complete or not (for scripts and notebooks)."""
+    return [run_dir(results, study, arm, seed) for c in study.claims.values() for arm in c.own_arms
+            for seed in study.seeds]

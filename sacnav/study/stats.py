@@ -1,0 +1,158 @@
+"""Numbers of a study: per-run metrics from ``eval.csv``, differences between arms with 95 %
+intervals over seeds, and the verdict read from the interval.
+
+Intervals are Welch's (two independent samples of seeds, unequal variances, Welch-Satterthwaite
+degrees of freedom) for training claims, and Student's one-sample t on the per-policy paired
+differences for evaluation claims. A verdict is never written by hand:
+
+- **holds**: the interval excludes 0 in the thesis's direction;
+- **contradicted**: it excludes 0 the other way;
+- **inconclusive**: it contains 0 (a tie included).
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from scipy.special import stdtrit
+
+VERDICTS = ("holds", "contradicted", "inconclusive")
+
+
+class StudyError(ValueError):
+    """Results are missing or do not fit together (e.g. a seed absent from one arm)."""
+
+
+@dataclass(frozen=True)
+class Difference:
+    """``mean(better) - mean(worse)`` with its 95 % interval, over ``n_better`` and ``n_worse`` seeds."""
+
+    value: float
+    low: float
+    high: float
+    n_better: int
+    n_worse: int
+    method: str
+
+    def __str__(self) -> str:
+        return f"{self.value:+.2f} [{self.low:+.2f}, {self.high:+.2f}]"
+
+
+def welch_difference(better: Sequence[float], worse: Sequence[float]) -> Difference:
+    """Difference of means with Welch's 95 % interval; zero spread in both gives a point."""
+    a, b = np.asarray(better, dtype=np.float64), np.asarray(worse, dtype=np.float64)
+    if len(a) < 2 or len(b) < 2:
+        raise StudyError(f"a Welch interval needs at least 2 seeds per arm, got {len(a)} and {len(b)}")
+    d = float(a.mean() - b.mean())
+    va, vb = a.var(ddof=1) / len(a), b.var(ddof=1) / len(b)
+    se = math.sqrt(va + vb)
+    if se == 0.0:
+        return Difference(d, d, d, len(a), len(b), "welch")
+    df = (va + vb) ** 2 / (va**2 / (len(a) - 1) + vb**2 / (len(b) - 1))
+    half = float(stdtrit(df, 0.975)) * se
+    return Difference(d, d - half, d + half, len(a), len(b), "welch")
+
+
+def paired_difference(differences: Sequence[float]) -> Difference:
+    """Mean of per-unit paired differences with a one-sample Student-t 95 % interval."""
+    x = np.asarray(differences, dtype=np.float64)
+    if len(x) < 2:
+        raise StudyError(f"a paired interval needs at least 2 pairs, got {len(x)}")
+    m = float(x.mean())
+    half = float(stdtrit(len(x) - 1, 0.975) * x.std(ddof=1) / math.sqrt(len(x)))
+    return Difference(m, m - half, m + half, len(x), len(x), "paired t")
+
+
+def verdict(diff: Difference, direction: str = "positive") -> str:
+    """``holds`` / ``contradicted`` / ``inconclusive`` from the interval; ``no claim`` when the
+    thesis states no direction. Lower-is-better metrics are passed negated."""
+    if direction == "none":
+        return "no claim"
+    if diff.low > 0:
+        return "holds"
+    if diff.high < 0:
+        return "contradicted"
+    return "inconclusive"
+
+
+def seeded_values(arm: str, values: Mapping[int, float], seeds: Sequence[int]) -> list[float]:
+    """``values`` for exactly ``seeds``, in order; :class:`StudyError` naming any missing seed."""
+    missing = [s for s in seeds if s not in values]
+    if missing:
+        have = ", ".join(str(s) for s in sorted(values)) or "none"
+        raise StudyError(f"arm {arm}: seed(s) {', '.join(map(str, missing))} missing (have {have}); a verdict needs "
+                         f"every seed of the study")
+    return [values[s] for s in seeds]
+
+
+# ---------------------------------------------------------------------- per-run metrics
+@dataclass
+class RunCurve:
+    """The held-out evaluations of one run at its milestones."""
+
+    milestones: np.ndarray  # env steps, budget / m, 2 budget / m, ..., budget
+    success: np.ndarray
+    collision: np.ndarray
+    timeout: np.ndarray
+    eval_step: np.ndarray  # the step each evaluation actually ran at (the next episode end)
+    episodes: np.ndarray  # training episodes finished by then
+    seconds: np.ndarray  # simulated seconds of training experience by then
+
+    @property
+    def final(self) -> float:
+        return float(self.success[-1])
+
+    @property
+    def mean(self) -> float:
+        """Success averaged over the milestones (the area under the learning curve)."""
+        return float(self.success.mean())
+
+    @property
+    def spread(self) -> float:
+        """Mean absolute change of success between consecutive milestones (lower is steadier)."""
+        return float(np.abs(np.diff(self.success)).mean()) if len(self.success) > 1 else 0.0
+
+
+def _rows(path: Path) -> list[dict[str, str]]:
+    with path.open(newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def read_curve(run: Path, budget: int, milestones: int, control_hz: float) -> RunCurve:
+    """One run's curve; evaluations run at the first episode end past each multiple of
+    ``budget / milestones``, and each counts for the milestone it follows."""
+    every = budget // milestones
+    rows = _rows(run / "eval.csv")
+    by_milestone: dict[int, dict[str, str]] = {}
+    for r in rows:
+        step = int(float(r["step"]))
+        m = budget if step >= budget else (step // every) * every
+        if m >= every:
+            by_milestone[m] = r  # a re-evaluation of the same milestone replaces the earlier row
+    wanted = [every * (i + 1) for i in range(milestones)]
+    missing = [m for m in wanted if m not in by_milestone]
+    if missing:
+        raise StudyError(f"{run}: no evaluation for milestone(s) {missing} (eval.csv has steps "
+                         f"{[int(float(r['step'])) for r in rows]})")
+    train = _rows(run / "train.csv") if (run / "train.csv").exists() else []
+    ep_steps = np.array([int(float(r["step"])) for r in train])
+    eval_steps = np.array([int(float(by_milestone[m]["step"])) for m in wanted])
+    col = {k: np.array([float(by_milestone[m][k]) for m in wanted]) for k in
+           ("success_rate", "collision_rate", "timeout_rate")}
+    return RunCurve(np.array(wanted), col["success_rate"], col["collision_rate"], col["timeout_rate"], eval_steps,
+                    np.searchsorted(ep_steps, eval_steps, side="right"), eval_steps / control_hz)
+
+
+def mean_band(values: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Mean over seeds (axis 0) with a Student-t 95 % band, for learning-curve plots."""
+    v = np.asarray(values, dtype=np.float64)
+    m = v.mean(axis=0)
+    if len(v) < 2:
+        return m, m, m
+    half = stdtrit(len(v) - 1, 0.975) * v.std(axis=0, ddof=1) / math.sqrt(len(v))
+    return m, m - half, m + half

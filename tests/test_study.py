@@ -1,0 +1,284 @@
+"""The study runner: verdicts on synthetic numbers, the skip-completed logic, every arm's config,
+a report from fixture results, and a miniature study end to end through the joblib launcher."""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from sacnav.config import ConfigError
+from sacnav.study.__main__ import main as study_main
+from sacnav.study.report import collect, write_report
+from sacnav.study.runs import clean_partial, run_dir, run_status, sweeps
+from sacnav.study.spec import CONF, load_study, parse_selection
+from sacnav.study.stats import (
+    StudyError,
+    paired_difference,
+    seeded_values,
+    verdict,
+    welch_difference,
+)
+
+# ---------------------------------------------------------------------- verdicts
+
+
+def test_welch_difference_matches_scipy():
+    from scipy import stats
+
+    a, b = [0.8, 0.7, 0.9, 0.75, 0.85], [0.5, 0.6, 0.4, 0.55, 0.3]
+    d = welch_difference(a, b)
+    res = stats.ttest_ind(a, b, equal_var=False)
+    ci = res.confidence_interval(0.95)
+    assert d.value == pytest.approx(np.mean(a) - np.mean(b))
+    assert (d.low, d.high) == pytest.approx((ci.low, ci.high))
+
+
+def test_verdict_holds_contradicted_inconclusive():
+    better, worse = [0.8, 0.7, 0.9, 0.75, 0.85], [0.5, 0.6, 0.4, 0.55, 0.3]
+    assert verdict(welch_difference(better, worse)) == "holds"
+    assert verdict(welch_difference(worse, better)) == "contradicted"
+    assert verdict(welch_difference([0.5, 0.9, 0.1, 0.6, 0.4], [0.4, 0.8, 0.2, 0.7, 0.3])) == "inconclusive"
+    assert verdict(welch_difference(better, worse), "none") == "no claim"
+
+
+def test_verdict_ties():
+    # Equal constant arms: a zero-width interval at 0 is a tie, not a finding.
+    tie = welch_difference([0.5] * 5, [0.5] * 5)
+    assert (tie.value, tie.low, tie.high) == (0.0, 0.0, 0.0)
+    assert verdict(tie) == "inconclusive"
+    # Constant but different arms: the interval is a point away from 0.
+    assert verdict(welch_difference([0.6] * 5, [0.5] * 5)) == "holds"
+
+
+def test_paired_difference_is_one_sample_t():
+    from scipy import stats
+
+    x = [0.4, 0.5, 0.45, 0.6, 0.3]
+    d = paired_difference(x)
+    ci = stats.ttest_1samp(x, 0.0).confidence_interval(0.95)
+    assert (d.low, d.high) == pytest.approx((ci.low, ci.high))
+    assert verdict(d) == "holds"
+
+
+def test_missing_seed_is_refused_with_a_clear_message():
+    with pytest.raises(StudyError, match=r"arm claim1/a: seed\(s\) 3 missing \(have 0, 1, 2, 4\)"):
+        seeded_values("claim1/a", {0: 0.1, 1: 0.2, 2: 0.3, 4: 0.5}, [0, 1, 2, 3, 4])
+    with pytest.raises(StudyError, match="at least 2 seeds"):
+        welch_difference([0.5], [0.4, 0.3])
+
+
+# ---------------------------------------------------------------------- the study definition
+
+
+def test_thesis_study_loads_with_every_claim():
+    study = load_study("thesis")
+    assert set(study.claims) == {"claim1", "claim2", "claim3", "claim4", "claim5"}
+    assert study.seeds == [0, 1, 2, 3, 4]
+    assert study.claims["claim3"].budget == 80_000 and study.claims["claim4"].budget == 56_000
+    assert study.claims["claim1"].budget == study.claims["claim2"].budget == 60_000
+    assert all(c.milestones >= 4 for c in study.claims.values() if c.kind == "train")
+    # claim 4 starts from claim 3's 5 Hz weights; claim 5 evaluates them: both kept.
+    assert study.kept_weights == {"claim3/action_freq_5hz"}
+
+
+def test_unknown_study_and_bad_selection():
+    with pytest.raises(ConfigError, match=r"unknown study 'nope'; known studies: .*thesis"):
+        load_study("nope")
+    assert parse_selection("3,4", ["claim3", "claim4", "claim5"], "claims") == ["claim3", "claim4"]
+    assert parse_selection("0-2", [0, 1, 2, 3, 4], "seeds") == [0, 1, 2]
+    with pytest.raises(ConfigError, match="unknown seeds 7"):
+        parse_selection("7", [0, 1, 2], "seeds")
+
+
+THESIS_ARMS = [a for c in load_study("thesis").claims.values() for a in c.own_arms]
+
+
+@pytest.mark.parametrize("arm", THESIS_ARMS)
+def test_every_thesis_arm_composes_into_a_valid_config(arm):
+    from hydra import compose, initialize_config_dir
+    from omegaconf import OmegaConf
+
+    from sacnav.conf_store import register_configs
+    from sacnav.workspace import run_config_from_hydra
+
+    register_configs()
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        cfg = compose("config", overrides=[f"+arm=thesis/{arm}", "seed=3"])
+    init = OmegaConf.to_container(cfg, resolve=False)["init_from"]
+    if arm == "claim4/transfer_from_5hz":
+        assert init == "${hydra:sweep.dir}/thesis/claim3/action_freq_5hz/seed${seed}/weights.pt"
+        cfg.init_from = None  # resolved by Hydra at run time
+    config = run_config_from_hydra(cfg)
+    assert config.train.seed == 3
+    expected = {"claim1": "empty", "claim2": "empty", "claim3": "two_rooms", "claim4": "restaurant"}
+    assert config.env.world == expected[arm.split("/")[0]]
+    if arm == "claim3/action_freq_20hz_matched_horizon":
+        assert config.env.control_hz == 20 and config.env.task.max_episode_steps == 3200
+        assert config.agent.gamma == pytest.approx(0.995**0.25)
+    if arm == "claim2/setup2_coupled_only":
+        # One factor changed from setup 2: the action coupling.
+        assert config.env.action.mode == "coupled"
+        assert config.env.observation.encoders == "wheel_speed" and config.env.reward.mode == "eq4_7"
+
+
+# ---------------------------------------------------------------------- skip-completed logic
+
+
+def _write_csv(path: Path, rows: list[dict]) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with path.open("w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+
+
+def _fake_run(path: Path, budget: int, milestones: int, success: list[float], control_hz: float = 5.0,
+              actor: bool = True) -> None:
+    every = budget // milestones
+    steps = [every * (i + 1) + (37 if i + 1 < milestones else 0) for i in range(milestones)]
+    _write_csv(path / "eval.csv", [{"step": s, "episodes": 100, "return": 0.0, "return_std": 0.0, "length": 100.0,
+                                    "success_rate": v, "collision_rate": (1 - v) / 2, "timeout_rate": (1 - v) / 2}
+                                   for s, v in zip(steps, success, strict=True)])
+    _write_csv(path / "train.csv", [{"step": s, "episode": i + 1} for i, s in enumerate(range(400, budget + 1, 400))])
+    (path / ".hydra").mkdir(parents=True, exist_ok=True)
+    (path / ".hydra" / "config.yaml").write_text(f"env:\n  control_hz: {control_hz}\n")
+    if actor:
+        (path / "actor.npz").write_bytes(b"x")
+
+
+def test_complete_partial_and_missing_runs(tmp_path):
+    study = load_study("thesis")
+    claim = study.claims["claim3"]
+    arm = "claim3/action_freq_5hz"
+    _fake_run(run_dir(tmp_path, study, arm, 0), claim.budget, 4, [0.1, 0.2, 0.3, 0.4])
+    _fake_run(run_dir(tmp_path, study, arm, 1), claim.budget, 4, [0.1, 0.2, 0.3, 0.4], actor=False)
+    partial = run_dir(tmp_path, study, arm, 2)
+    _fake_run(partial, claim.budget, 4, [0.1, 0.2, 0.3, 0.4])
+    rows = list(csv.DictReader((partial / "eval.csv").open()))[:2]
+    _write_csv(partial / "eval.csv", rows)  # killed after its second evaluation
+    states = {s: run_status(tmp_path, study, claim, arm, s).state for s in range(4)}
+    assert states == {0: "complete", 1: "partial", 2: "partial", 3: "missing"}
+    statuses = [run_status(tmp_path, study, claim, a, s) for a in claim.own_arms for s in study.seeds]
+    groups = sweeps(statuses)
+    # Complete runs are never relaunched; the others group into as few arm x seed products as fit.
+    assert (["claim3/action_freq_5hz"], [1, 2, 3, 4]) in groups
+    assert (["claim3/action_freq_20hz", "claim3/action_freq_20hz_matched_horizon"], [0, 1, 2, 3, 4]) in groups
+    assert sum(len(a) * len(s) for a, s in groups) == 14
+    # A partial run without a checkpoint is redone from nothing; with one it is continued.
+    (partial / "checkpoints").mkdir()
+    (partial / "checkpoints" / "last.pt").write_bytes(b"x")
+    clean_partial(run_status(tmp_path, study, claim, arm, 2))
+    assert (partial / "eval.csv").exists()
+    no_ckpt = run_status(tmp_path, study, claim, arm, 1)
+    clean_partial(no_ckpt)
+    assert not no_ckpt.path.exists()
+
+
+def test_dry_run_lists_only_unfinished_runs(tmp_path, capsys):
+    study = load_study("thesis")
+    claim = study.claims["claim3"]
+    for seed in study.seeds:
+        _fake_run(run_dir(tmp_path, study, "claim3/action_freq_5hz", seed), claim.budget, 4, [0.1, 0.2, 0.3, 0.4])
+    assert study_main(["thesis", "--claims", "3", "--results", str(tmp_path), "--dry-run"]) == 0
+    out = capsys.readouterr().out
+    assert "claim3: 5 of 15 runs complete; to run: 10 x 80000 steps" in out
+    assert "action_freq_5hz/seed" not in out and "claim3/action_freq_20hz/seed4 (missing)" in out
+
+
+def test_bad_command_line_exits_2(capsys):
+    assert study_main(["thesis", "--claims", "9", "--dry-run"]) == 2
+    assert "unknown claims 9" in capsys.readouterr().err
+
+
+# ---------------------------------------------------------------------- the report
+
+
+def test_report_from_fixture_results(tmp_path):
+    study = load_study("thesis")
+    rng = np.random.default_rng(0)
+    b1 = study.claims["claim1"].budget
+    for seed in study.seeds:
+        # sin/cos clearly ahead of the angle; the claim 3 arms indistinguishable.
+        _fake_run(run_dir(tmp_path, study, "claim1/setup2_sincos_decoupled", seed), b1, 4,
+                  list(np.clip([0.3, 0.5, 0.7, 0.8, *rng.normal(0, 0.03, 4)], 0, 1)), 20.0)
+        _fake_run(run_dir(tmp_path, study, "claim1/setup1_angle_decoupled", seed), b1, 4,
+                  list(np.clip([0.0, 0.1, 0.05, 0.2, *rng.normal(0, 0.03, 4)], 0, 1)), 20.0)
+    b3 = study.claims["claim3"].budget
+    for seed in study.seeds:
+        for arm in ("claim3/action_freq_5hz", "claim3/action_freq_20hz"):
+            _fake_run(run_dir(tmp_path, study, arm, seed), b3, 4, list(rng.uniform(0.2, 0.6, 4)))
+    # Claim 5: SAC + A* ahead of SAC alone for every policy.
+    for seed in study.seeds:
+        out = tmp_path / "thesis" / "claim5" / f"seed{seed}"
+        out.mkdir(parents=True)
+        est = {"n": 100, "low": 0.0, "high": 1.0}
+        (out / "summary.json").write_text(json.dumps([
+            {"controller": "sac", "metrics": {"success_rate": {**est, "value": 0.05 + 0.01 * seed}}},
+            {"controller": "sac_astar", "metrics": {"success_rate": {**est, "value": 0.5 + 0.02 * seed}}}]))
+    results = collect(tmp_path, study)
+    rows1 = {r.metric: r for r in results["claim1"].rows}
+    assert rows1["final"].verdict == rows1["mean"].verdict == "holds"
+    assert rows1["final"].diff.value == pytest.approx(
+        np.mean([results["claim1"].curves["claim1/setup2_sincos_decoupled"][s].final for s in study.seeds])
+        - np.mean([results["claim1"].curves["claim1/setup1_angle_decoupled"][s].final for s in study.seeds]))
+    # The evaluation at step 15,037 counts for the 15,000 milestone.
+    assert list(results["claim1"].curves["claim1/setup1_angle_decoupled"][0].milestones) == [15000, 30000, 45000,
+                                                                                              60000]
+    rows3 = [r for r in results["claim3"].rows if r.contrast.worse == "claim3/action_freq_20hz"
+             and r.contrast.better == "claim3/action_freq_5hz"]
+    assert {r.verdict for r in rows3} <= {"inconclusive", "holds", "contradicted"}
+    pending = [r for r in results["claim3"].rows if "matched_horizon" in r.contrast.better + r.contrast.worse]
+    assert pending and all(r.verdict == "pending" and "seed(s) 0, 1, 2, 3, 4 missing" in r.note for r in pending)
+    assert [r.verdict for r in results["claim5"].rows] == ["holds"]
+    assert results["claim4"].rows[0].verdict == "pending"
+
+    report = write_report(tmp_path, study, tmp_path / "docs" / "reproduction.md")
+    text = report.read_text()
+    assert "| claim1: sin/cos removes the 0 / 2 pi instability | sin/cos - angle | 60,000 steps |" in text
+    assert "**holds**" in text and "**pending**" in text
+    assert (tmp_path / "docs" / "reproduction" / "claim1.png").stat().st_size > 10_000
+    assert "![claim1](reproduction/claim1.png)" in text
+
+
+# ---------------------------------------------------------------------- end to end
+
+
+def test_miniature_study_end_to_end(tmp_path):
+    """The smoke study through the joblib launcher: train 2 arms x 2 seeds, continue from another
+    arm's weights, evaluate each seed's policy, write the report; a second call runs nothing."""
+    results, report = tmp_path / "results", tmp_path / "report.md"
+    args = ["smoke", "--results", str(results), "--report", str(report), "--jobs", "2"]
+    assert study_main(args) == 0
+    study = load_study("smoke")
+    for arm in ("claim1/coupled", "claim1/decoupled", "claim2/from_coupled"):
+        for seed in study.seeds:
+            path = run_dir(results, study, arm, seed)
+            assert run_status(results, study, study.claims[arm.split("/")[0]], arm, seed).state == "complete"
+            info = json.loads((path / "run_info.json").read_text())
+            assert info["steps"] == 400 and info["wall_s"] > 0 and info["segments"][0]["machine"]["cpu"]
+            assert (path / ".hydra" / "config.yaml").exists()
+            # Only the arm that another claim starts from keeps its networks.
+            assert (path / "weights.pt").exists() == (arm == "claim1/coupled")
+    for seed in study.seeds:
+        assert (results / "smoke" / "claim3" / f"seed{seed}" / "summary.json").exists()
+    text = report.read_text()
+    assert "claim1: coupled against decoupled, in miniature" in text and "pending" not in text
+    mtimes = {p: p.stat().st_mtime_ns for p in results.rglob("eval.csv")}
+    assert study_main(args) == 0
+    assert {p: p.stat().st_mtime_ns for p in results.rglob("eval.csv")} == mtimes
+
+
+def test_submitit_local_launcher_runs_the_same_jobs(tmp_path):
+    """The cluster launcher's local mode (the same engine as submitit_slurm) trains a study's runs
+    into the same layout, recorded by the same callback."""
+    results = tmp_path / "results"
+    args = ["smoke", "--claims", "1", "--seeds", "0", "--launcher", "submitit_local", "--results", str(results),
+            "--report", str(tmp_path / "report.md")]
+    assert study_main(args) == 0
+    study = load_study("smoke")
+    for arm in ("claim1/coupled", "claim1/decoupled"):
+        assert run_status(results, study, study.claims["claim1"], arm, 0).state == "complete"
