@@ -2,6 +2,7 @@
 
     python -m sacnav.export checkpoint=outputs/train/<date>/<time>/checkpoints/best.pt format=onnx out=policy.onnx
     python -m sacnav.export checkpoint=.../best.pt format=npz out=policy.npz
+    python -m sacnav.export checkpoint=policies/thesis_5hz_two_rooms.npz format=onnx out=policy.onnx
 
 The file holds the deterministic actor (``tanh(mean)`` rescaled to the action bounds, rad/s) and,
 as JSON metadata, the action bounds and the env config of the run (see
@@ -25,7 +26,7 @@ from torch import nn
 
 from sacnav import __version__
 from sacnav.checkpoint import CheckpointError
-from sacnav.policy import Policy, load_policy
+from sacnav.policy import Policy, TorchPolicy, load_policy
 from sacnav.robot.exported import (
     ONNX_METADATA_KEY,
     ExportedPolicy,
@@ -49,7 +50,13 @@ against torch. out defaults to the checkpoint's path with the format's suffix.""
 
 def actor_layers(policy: Policy) -> tuple[list[tuple[np.ndarray, np.ndarray]], tuple[np.ndarray, np.ndarray]]:
     """The actor's trunk ``[(W, b), ...]`` (each followed by a ReLU) and head ``(W, b)`` as float32
-    arrays; :class:`ExportError` if the trunk is not the Linear/ReLU stack this format describes."""
+    arrays, from a torch or a numpy policy; :class:`ExportError` if the trunk is not the
+    Linear/ReLU stack this format describes, or the policy is an ONNX file."""
+    if isinstance(policy, NumpyPolicy):
+        return [(w.copy(), b.copy()) for w, b in policy.trunk], (policy.head[0].copy(), policy.head[1].copy())
+    if not isinstance(policy, TorchPolicy):
+        raise ExportError(f"cannot export from {policy.path}: export from a training checkpoint (.pt) or an "
+                          f".npz policy")
     modules: list[nn.Module] = []
 
     def flatten(module: nn.Module) -> None:
@@ -75,9 +82,11 @@ def actor_layers(policy: Policy) -> tuple[list[tuple[np.ndarray, np.ndarray]], t
 def policy_metadata(policy: Policy, checkpoint: Path) -> PolicyMetadata:
     digest = hashlib.sha256(checkpoint.read_bytes()).hexdigest()
     hidden = [w.shape[0] for w, _ in actor_layers(policy)[0]]
-    return PolicyMetadata(policy.obs_dim, policy.act_dim, hidden, policy.action_low.tolist(),
-                          policy.action_high.tolist(), policy.env_config, dict(policy.env_raw),
-                          {"checkpoint": str(checkpoint), "sha256": digest, "sacnav_version": __version__})
+    source: dict[str, Any] = {"checkpoint": str(checkpoint), "sha256": digest, "sacnav_version": __version__}
+    if isinstance(policy, NumpyPolicy) and policy.metadata.source:
+        source["exported_from"] = policy.metadata.source  # keep the lineage back to the training run
+    return PolicyMetadata(policy.obs_dim, policy.act_dim, hidden, np.asarray(policy.action_low).tolist(),
+                          np.asarray(policy.action_high).tolist(), policy.env_config, dict(policy.env_raw), source)
 
 
 def export_npz(policy: Policy, out: str | Path, metadata: PolicyMetadata) -> Path:

@@ -1,17 +1,24 @@
 """A trained policy for deployment: the actor and the environment config it was trained with.
 
-:func:`load_policy` reads a training checkpoint (``checkpoints/best.pt`` or ``last.pt`` of a run)
-and returns a :class:`Policy` that maps one observation to the deterministic action
-``tanh(mean)`` rescaled to the environment's action bounds, i.e. wheel speeds in rad/s for the
-sacnav worlds. The evaluation CLI, the exporter and the robot runtime all load policies this way,
-so they use the same weights, bounds and observation settings.
+:class:`Policy` is what the evaluation CLI, the exporter and the robot runtime drive: it maps an
+observation (or a batch) to the deterministic action ``tanh(mean)`` rescaled to the environment's
+action bounds, i.e. wheel speeds in rad/s for the sacnav worlds, and carries the
+:class:`~sacnav.config.EnvConfig` the policy was trained in, from which the observation is built.
+Three implementations, picked by :func:`load_policy` from the file's suffix:
+
+- ``.pt``: :class:`TorchPolicy`, from a training checkpoint (``checkpoints/best.pt``, ``last.pt``)
+  or a study's ``weights.pt``;
+- ``.npz``: :class:`~sacnav.robot.exported.NumpyPolicy`, the exporter's numpy file (no torch);
+- ``.onnx``: :class:`~sacnav.robot.exported.OnnxPolicy`, run with onnxruntime.
+
+So ``python -m sacnav.evaluate checkpoint=policy.npz`` evaluates the exact file the robot runs.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 import torch
@@ -21,9 +28,38 @@ from sacnav.checkpoint import CheckpointError, load_checkpoint
 from sacnav.config import EnvConfig, env_config_from_dict
 
 
+@runtime_checkable
+class Policy(Protocol):
+    """A deterministic policy with its action bounds and the config of the env it learned in."""
+
+    obs_dim: int
+    act_dim: int
+    action_low: np.ndarray  # env units (rad/s for sacnav worlds)
+    action_high: np.ndarray
+    path: Path | None  # the file it was loaded from
+
+    @property
+    def env_config(self) -> EnvConfig | None:
+        """The sacnav env config of training, ``None`` for a Gymnasium env (see ``env_raw``)."""
+        ...
+
+    @property
+    def env_raw(self) -> dict[str, Any]:
+        """The env config as saved (for a Gymnasium env: its id and kwargs)."""
+        ...
+
+    def normalised(self, obs: np.ndarray) -> np.ndarray:
+        """Action in [-1, 1]^act_dim for one observation (obs_dim,) or a batch (B, obs_dim)."""
+        ...
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        """Action in env units for one observation or a batch."""
+        ...
+
+
 @dataclass
-class Policy:
-    """Deterministic actor with its action bounds and the config of the env it learned in.
+class TorchPolicy:
+    """The torch actor of a training checkpoint (implements :class:`Policy`).
 
     Attributes:
         actor: the squashed Gaussian actor (evaluation mode, on the CPU).
@@ -61,9 +97,29 @@ class Policy:
         return self.normalised(obs) * self._scale + self._bias
 
 
+POLICY_SUFFIXES = (".pt", ".npz", ".onnx")
+
+
 def load_policy(path: str | Path) -> Policy:
-    """Load the actor of a sacnav training checkpoint; :class:`CheckpointError` if the file is
-    missing, corrupt, or holds no actor."""
+    """A policy from a training checkpoint (``.pt``) or an exported file (``.npz``, ``.onnx``);
+    :class:`CheckpointError` if the file is missing, corrupt, of an unknown kind, or holds no actor."""
+    path = Path(path)
+    if path.suffix in (".npz", ".onnx"):
+        from sacnav.robot.exported import ExportError, load_exported
+
+        try:
+            return load_exported(path)
+        except ExportError as err:
+            raise CheckpointError(str(err)) from err
+    if path.suffix != ".pt":
+        raise CheckpointError(f"unknown policy file type {path.suffix!r} ({path}); expected one of "
+                              f"{', '.join(POLICY_SUFFIXES)}")
+    return load_torch_policy(path)
+
+
+def load_torch_policy(path: str | Path) -> TorchPolicy:
+    """The actor of a sacnav training checkpoint; :class:`CheckpointError` if the file is missing,
+    corrupt, or holds no actor."""
     path = Path(path)
     state = load_checkpoint(path)
     try:
@@ -83,5 +139,5 @@ def load_policy(path: str | Path) -> Policy:
     env_raw = dict(config["env"])
     kind = env_raw.pop("kind", "sacnav")
     env_config = env_config_from_dict(env_raw) if kind == "sacnav" else None
-    return Policy(actor, (bias - scale).astype(np.float32), (bias + scale).astype(np.float32), env_config,
-                  env_raw, obs_dim, act_dim, path)
+    return TorchPolicy(actor, (bias - scale).astype(np.float32), (bias + scale).astype(np.float32), env_config,
+                       env_raw, obs_dim, act_dim, path)

@@ -48,8 +48,11 @@ def test_torch_onnxruntime_and_numpy_agree(checkpoint, exports):
     obs = sample_observations(torch_policy, 512, seed=1)
     a_torch, a_numpy, a_onnx = torch_policy(obs), numpy_policy(obs), onnx_policy(obs)
     assert a_torch.shape == a_numpy.shape == a_onnx.shape == (512, 2)
-    assert np.abs(a_torch - a_numpy).max() < 1e-5 and np.abs(a_torch - a_onnx).max() < 1e-5
-    assert max(npz_error, onnx_error) < 1e-5  # the exporter's own check
+    # float32 throughout; with the head scaled 20x the pre-activations reach ~100, where numpy's,
+    # torch's and onnxruntime's kernels sum in different orders (seen: 2.4e-5 rad/s on an AMD EPYC
+    # Zen 3, under 1e-5 on Sapphire Rapids). 5e-5 rad/s is still 1e-5 of the range.
+    assert np.abs(a_torch - a_numpy).max() < 5e-5 and np.abs(a_torch - a_onnx).max() < 5e-5
+    assert max(npz_error, onnx_error) < 5e-5  # the exporter's own check
     # Saturated and unsaturated actions are both covered, within the bounds (rad/s).
     assert np.isclose(np.abs(a_torch), 5.0, atol=1e-3).any() and (np.abs(a_torch) < 4.0).any()
     assert np.abs(a_numpy).max() <= 5.0

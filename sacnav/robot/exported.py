@@ -115,6 +115,14 @@ class ExportedPolicy:
     def env_config(self) -> EnvConfig | None:
         return self.metadata.env
 
+    @property
+    def env_raw(self) -> dict[str, Any]:
+        return self.metadata.env_raw
+
+    def normalised(self, obs: np.ndarray) -> np.ndarray:
+        """Action in [-1, 1]^act_dim (the env-unit action with the bounds' rescaling undone)."""
+        return (self(obs) - self._bias) / self._scale
+
     def _check(self, obs: np.ndarray) -> np.ndarray:
         obs = np.asarray(obs, dtype=np.float32)
         if obs.shape[-1:] != (self.obs_dim,) or obs.ndim > 2:
