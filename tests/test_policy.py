@@ -1,8 +1,6 @@
 """One Policy protocol for torch, numpy and ONNX policies: load_policy picks by suffix, the
 evaluation runs an exported file, and an exported npz can be exported again."""
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 import torch
@@ -31,7 +29,6 @@ def files(tmp_path_factory):
 
 
 def test_load_policy_by_suffix_implements_the_protocol(files):
-    ckpt, npz, onnx_path = files
     kinds = [type(load_policy(p)) for p in files]
     assert kinds == [TorchPolicy, NumpyPolicy, OnnxPolicy]
     policies = [load_policy(p) for p in files]
