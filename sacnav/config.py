@@ -123,6 +123,8 @@ class RewardConfig:
     sigmoid collision penalty ``r_c = -sum_i a_i / (1 + exp(b_i X_i))`` over the lidar bins (eq.
     4.10), ``a > b`` for the front and back bins and ``a < b`` for the side bins, so that obstacles
     ahead and behind cost more, and from further away, than obstacles beside the robot.
+    ``collision_reward`` is added once when contact ends an episode; where it does not
+    (``task.terminate_on_collision=false``), ``contact_reward`` is added on every step with contact.
     """
 
     mode: str = "eq4_8"
@@ -142,6 +144,10 @@ class RewardConfig:
     # episodes on contact; without it, ending an episode early would dodge the remaining
     # negative distance rewards and crashing would pay.
     collision_reward: float = -1000.0
+    # Added on every control step with contact when contact does not end the episode
+    # (task.terminate_on_collision=false), in every mode: without it eq4_6 and eq4_7 would let the
+    # robot lean on walls for free. Ten contact steps cost one collision_reward.
+    contact_reward: float = -100.0
 
 
 @dataclass

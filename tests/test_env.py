@@ -167,3 +167,99 @@ def test_config_object_and_render():
     assert frame.ndim == 3 and frame.shape[2] == 3 and frame.dtype == np.uint8
     assert frame.shape[1] > frame.shape[0]  # 10 m x 8 m map
     assert len(np.unique(frame.reshape(-1, 3), axis=0)) > 10
+
+
+@pytest.mark.parametrize("mode", ["eq4_6", "eq4_7", "eq4_8"])
+def test_penalty_only_contact_is_penalised_on_every_contact_step(mode):
+    env = gym.make("sacnav/Empty-v0", task={"terminate_on_collision": False}, reward={"mode": mode}).unwrapped
+    env.reset(seed=0, options={"start": (0.5, 4.0, np.pi), "goal": (6.0, 4.0)})
+    contact = 0
+    for _ in range(25):  # into the west wall, then pressing on it
+        _, reward, terminated, _, info = env.step(np.array([5.0, 0.0]))
+        terms = info["reward_terms"]
+        assert not terminated and terms["collision"] == 0.0
+        assert terms["contact"] == (-100.0 if info["collision"] else 0.0)
+        assert reward == pytest.approx(sum(terms.values()))
+        contact += info["collision"]
+        assert info["contact_steps"] == contact
+    assert contact >= 15 and info["collision_with"] == "static"
+
+
+def test_default_mode_has_no_contact_term():
+    env = gym.make("sacnav/Empty-v0").unwrapped
+    env.reset(seed=0, options={"start": (0.5, 4.0, np.pi), "goal": (6.0, 4.0)})
+    for _ in range(10):
+        _, _, terminated, _, info = env.step(np.array([5.0, 0.0]))
+        assert "contact" not in info["reward_terms"]
+        if terminated:
+            break
+    assert terminated and info["collision"] and info["contact_steps"] == 1
+    assert info["reward_terms"]["collision"] == -1000.0
+
+
+@pytest.mark.parametrize("terminate", [True, False])
+def test_goal_reached_while_touching(terminate):
+    """Sliding along the west wall into the goal's tolerance: in the default mode the first
+    contact ends the episode as a collision; in penalty-only mode the step that enters the
+    tolerance is a success although it touches the wall, and still pays for the contact."""
+    env = gym.make("sacnav/Empty-v0", task={"terminate_on_collision": terminate}).unwrapped
+    env.reset(seed=0, options={"start": (1.0, 3.0, 0.0), "goal": (0.4, 5.0)})
+    env.physics.set_pose(0.117, 4.3, np.pi / 2 + 0.05)  # facing north, leaning on the wall
+    for _ in range(30):
+        _, _, terminated, _, info = env.step(np.array([5.0, 0.0]))
+        if terminated:
+            break
+    assert terminated and info["collision"] and info["collision_with"] == "static"
+    if terminate:
+        assert not info["is_success"] and info["reward_terms"]["collision"] == -1000.0
+    else:
+        assert info["is_success"] and info["distance_to_goal"] <= 0.3
+        assert info["reward_terms"]["terminal"] == 10000.0 and info["reward_terms"]["contact"] == -100.0
+        assert info["contact_steps"] > 1
+
+
+class _Herd:
+    """Every person walks straight at the robot at 0.8 m/s (within the crowd's own constraints)."""
+
+    def __init__(self, crowd):
+        self.crowd = crowd
+
+    def __call__(self, rng, dt, robot_position):
+        c = self.crowd
+        to = robot_position - c.position
+        c._move(c.position + 0.8 * dt * to / np.linalg.norm(to, axis=1, keepdims=True), dt)
+
+
+def test_penalty_only_herded_pedestrian_never_pushes_the_robot_into_a_wall():
+    """The robot presses on the west wall (turning now and then); a person walks straight at its
+    back, re-aimed at every crowd update, for 12 s. With the person stopped short the chassis is
+    exactly as deep in the wall as without anyone there (the collision slop); unguarded, the
+    person drives it deep into the wall."""
+    from sacnav.sim.physics import COLLISION_SLOP
+
+    def run(people: int, hold_back: bool = True):
+        env = gym.make("sacnav/Empty-v0", task={"terminate_on_collision": False},
+                       pedestrians={"count": people}).unwrapped
+        env.reset(seed=0, options={"start": (1.0, 4.0, np.pi), "goal": (6.0, 1.0)})
+        env.physics.hold_back = hold_back
+        env.physics.set_pose(0.1335, 4.0, np.pi)  # 0.5 mm from the wall, facing it
+        if people:
+            env.crowd.position[:] = [[0.9, 4.05]]
+            env.crowd.update = _Herd(env.crowd)
+            env.physics.set_pedestrians(env.crowd.position, np.zeros((1, 2)))
+        env.step(np.array([5.0, 0.0]))  # the robot's own impact on the wall
+        depth, touched = [], 0
+        for k in range(60):
+            _, _, terminated, _, info = env.step(np.array([5.0, 0.0]) if k % 20 < 15 else np.array([0.0, 5.0]))
+            assert not terminated
+            depth.append(info["penetration"])
+            touched += info["collision_with"] == "pedestrian"
+        return np.array(depth), touched, info
+
+    alone, _, _ = run(0)
+    guarded, touched, info = run(1)
+    np.testing.assert_allclose(guarded, alone, atol=1e-6)
+    assert guarded.max() <= COLLISION_SLOP + 2e-4 and not touched
+    assert 0.0 <= info["min_pedestrian_distance"] < 0.02  # the person stopped right behind the robot
+    unguarded, touched, _ = run(1, hold_back=False)
+    assert unguarded.max() > 0.05 and touched

@@ -8,7 +8,7 @@ import pytest
 from sacnav.config import RobotConfig
 from sacnav.sim.geometry import Shapes
 from sacnav.sim.kinematics import body_velocity
-from sacnav.sim.physics import PhysicsWorld
+from sacnav.sim.physics import PhysicsWorld, chassis_clearance
 
 
 @pytest.mark.parametrize("thickness", [0.005, 0.01, 0.02])
@@ -73,3 +73,86 @@ def test_pose_round_trip():
     world = PhysicsWorld(RobotConfig(), Shapes.empty(), physics_hz=60.0)
     world.set_pose(1.0, 2.0, math.pi / 3)
     np.testing.assert_allclose(world.pose, [1.0, 2.0, math.pi / 3])
+
+
+def _herd(world: PhysicsWorld, steps: int, command: tuple[float, float], speed: float = 0.8) -> float:
+    """Walk every person straight at the robot at ``speed`` (m/s), re-aimed at 10 Hz like the
+    crowd model, for ``steps`` physics steps; returns the deepest static overlap (m)."""
+    worst = 0.0
+    for k in range(steps):
+        if k % 6 == 0:
+            pos = world.pedestrian_positions()
+            to = world.pose[:2] - pos
+            world.take_stopped()
+            world.set_pedestrians(pos, speed * to / np.linalg.norm(to, axis=1, keepdims=True), 0.1)
+        world.step(*command)
+        worst = max(worst, world.static_penetration)
+        world.static_penetration = 0.0
+    return worst
+
+
+@pytest.mark.parametrize("command", [(0.275, 0.0), (0.0, 1.59), (0.0, 0.0)], ids=["push", "spin", "idle"])
+def test_herded_pedestrians_cannot_squeeze_the_robot_into_a_wall(command):
+    """A robot in a corner, pressing on a wall, spinning or idle, with four people walking
+    straight at it: with hold-back they stop short, and the chassis stays within the collision slop
+    of the walls; without it, infinite-mass people push it deep into them."""
+    from sacnav.sim.physics import COLLISION_SLOP
+
+    robot = RobotConfig()
+    walls = Shapes.boxes([(1.5, 0.0), (0.9, 0.45)], [(0.1, 2.0), (1.0, 0.1)])
+    people = np.array([[0.5, 0.0], [0.7, -0.4], [1.2, -0.6], [0.4, -0.5]])
+    depth = {}
+    for hold in (True, False):
+        world = PhysicsWorld(robot, walls, physics_hz=60.0, hold_back_pedestrians=hold)
+        world.set_pose(1.2, 0.0, 0.3)
+        for _ in range(60):  # into the corner
+            world.step(0.275, 0.0)
+        world.clear_contacts()  # the impact's own overlap is not the people's doing
+        world.add_pedestrians(people, 0.2)
+        depth[hold] = _herd(world, 1200, command)
+        if hold:
+            # They walked up to the robot and stopped there, never overlapping it.
+            gaps = chassis_clearance(robot, world.pose, world.pedestrian_positions(), 0.2)
+            assert gaps.min() > -1e-9 and np.sort(gaps)[1] < 0.05
+    assert depth[True] <= COLLISION_SLOP + 5e-5
+    assert depth[False] > 0.05
+
+
+def test_hold_back_lets_people_walk_away_and_along():
+    robot = RobotConfig()
+    world = PhysicsWorld(robot, Shapes.empty(), physics_hz=60.0, hold_back_pedestrians=True)
+    world.set_pose(0.0, 0.0, 0.0)
+    # Touching the robot's front, then walking away; touching its side, walking along it.
+    world.add_pedestrians(np.array([[0.133 + 0.2, 0.0], [0.0, 0.115 + 0.2]]), 0.2)
+    world.set_pedestrians(world.pedestrian_positions(), np.array([[0.5, 0.0], [0.5, 0.0]]), 0.1)
+    for _ in range(6):
+        world.step(0.0, 0.0)
+    np.testing.assert_allclose(world.pedestrian_positions(), [[0.383, 0.0], [0.05, 0.315]], atol=1e-9)
+    assert not world.take_stopped().any()
+    # Walking into the robot from the side: stopped at once, where they stand.
+    world.set_pedestrians(np.array([[0.0, 0.4]]).repeat(2, 0), np.array([[0.0, -0.8], [0.0, -0.8]]), 0.1)
+    for _ in range(12):
+        world.step(0.0, 0.0)
+    gaps = chassis_clearance(robot, world.pose, world.pedestrian_positions(), 0.2)
+    assert np.all(gaps >= 0.0) and np.all(gaps < 0.8 / 60)
+    assert world.take_stopped().all() and not world.take_stopped().any()
+
+
+def test_chassis_clearance_is_the_signed_distance_of_the_box():
+    robot = RobotConfig()
+    pose = np.array([1.0, 2.0, np.pi / 2])  # facing +y: the chassis is 0.230 wide in x, 0.266 long in y
+    centers = np.array([[1.0, 2.0 + 0.133 + 0.5], [1.0 + 0.115 + 0.3, 2.0], [1.0 + 0.115 + 0.3, 2.0 + 0.133 + 0.4],
+                        [1.0, 2.0]])
+    expected = [0.5 - 0.2, 0.3 - 0.2, 0.5 - 0.2, -0.115 - 0.2]
+    np.testing.assert_allclose(chassis_clearance(robot, pose, centers, 0.2), expected, atol=1e-12)
+
+
+def test_static_penetration_is_the_overlap_pymunk_found():
+    robot = RobotConfig()
+    world = PhysicsWorld(robot, Shapes.boxes([(1.0, 0.0)], [(0.1, 1.0)]), physics_hz=60.0)
+    # Placed 3 mm into the wall's face at x = 0.9, at rest.
+    world.set_pose(0.9 - robot.length / 2 + 0.003, 0.0, 0.0)
+    world.step(0.0, 0.0)
+    assert world.contact_static and world.static_penetration == pytest.approx(0.003, abs=1e-6)
+    world.clear_contacts()
+    assert not world.contact_static and world.static_penetration == 0.0

@@ -57,3 +57,19 @@ def test_eq4_8_combines_distance_collision_and_terminal():
     value, terms = r(1.5, np.zeros(2), np.zeros(2), bins, reached=False, collided=True)
     assert value == pytest.approx(-3.0 + 3.0 * pen - 1000.0)
     assert terms["collision"] == -1000.0
+
+
+@pytest.mark.parametrize("mode", ["eq4_6", "eq4_7", "eq4_8"])
+def test_per_step_contact_term_in_every_mode(mode):
+    cfg = RewardConfig(mode=mode, contact_reward=-7.0)
+    plain, counted = Reward(cfg, 18), Reward(cfg, 18, per_step_contact=True)
+    args = (1.5, np.array([1.0, -2.0]), np.zeros(2), FAR, False, False)
+    base, terms = plain(*args, contact=True)
+    assert "contact" not in terms  # contact ending episodes: collision_reward is the only cost
+    value, terms = counted(*args, contact=True)
+    assert terms["contact"] == -7.0 and value == pytest.approx(base - 7.0)
+    value, terms = counted(*args, contact=False)
+    assert terms["contact"] == 0.0 and value == pytest.approx(base)
+    # Reaching the goal while touching pays the terminal reward and the contact.
+    value, _ = counted(0.2, np.zeros(2), np.zeros(2), FAR, True, False, contact=True)
+    assert value == pytest.approx(plain(0.2, np.zeros(2), np.zeros(2), FAR, True, False)[0] - 7.0)

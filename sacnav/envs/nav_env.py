@@ -3,9 +3,15 @@
 Each :meth:`SkidSteerNavEnv.step` holds the wheel speeds for one control period (``1 /
 control_hz`` s) while the physics runs at ``physics_hz`` and the pedestrians at their own rate.
 The episode *terminates* on reaching the goal (centre within ``task.goal_tolerance``) or on a
-collision (``task.terminate_on_collision``; with it off, contact is only penalised, the thesis's
-variant), and is *truncated* after ``task.max_episode_steps``. A step that both touches an
-obstacle and reaches the goal counts as a collision: collision takes precedence over success.
+collision (``task.terminate_on_collision``), and is *truncated* after ``task.max_episode_steps``.
+With collisions ending episodes (the default), a step that both touches an obstacle and reaches
+the goal counts as a collision: collision takes precedence over success.
+
+Penalty-only mode (``task.terminate_on_collision=false``, the thesis's variant): contact never
+ends an episode; every step with contact costs ``reward.contact_reward``, in every reward mode;
+reaching the goal is a success whether or not the robot touches something on that step (the
+contact is still penalised and reported); and pedestrians are stopped short of the robot instead
+of pushing it (:class:`~sacnav.sim.physics.PhysicsWorld`), so they cannot squeeze it into a wall.
 """
 
 from __future__ import annotations
@@ -41,10 +47,13 @@ class SkidSteerNavEnv(gym.Env):
     ``decoupled`` (left, right) or ``coupled`` (A1, A2) as configured; values outside the box are
     clipped, NaN or a wrong shape raise ``ValueError``.
 
-    ``info`` keys: ``distance_to_goal`` (m), ``is_success``, ``collision``, ``collision_with``
-    (``"none"``, ``"static"`` or ``"pedestrian"``), ``min_pedestrian_distance`` (m, from the
-    chassis outline to the nearest person's edge; inf with nobody around), ``robot_pose``
-    (x m, y m, heading rad, world frame), ``goal`` (x, y), ``reward_terms``, ``time`` (s).
+    ``info`` keys: ``distance_to_goal`` (m), ``is_success``, ``collision`` (contact during this
+    step, in either mode), ``collision_with`` (``"none"``, ``"static"`` or ``"pedestrian"``),
+    ``min_pedestrian_distance`` (m, from the chassis outline to the nearest person's edge; inf
+    with nobody around), ``robot_pose`` (x m, y m, heading rad, world frame), ``goal`` (x, y),
+    ``reward_terms``, ``time`` (s), ``contact_steps`` (steps with contact so far this episode) and
+    ``penetration`` (m, the deepest overlap of the chassis with a wall or furniture solid during
+    this step, as Pymunk's collision detection found it; 0 without contact).
     """
 
     metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 5}  # noqa: RUF012
@@ -71,7 +80,7 @@ class SkidSteerNavEnv(gym.Env):
         self.observation_space = self.observations.space()
 
         self.lidar = Lidar(cfg.lidar)
-        self.reward_fn = Reward(cfg.reward, cfg.lidar.n_bins)
+        self.reward_fn = Reward(cfg.reward, cfg.lidar.n_bins, per_step_contact=not cfg.task.terminate_on_collision)
         self._ped_every = round(cfg.physics_hz / cfg.pedestrians.update_hz)
         self.layout: Layout | None = None
         self.physics: PhysicsWorld | None = None
@@ -88,7 +97,8 @@ class SkidSteerNavEnv(gym.Env):
         self._apply_options(layout, options or {})
         self.lidar.set_static(layout.static_solids)
         # A fresh space per episode, so that a seed alone fixes the trajectory.
-        self.physics = PhysicsWorld(cfg.robot, layout.static_solids, cfg.physics_hz)
+        self.physics = PhysicsWorld(cfg.robot, layout.static_solids, cfg.physics_hz,
+                                    hold_back_pedestrians=not cfg.task.terminate_on_collision)
         self.physics.set_pose(*layout.start)
         field = DistanceField(layout.pedestrian_obstacles, layout.size) if cfg.n_pedestrians else None
         self.crowd = make_crowd(cfg.pedestrians, cfg.n_pedestrians, field, layout.size,
@@ -99,6 +109,7 @@ class SkidSteerNavEnv(gym.Env):
         self._ped_radii = np.full(self.crowd.count, cfg.pedestrians.radius)
         self._substep = 0
         self.steps = 0
+        self.contact_steps = 0
         self.prev_action = np.zeros(2)
         self.wheels = np.zeros(2)
         self.trajectory = [layout.start.copy()]
@@ -123,12 +134,16 @@ class SkidSteerNavEnv(gym.Env):
         v, omega = float(v), float(omega)
 
         physics, crowd = self.physics, self.crowd
-        physics.contact_static = physics.contact_pedestrian = False
+        physics.clear_contacts()
         ped_dt = 1.0 / cfg.pedestrians.update_hz
         for _ in range(cfg.substeps):
             if crowd.count and self._substep % self._ped_every == 0:
+                if physics.hold_back:
+                    stopped = physics.take_stopped()
+                    if stopped.any():
+                        crowd.stop(self.np_random, physics.pedestrian_positions(), stopped)
                 crowd.update(self.np_random, ped_dt, physics.pose[:2])
-                physics.set_pedestrians(crowd.position - crowd.velocity * ped_dt, crowd.velocity)
+                physics.set_pedestrians(crowd.position - crowd.velocity * ped_dt, crowd.velocity, ped_dt)
             physics.step(v, omega)
             self._substep += 1
         self.steps += 1
@@ -138,11 +153,17 @@ class SkidSteerNavEnv(gym.Env):
         self.ranges = self._scan(pose)
         distance = float(np.hypot(*(self.layout.goal - pose[:2])))
         collided = "pedestrian" if physics.contact_pedestrian else ("static" if physics.contact_static else None)
-        reached = distance <= cfg.task.goal_tolerance and collided is None
-        ends_in_collision = collided is not None and cfg.task.terminate_on_collision
+        self.contact_steps += collided is not None
+        if cfg.task.terminate_on_collision:
+            reached = distance <= cfg.task.goal_tolerance and collided is None
+            ends_in_collision = collided is not None
+        else:
+            # Contact is only penalised here, so it cannot take a reached goal away.
+            reached, ends_in_collision = distance <= cfg.task.goal_tolerance, False
         obs = self.observations.push(self._frame(pose))
         bins = self.observations.pool(self.ranges) if not cfg.observation.lidar else self.observations.last_bins
-        reward, terms = self.reward_fn(distance, action, self.prev_action, bins, reached, ends_in_collision)
+        reward, terms = self.reward_fn(distance, action, self.prev_action, bins, reached, ends_in_collision,
+                                       contact=collided is not None)
         terminated = bool(reached or ends_in_collision)
         truncated = bool(not terminated and self.steps >= cfg.task.max_episode_steps)
         self.prev_action = action
@@ -192,6 +213,8 @@ class SkidSteerNavEnv(gym.Env):
             "goal": self.layout.goal.copy(),
             "reward_terms": terms,
             "time": self.steps / self.config.control_hz,
+            "contact_steps": self.contact_steps,
+            "penetration": self.physics.static_penetration,
         }
 
     def min_pedestrian_distance(self, pose: np.ndarray) -> float:

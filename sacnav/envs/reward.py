@@ -27,8 +27,11 @@ def collision_penalty(bins: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
 class Reward:
     """Computes the configured reward from one step's quantities."""
 
-    def __init__(self, config: RewardConfig, n_bins: int):
+    def __init__(self, config: RewardConfig, n_bins: int, per_step_contact: bool = False):
+        """``per_step_contact``: contact does not end the episode, so each step with contact costs
+        ``config.contact_reward`` (the ``contact`` term, present only then)."""
         self.config = config
+        self.per_step_contact = per_step_contact
         self.a, self.b = collision_constants(config, n_bins)
 
     def __call__(
@@ -39,9 +42,11 @@ class Reward:
         bins: np.ndarray,
         reached: bool,
         collided: bool,
+        contact: bool = False,
     ) -> tuple[float, dict[str, float]]:
         """Reward and its terms, for the goal ``distance`` (m) after the step, the clipped policy
-        ``action`` and the one before it, the lidar ``bins`` (m), and how the step ended."""
+        ``action`` and the one before it, the lidar ``bins`` (m), how the step ended (``collided``:
+        it ended the episode in a collision) and whether the robot touched anything (``contact``)."""
         c = self.config
         terms = {"distance": -c.distance_weight * distance}
         if c.mode == "eq4_7":
@@ -51,4 +56,6 @@ class Reward:
             terms["collision_penalty"] = c.collision_weight * collision_penalty(bins, self.a, self.b)
         terms["terminal"] = c.terminal_reward if reached else 0.0
         terms["collision"] = c.collision_reward if collided else 0.0
+        if self.per_step_contact:
+            terms["contact"] = c.contact_reward if contact else 0.0
         return float(sum(terms.values())), terms

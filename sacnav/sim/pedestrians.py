@@ -3,7 +3,8 @@
 State is positions (N, 2) and velocities (N, 2) in the world frame (m, m/s). Both models end each
 update with the same hard constraint: a person whose next position would overlap a wall, a
 furniture footprint or another person stays where they are this update, so nobody ever leaves
-the map or walks through furniture, whatever the forces say. Clearance from walls and furniture
+the map or walks through furniture, whatever the forces say. Where contact does not end the
+episode, the physics also stops people short of the robot (:meth:`Crowd.stop`). Clearance from walls and furniture
 comes from a :class:`~sacnav.sim.distance_field.DistanceField` of their footprints, taken as a
 safe lower bound.
 """
@@ -82,6 +83,12 @@ class Crowd:
         self.position = new
         return ok
 
+    def stop(self, rng: np.random.Generator, positions: np.ndarray, who: np.ndarray) -> None:
+        """People in mask ``who`` were stopped short of the robot by the physics, at ``positions``
+        (N, 2) m: they stand there, at rest (see :class:`~sacnav.sim.physics.PhysicsWorld`)."""
+        self.position[who] = positions[who]
+        self.velocity[who] = 0.0
+
     def update(self, rng: np.random.Generator, dt: float, robot_position: np.ndarray) -> None:
         raise NotImplementedError
 
@@ -102,6 +109,11 @@ class RandomWalkCrowd(Crowd):
         speed = rng.uniform(*self.config.speed_range, n)
         self.walk[who] = speed[:, None] * np.stack([np.cos(heading), np.sin(heading)], 1)
         self.hold[who] = rng.exponential(self.config.mean_hold_time, n)
+
+    def stop(self, rng, positions, who):
+        super().stop(rng, positions, who)
+        # As when blocked by a wall: a new random heading at once.
+        self._renew(rng, who)
 
     def update(self, rng, dt, robot_position):
         if not self.count:

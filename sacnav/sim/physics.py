@@ -6,6 +6,14 @@ and torque pull the chassis towards it each physics step (the pattern of pymunk'
 in free space the chassis follows the kinematics exactly, and against an obstacle the traction
 limit is reached, so the robot pushes, slips and stalls instead of passing through. Pedestrians
 are kinematic discs moved by the crowd model; they push the robot but are not pushed.
+
+A kinematic body has infinite mass: a person walking on into a robot that is already against a
+wall would squeeze it into the wall without bound. Where contact does not end the episode
+(``hold_back_pedestrians``), a person whose next physics step would overlap the chassis and bring
+them closer to it than they are is stopped where they stand for the rest of that crowd update
+(:meth:`PhysicsWorld.take_stopped` tells the crowd model): people then never push the robot,
+contact only comes from the robot driving into someone, and its traction limit bounds that push
+like a push against a wall.
 """
 
 from __future__ import annotations
@@ -19,6 +27,10 @@ from sacnav.config import RobotConfig
 from sacnav.sim.geometry import Shapes
 
 ROBOT, STATIC, PEDESTRIAN = 1, 2, 3
+COLLISION_SLOP = 0.001  # m, overlap Pymunk leaves unresolved
+# A person is checked against the chassis every physics step only if the crowd update can bring
+# them this close (m): a safety allowance on top of the distance both can cover in the update.
+_REACH_ALLOWANCE = 0.05
 # Pymunk objects guard attribute assignment against typos in Python, which costs more than the
 # physics step itself here; the hot loop sets the properties through the plain setter.
 _set = object.__setattr__
@@ -27,13 +39,14 @@ _set = object.__setattr__
 class PhysicsWorld:
     """One episode's Pymunk space: static scene, the robot and the pedestrians."""
 
-    def __init__(self, robot: RobotConfig, static: Shapes, physics_hz: float):
+    def __init__(self, robot: RobotConfig, static: Shapes, physics_hz: float, hold_back_pedestrians: bool = False):
         self.robot_config = robot
         self.dt = 1.0 / physics_hz
+        self.hold_back = hold_back_pedestrians
         space = pymunk.Space()
         space.gravity = (0.0, 0.0)
         # Pymunk's defaults assume pixels: allow at most 1 mm of overlap, in metres.
-        space.collision_slop = 0.001
+        space.collision_slop = COLLISION_SLOP
         space.iterations = 10
         self.space = space
 
@@ -57,18 +70,38 @@ class PhysicsWorld:
         space.add(self.body, chassis, self.control, pivot, gear)
 
         self.pedestrians: list[pymunk.Body] = []
+        self.pedestrian_radius = 0.0
+        self._ped_velocity = np.zeros((0, 2))
+        self._ped_check = np.zeros(0, bool)  # people near enough to be checked every physics step
+        self._ped_stopped = np.zeros(0, bool)
         self.contact_static = False
         self.contact_pedestrian = False
+        self.static_penetration = 0.0
         space.on_collision(ROBOT, STATIC, pre_solve=self._on_static)
         space.on_collision(ROBOT, PEDESTRIAN, pre_solve=self._on_pedestrian)
 
+    def clear_contacts(self) -> None:
+        """Forget the contacts seen so far: flags and :attr:`static_penetration`."""
+        self.contact_static = self.contact_pedestrian = False
+        self.static_penetration = 0.0
+
     def _on_static(self, arbiter, space, data) -> None:
         self.contact_static = True
+        # The overlap as collision detection finds it, before the solver pushes the chassis out:
+        # the deepest the chassis is ever inside a solid.
+        depth = -min(p.distance for p in arbiter.contact_point_set.points)
+        if depth > self.static_penetration:
+            self.static_penetration = depth
 
     def _on_pedestrian(self, arbiter, space, data) -> None:
         self.contact_pedestrian = True
 
     def add_pedestrians(self, positions: np.ndarray, radius: float) -> None:
+        self.pedestrian_radius = radius
+        n = len(self.pedestrians) + len(positions)
+        self._ped_velocity = np.zeros((n, 2))
+        self._ped_check = np.zeros(n, bool)
+        self._ped_stopped = np.zeros(n, bool)
         for p in positions:
             body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
             body.position = (float(p[0]), float(p[1]))
@@ -77,11 +110,48 @@ class PhysicsWorld:
             self.space.add(body, shape)
             self.pedestrians.append(body)
 
-    def set_pedestrians(self, positions: np.ndarray, velocities: np.ndarray) -> None:
-        """Place each person and set the velocity it keeps until the next crowd update."""
+    def set_pedestrians(self, positions: np.ndarray, velocities: np.ndarray, interval: float | None = None) -> None:
+        """Place each person (m, world frame) and set the velocity (m/s) it keeps until the next
+        crowd update, ``interval`` s from now (None: unknown, every person is checked)."""
         for body, p, v in zip(self.pedestrians, positions.tolist(), velocities.tolist(), strict=True):
             _set(body, "position", p)
             _set(body, "velocity", v)
+        if self.hold_back:
+            self._ped_velocity = np.array(velocities, dtype=np.float64).reshape(-1, 2)
+            if interval is None:
+                self._ped_check = np.ones(len(self.pedestrians), bool)
+            else:
+                # Only people who can reach the chassis before the next update need the per-step
+                # check; the robot is bounded by twice its top speed (spin included).
+                r = self.robot_config
+                reach = (r.circumscribed_radius + self.pedestrian_radius + _REACH_ALLOWANCE
+                         + interval * (np.hypot(*self._ped_velocity.T) + 2.0 * r.max_speed))
+                gap = np.hypot(*(np.asarray(positions, np.float64).reshape(-1, 2) - tuple(self.body.position)).T)
+                self._ped_check = (gap <= reach) & np.any(self._ped_velocity != 0.0, axis=1)
+
+    def take_stopped(self) -> np.ndarray:
+        """Mask (N,) of the people stopped short of the chassis since the last call."""
+        stopped = self._ped_stopped
+        self._ped_stopped = np.zeros(len(self.pedestrians), bool)
+        return stopped
+
+    def _hold_back_pedestrians(self) -> None:
+        """Stop every person whose coming physics step would overlap the chassis and bring them
+        closer to it than they are now (see the module docstring)."""
+        idx = np.flatnonzero(self._ped_check)
+        pos = np.array([tuple(self.pedestrians[i].position) for i in idx.tolist()]).reshape(-1, 2)
+        # Now and after the step, in one call.
+        clear = chassis_clearance(self.robot_config, self.pose,
+                                  np.concatenate([pos, pos + self._ped_velocity[idx] * self.dt]),
+                                  self.pedestrian_radius)
+        now, after = clear[: len(idx)], clear[len(idx):]
+        # 1 nm of tolerance lets people slide along the chassis without rounding stopping them.
+        stop = after < np.minimum(now, 0.0) - 1e-9
+        for i in idx[stop].tolist():
+            _set(self.pedestrians[i], "velocity", (0.0, 0.0))
+            self._ped_velocity[i] = 0.0
+            self._ped_check[i] = False
+            self._ped_stopped[i] = True
 
     def pedestrian_positions(self) -> np.ndarray:
         return np.array([tuple(b.position) for b in self.pedestrians]).reshape(-1, 2)
@@ -98,6 +168,8 @@ class PhysicsWorld:
         angle = self.body.angle
         _set(self.control, "velocity", (v * math.cos(angle), v * math.sin(angle)))
         _set(self.control, "angular_velocity", omega)
+        if self.hold_back and self._ped_check.any():
+            self._hold_back_pedestrians()
         self.space.step(self.dt)
 
     @property
@@ -111,6 +183,18 @@ class PhysicsWorld:
         vx, vy = self.body.velocity
         a = self.body.angle
         return vx * math.cos(a) + vy * math.sin(a), self.body.angular_velocity
+
+
+def chassis_clearance(robot: RobotConfig, pose: np.ndarray, centers: np.ndarray, radius: float) -> np.ndarray:
+    """Signed distance (m) from the chassis outline at ``pose`` (x, y, heading; world frame) to the
+    edges of discs of ``radius`` (m) at ``centers`` (N, 2); negative where they overlap."""
+    rel = np.asarray(centers, np.float64).reshape(-1, 2) - pose[:2]
+    c, s = math.cos(pose[2]), math.sin(pose[2])
+    # Into the robot frame, then the exact signed distance of a box.
+    dx = np.abs(c * rel[:, 0] + s * rel[:, 1]) - 0.5 * robot.length
+    dy = np.abs(-s * rel[:, 0] + c * rel[:, 1]) - 0.5 * robot.width
+    outside = np.hypot(np.maximum(dx, 0.0), np.maximum(dy, 0.0))
+    return outside + np.minimum(np.maximum(dx, dy), 0.0) - radius
 
 
 def _static_shapes(body: pymunk.Body, shapes: Shapes) -> list[pymunk.Shape]:
