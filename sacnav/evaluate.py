@@ -20,7 +20,7 @@ from __future__ import annotations
 import csv
 import json
 import sys
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -128,7 +128,9 @@ def run_episode(env, controller: Controller, spec: EpisodeSpec, scenario: str, r
         start_goal_distance=float(np.hypot(*(layout.goal - layout.start[:2]))),
         min_pedestrian_distance=float(min_ped), discomfort_steps=int(discomfort),
         replans=controller.navigator.replans if controller.navigator else 0,
-        final_distance=float(info["distance_to_goal"]))
+        final_distance=float(info["distance_to_goal"]), contact_steps=int(info.get("contact_steps", 0)),
+        plan_failures=controller.navigator.plan_failures if controller.navigator else 0,
+        plan_retries=controller.navigator.plan_retries if controller.navigator else 0)
     return EpisodeRun(record, trajectory, np.asarray(vias).reshape(-1, 2))
 
 
@@ -287,7 +289,7 @@ def write_results(out: Path, records: list[EpisodeRecord], summary: dict[str, di
         with csv_path.open() as f:
             rows = [r for r in csv.DictReader(f) if (r["controller"], r["world"], r["scenario"]) not in keys]
     rows += [r.row() for r in records]
-    columns = [f.name for f in fields(EpisodeRecord)] + ["spl", "discomfort_frequency"]
+    columns = EpisodeRecord.columns()
     tmp = csv_path.with_suffix(".csv.tmp")
     with tmp.open("w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=columns)

@@ -3,10 +3,14 @@
 Each evaluated episode becomes one :class:`EpisodeRecord` with exactly one outcome, decided in
 this order of precedence:
 
-1. ``collision_static`` / ``collision_pedestrian``: the robot touched a wall or furniture, or a
-   person (the env reports which; a step that both touches and reaches the goal is a collision);
+1. ``collision_static`` / ``collision_pedestrian``: a contact with a wall or furniture, or a
+   person, ended the episode (the env reports which; a step that both touches and reaches the
+   goal is a collision when contact ends episodes);
 2. ``success``: the robot's centre came within the goal tolerance;
 3. ``timeout``: neither before the episode's step limit (time-limit truncation).
+
+Where contact does not end episodes (``task.terminate_on_collision=false``) an episode is a
+success or a timeout, and its contacts are counted in ``contact_steps``.
 
 The summary per controller and world (:func:`summarize`) gives rates with Wilson score
 intervals and means with Student-t intervals:
@@ -20,7 +24,10 @@ intervals and means with Student-t intervals:
   by the robot's radius) and ``P_i`` the travelled length;
 - ``min_pedestrian_distance`` (m, the closest approach of the chassis to a person's edge over
   the episode; episodes without people are left out) and ``discomfort_frequency`` (share of an
-  episode's steps closer than ``DISCOMFORT_DISTANCE`` = 0.25 m to a person, as in CrowdNav).
+  episode's steps closer than ``DISCOMFORT_DISTANCE`` = 0.25 m to a person, as in CrowdNav);
+- ``contact_steps``, ``plan_failures`` and ``plan_retries``: per-episode means of the steps with
+  contact, the A* calls that found no path, and the calls made to retry after one (see
+  :class:`~sacnav.navigation.navigator.ViaPointNavigator`).
 """
 
 from __future__ import annotations
@@ -33,6 +40,7 @@ import numpy as np
 from scipy.special import stdtrit
 
 OUTCOMES = ("success", "collision_static", "collision_pedestrian", "timeout")
+LATER_FIELDS = ("contact_steps", "plan_failures", "plan_retries")
 DISCOMFORT_DISTANCE = 0.25  # m
 Z95 = 1.959963984540054
 
@@ -56,6 +64,10 @@ class EpisodeRecord:
     discomfort_steps: int  # steps closer than DISCOMFORT_DISTANCE to a person
     replans: int = 0  # global plans made (0 for controllers without a planner)
     final_distance: float = math.nan  # m, from the goal at the end
+    # Columns added later, written after spl and discomfort_frequency (see EpisodeRecord.columns).
+    contact_steps: int = 0  # steps with contact (only the last one where contact ends episodes)
+    plan_failures: int = 0  # global plans that found no path
+    plan_retries: int = 0  # global plans made to retry after a failed one
 
     def __post_init__(self) -> None:
         if self.outcome not in OUTCOMES:
@@ -75,25 +87,37 @@ class EpisodeRecord:
     def discomfort_frequency(self) -> float:
         return self.discomfort_steps / self.steps if self.steps else 0.0
 
+    @classmethod
+    def columns(cls) -> list[str]:
+        """CSV columns: the original fields, ``spl``, ``discomfort_frequency``, then the later ones."""
+        names = [f.name for f in fields(cls)]
+        return [*names[: -len(LATER_FIELDS)], "spl", "discomfort_frequency", *LATER_FIELDS]
+
     def row(self) -> dict:
-        return {**asdict(self), "spl": self.spl, "discomfort_frequency": self.discomfort_frequency}
+        values = {**asdict(self), "spl": self.spl, "discomfort_frequency": self.discomfort_frequency}
+        return {k: values[k] for k in self.columns()}
 
     @classmethod
     def from_row(cls, row: dict) -> EpisodeRecord:
+        """The record of a CSV row; rows written before the later columns existed get their defaults."""
         kinds = {f.name: f.type for f in fields(cls)}
         values = {}
         for name, kind in kinds.items():
-            v = row[name]
+            v = row.get(name)
+            if name in LATER_FIELDS and v in (None, ""):
+                continue
             values[name] = int(v) if kind == "int" else float(v) if kind == "float" else str(v)
         return cls(**values)
 
 
 def outcome_of(info: dict, terminated: bool, truncated: bool) -> str:
     """The episode's outcome from the env's last ``info`` (see the module docstring)."""
-    if info.get("collision", False):
-        return "collision_pedestrian" if info.get("collision_with") == "pedestrian" else "collision_static"
+    # Success first: where contact ends episodes the env never reports both, and where it does not
+    # a goal reached while touching something is still reached.
     if info.get("is_success", False):
         return "success"
+    if info.get("collision", False) and terminated:
+        return "collision_pedestrian" if info.get("collision_with") == "pedestrian" else "collision_static"
     if truncated or not terminated:
         return "timeout"
     raise ValueError(f"an episode terminated without success or collision: info={info}")
@@ -144,7 +168,8 @@ def mean_interval(values: Sequence[float], bounds: tuple[float, float] = (-math.
 
 RATE_METRICS = ("success_rate", "collision_rate", "collision_static_rate", "collision_pedestrian_rate",
                 "timeout_rate")
-MEAN_METRICS = ("navigation_time", "path_length", "spl", "min_pedestrian_distance", "discomfort_frequency")
+MEAN_METRICS = ("navigation_time", "path_length", "spl", "min_pedestrian_distance", "discomfort_frequency",
+                "contact_steps", "plan_failures", "plan_retries")
 
 
 def summarize(records: Iterable[EpisodeRecord]) -> dict[str, Estimate]:
@@ -164,6 +189,7 @@ def summarize(records: Iterable[EpisodeRecord]) -> dict[str, Estimate]:
         "spl": mean_interval([r.spl for r in recs], (0.0, 1.0)),
         "min_pedestrian_distance": mean_interval([r.min_pedestrian_distance for r in with_people]),
         "discomfort_frequency": mean_interval([r.discomfort_frequency for r in with_people], (0.0, 1.0)),
+        **{name: mean_interval([getattr(r, name) for r in recs], (0.0, math.inf)) for name in LATER_FIELDS},
     }
 
 

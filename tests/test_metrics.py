@@ -26,9 +26,12 @@ def test_outcome_precedence():
     assert outcome_of(hit, terminated=True, truncated=False) == "collision_static"
     ped = {"collision": True, "collision_with": "pedestrian", "is_success": False}
     assert outcome_of(ped, terminated=True, truncated=False) == "collision_pedestrian"
-    # A collision outranks success in the same step (the env reports both only in penalty mode).
+    # The env reports contact and success in one step only where contact does not end episodes
+    # (penalty-only mode): the goal was reached, the contact is counted apart (contact_steps).
     both = {"collision": True, "collision_with": "static", "is_success": True}
-    assert outcome_of(both, terminated=True, truncated=False) == "collision_static"
+    assert outcome_of(both, terminated=True, truncated=False) == "success"
+    # Penalty-only mode again: a contact on the last step of a truncated episode is no collision end.
+    assert outcome_of(hit, terminated=False, truncated=True) == "timeout"
     assert outcome_of({"collision": False, "is_success": True}, True, False) == "success"
     assert outcome_of({"collision": False, "is_success": False}, False, True) == "timeout"
     with pytest.raises(ValueError, match="without success or collision"):
@@ -108,9 +111,13 @@ def test_bad_outcome_rejected():
 
 
 def test_csv_row_round_trip():
-    r = record("success", replans=3, final_distance=0.2)
+    r = record("success", replans=3, final_distance=0.2, contact_steps=4, plan_failures=2, plan_retries=1)
     row = {k: str(v) for k, v in r.row().items()}
     assert EpisodeRecord.from_row(row) == r
+    # The later columns come last, after the derived ones, and older files without them still load.
+    assert list(row)[-5:] == ["spl", "discomfort_frequency", "contact_steps", "plan_failures", "plan_retries"]
+    old = {k: v for k, v in row.items() if k not in ("contact_steps", "plan_failures", "plan_retries")}
+    assert EpisodeRecord.from_row(old).plan_retries == 0
 
 
 def test_path_length():

@@ -93,3 +93,67 @@ def test_bad_navigator_config_is_named():
         NavigatorConfig(via_spacing=0).validate()
     with pytest.raises(ConfigError, match=r"navigator\.map_size"):
         NavigatorConfig(map_size=(10.0, -1.0)).validate()
+
+
+def _walled_in_goal(nav: ViaPointNavigator) -> None:
+    """Replace the map with one where a closed ring of wall surrounds the goal (A* fails)."""
+    grid = nav.grid
+    ring = np.zeros(grid.shape, bool)
+    c = grid.world_to_cell(nav.goal[None])[0]
+    ring[c[0] - 12 : c[0] + 13, c[1] - 12 : c[1] + 13] = True
+    ring[c[0] - 8 : c[0] + 9, c[1] - 8 : c[1] + 9] = False
+    nav.grid = OccupancyGrid.from_occupied(ring, grid.config)
+
+
+def test_failed_plan_at_a_via_point_backs_off_and_moves_on():
+    """A* fails from the moment the first via-point is reached, and the robot stays there for
+    200 steps: the navigator hands out the next via-point of the old path at once, and retries
+    with waits that double up to retry_max_steps instead of running A* on every step."""
+    nav = navigator(via_spacing=2.0, check_every=1, retry_min_steps=1, retry_max_steps=16)
+    start, goal = np.array([0.0, 0.0, 0.0]), np.array([7.0, 0.0])
+    nav.reset(start, goal, free_scan())
+    old_vias = nav.vias.copy()
+    _walled_in_goal(nav)
+    pose = np.array([*nav.target, 0.0])
+    # Scans that see nothing new keep the ring (free readings only clear cells along the rays,
+    # and nothing lies between the robot and the ring but free space).
+    ranges = np.full(360, 0.5)
+    targets = []
+    for k in range(1, 201):
+        targets.append(nav.update(pose, ranges, t=float(k)).copy())
+    np.testing.assert_allclose(targets[0], old_vias[1])  # passed on at the first failure
+    assert nav.plan_failures == len(nav.events) - 1 and nav.plan_retries == nav.plan_failures - 1
+    steps = np.array([e.time for e in nav.events[1:]])
+    waits = np.diff(steps)
+    assert np.all(waits >= 1) and np.all(np.diff(waits) >= 0) and waits.max() == 16
+    # 1, 2, 4, 8, then every 16 steps: about 16 calls in 200 steps, not 200.
+    assert len(steps) <= 5 + 200 // 16
+
+
+def test_back_off_ends_with_a_found_path():
+    nav = navigator(via_spacing=1.0, check_every=1)
+    start, goal = np.array([0.0, 0.0, 0.0]), np.array([7.0, 0.0])
+    nav.reset(start, goal, free_scan())
+    free_grid = nav.grid
+    _walled_in_goal(nav)
+    pose = np.array([*nav.target, 0.0])
+    for k in range(1, 6):
+        nav.update(pose, np.full(360, 0.5), t=float(k))
+    assert nav.plan_failures >= 2
+    nav.grid = free_grid  # the ring turns out to have been a ghost
+    # Walking on along the old path: the next via-point reached after the back-off runs A*.
+    for k in range(6, 80):
+        nav.update(np.array([*nav.target, 0.0]), free_scan(), t=float(k))
+        if nav.events[-1].found:
+            break
+    assert nav.events[-1].found and nav.events[-1].reason == "reached" and nav._wait == 0
+    retries = nav.plan_retries
+    nav.update(np.array([*nav.target, 0.0]), free_scan(), t=100.0)  # a normal replan, not a retry
+    assert nav.events[-1].found and nav.plan_retries == retries
+
+
+def test_bad_back_off_config_is_named():
+    with pytest.raises(ConfigError, match=r"navigator\.retry_min_steps"):
+        NavigatorConfig(retry_min_steps=0).validate()
+    with pytest.raises(ConfigError, match=r"navigator\.retry_max_steps"):
+        NavigatorConfig(retry_min_steps=4, retry_max_steps=2).validate()

@@ -16,7 +16,15 @@ Replanning happens
   freshly inflated map (the path turned out blocked, e.g. by a wall first seen now).
 
 A failed plan keeps the previous path (or, before any, heads for the goal directly) and is
-counted in :attr:`ViaPointNavigator.plan_failures`; it never raises.
+counted in :attr:`ViaPointNavigator.plan_failures`; it never raises. A via-point reached when
+planning fails is passed all the same: the next via-point of the previous path becomes the
+target, so the robot goes on along the path it had instead of waiting at the point. After a
+failure A* backs off: the next call waits ``retry_min_steps`` control steps, and each further
+failure in a row doubles the wait up to ``retry_max_steps``; via-points reached meanwhile are
+passed without planning, and a blocked path waits for the retry. Calls made after a failure are
+counted in :attr:`ViaPointNavigator.plan_retries`. A robot stuck where A* cannot start (its cell
+inside the inflated obstacles) thus costs at most one A* call per ``retry_max_steps`` steps, not
+one per step. None of this changes an episode in which A* never fails.
 """
 
 from __future__ import annotations
@@ -46,6 +54,8 @@ class NavigatorConfig:
     cost_scaling: float = 5.0  # 1/m, decay of the graded cost (Nav2's cost_scaling_factor)
     graded_cost: bool = True  # False: only lethal cells, shortest paths hug the inflated obstacles
     cost_weight: float = 2.0  # weight of the graded cost in A*'s step cost (0: shortest path)
+    retry_min_steps: int = 1  # control steps before the first retry after a failed plan
+    retry_max_steps: int = 32  # longest wait between retries (the wait doubles per failure)
 
     def validate(self) -> NavigatorConfig:
         for name in ("resolution", "via_spacing", "reach_radius", "cost_scaling"):
@@ -58,6 +68,11 @@ class NavigatorConfig:
             raise ConfigError(f"navigator.map_size must be two positive lengths (m), got {self.map_size!r}")
         if self.check_every < 1:
             raise ConfigError(f"navigator.check_every must be >= 1, got {self.check_every!r}")
+        if self.retry_min_steps < 1:
+            raise ConfigError(f"navigator.retry_min_steps must be >= 1, got {self.retry_min_steps!r}")
+        if self.retry_max_steps < self.retry_min_steps:
+            raise ConfigError(f"navigator.retry_max_steps ({self.retry_max_steps!r}) must be >= "
+                              f"navigator.retry_min_steps ({self.retry_min_steps!r})")
         return self
 
 
@@ -66,7 +81,7 @@ class PlanEvent:
     """One planning call, for logs and figures."""
 
     time: float  # s, episode time
-    reason: str  # "start", "reached" or "blocked"
+    reason: str  # "start", "reached" or "blocked"; a retry after a failure keeps its own reason
     found: bool
     duration: float  # s, wall-clock time of the A* call with the costmap
     via_points: np.ndarray = field(repr=False)
@@ -97,6 +112,9 @@ class ViaPointNavigator:
         self.goal = np.asarray(goal, dtype=np.float64)
         self.events = []
         self.plan_failures = 0
+        self.plan_retries = 0
+        self._wait = 0  # control steps of the current back-off (0: the last plan succeeded)
+        self._retry_at = 0  # step count from which A* may run again
         self.path = np.asarray([pose[:2], self.goal], dtype=np.float64)
         self.vias = self.goal[None].copy()
         self._steps = 0
@@ -127,9 +145,11 @@ class ViaPointNavigator:
         self.grid.update(pose, ranges, self.scan.angles, self.scan.range_max)
         self._steps += 1
         final = len(self.vias) == 1
+        may_plan = self._steps >= self._retry_at
         if not final and np.hypot(*(self.target - pose[:2])) < self.config.reach_radius:
-            self._replan(pose, "reached", t)
-        elif self._steps % self.config.check_every == 0 and self._blocked(pose):
+            if not (may_plan and self._replan(pose, "reached", t)):
+                self._pass_via_point(pose)
+        elif may_plan and self._steps % self.config.check_every == 0 and self._blocked(pose):
             self._replan(pose, "blocked", t)
         return self.target
 
@@ -137,7 +157,17 @@ class ViaPointNavigator:
     def _costmap(self) -> Costmap:
         return Costmap.from_grid(self.grid, self.costmap_config)
 
-    def _replan(self, pose: np.ndarray, reason: str, t: float) -> None:
+    def _pass_via_point(self, pose: np.ndarray) -> None:
+        """Take the next via-point of the current path beyond reach (A* failed or backs off)."""
+        vias = self.vias[1:]
+        while len(vias) > 1 and np.hypot(*(vias[0] - pose[:2])) < self.config.reach_radius:
+            vias = vias[1:]
+        self.vias = vias
+
+    def _replan(self, pose: np.ndarray, reason: str, t: float) -> bool:
+        """Run A* from ``pose``; whether it found a path."""
+        if self._wait:
+            self.plan_retries += 1
         t0 = time.perf_counter()
         result = plan_path(self._costmap(), pose[:2], self.goal, self.planner_config)
         duration = time.perf_counter() - t0
@@ -148,9 +178,14 @@ class ViaPointNavigator:
             while len(vias) > 1 and np.hypot(*(vias[0] - pose[:2])) < self.config.reach_radius:
                 vias = vias[1:]
             self.vias = vias
+            self._wait = 0
         else:
             self.plan_failures += 1
+            c = self.config
+            self._wait = min(2 * self._wait, c.retry_max_steps) if self._wait else c.retry_min_steps
+            self._retry_at = self._steps + self._wait
         self.events.append(PlanEvent(t, reason, result.found, duration, self.vias.copy()))
+        return result.found
 
     def _blocked(self, pose: np.ndarray) -> bool:
         """Whether an occupied cell lies within the lethal radius of the rest of the path.
