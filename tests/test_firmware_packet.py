@@ -6,6 +6,7 @@ AVR toolchain and the Arduino core are installed.
 """
 
 import ctypes
+import os
 import re
 import shutil
 import subprocess
@@ -14,13 +15,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from sacnav.robot import packet
+from sacnav.robot import firmware, packet
 from sacnav.robot.motors import MotorConfig, MotorDriver
 
 ROOT = Path(__file__).resolve().parents[1]
 SKETCH = ROOT / "hardware" / "arduino" / "motor_node"
 HEADER = SKETCH / "motor_packet.h"
-ARDUINO = Path("/usr/share/arduino/hardware/arduino/avr")
 
 
 @pytest.fixture(scope="module")
@@ -168,6 +168,17 @@ def test_repeated_packet_does_not_feed_the_watchdog(lib):
     assert link.receive(data, 200) == packet.ERR_DUPLICATE
     assert link.output(249) == (1, (80, 80))
     assert link.output(250) == (0, (0, 0))
+    # A late retry of the same packet does not restart what the watchdog stopped; a new one does.
+    assert link.receive(data, 300) == packet.ERR_DUPLICATE
+    assert link.output(300) == (0, (0, 0))
+    assert link.receive(packet.encode_command(10, 80, 80), 310) == packet.OK
+    assert link.output(310) == (1, (80, 80))
+
+
+def test_first_packet_is_accepted_whatever_its_sequence_number(lib):
+    for seq in (0, 1, 255):
+        link = Link(lib)
+        assert link.receive(packet.encode_command(seq, 5, 5), 0) == packet.OK
 
 
 def test_watchdog_across_millis_wraparound(lib):
@@ -211,48 +222,19 @@ def test_driver_packets_are_accepted_by_the_firmware_logic(lib):
 
 
 # ---------------------------------------------------------------------- the sketch on the ATmega328P
-CORE_C = ["wiring.c", "wiring_digital.c", "wiring_analog.c", "hooks.c", "WInterrupts.c"]
-CORE_CPP = ["main.cpp", "Print.cpp", "abi.cpp", "new.cpp"]
-
-
-def avr_flags():
-    return ["-mmcu=atmega328p", "-DF_CPU=16000000L", "-DARDUINO=10807", "-DARDUINO_AVR_NANO", "-DARDUINO_ARCH_AVR",
-            "-Os", "-ffunction-sections", "-fdata-sections", f"-I{ARDUINO / 'cores/arduino'}",
-            f"-I{ARDUINO / 'variants/eightanaloginputs'}", f"-I{ARDUINO / 'libraries/Wire/src'}"]
-
-
-def run(cmd):
-    result = subprocess.run(cmd, capture_output=True, text=True)
-    assert result.returncode == 0, " ".join(map(str, cmd)) + "\n" + result.stderr
-    return result.stdout
-
-
-@pytest.mark.parametrize("defines", [[], ["-DMOTOR_NODE_SIDE=1", "-DMOTOR_CHANNELS=1", "-DMOTOR_HW_WATCHDOG=1",
-                                          "-DMOTOR_PWM_LIMIT=85"]], ids=["left", "right-1ch-wdt"])
-def test_sketch_compiles_for_atmega328p(tmp_path, defines):
-    missing = [t for t in ("avr-gcc", "avr-g++", "avr-size") if shutil.which(t) is None]
-    if missing or not (ARDUINO / "cores/arduino/Arduino.h").is_file():
-        pytest.skip(f"AVR toolchain or Arduino core missing ({', '.join(missing) or ARDUINO}); on Debian: "
-                    f"apt-get install gcc-avr avr-libc arduino-core-avr")
-    cpp = ["avr-g++", *avr_flags(), "-std=gnu++11", "-fno-exceptions", "-fno-threadsafe-statics", "-c"]
-    objects = []
-    # The sketch itself with warnings as errors; the core as it is.
-    sketch = tmp_path / "motor_node.o"
-    run([*cpp, "-Wall", "-Wextra", "-Werror", *defines, f"-I{SKETCH}", "-x", "c++", str(SKETCH / "motor_node.ino"),
-         "-o", str(sketch)])
-    objects.append(sketch)
-    sources = [(ARDUINO / "cores/arduino" / f, "c") for f in CORE_C] + [(ARDUINO / "cores/arduino" / f, "cpp")
-                                                                        for f in CORE_CPP]
-    sources += [(ARDUINO / "libraries/Wire/src/utility/twi.c", "c"), (ARDUINO / "libraries/Wire/src/Wire.cpp", "cpp")]
-    for src, kind in sources:
-        obj = tmp_path / (src.name + ".o")
-        if kind == "c":
-            run(["avr-gcc", *avr_flags(), "-std=gnu11", "-w", "-c", str(src), "-o", str(obj)])
-        else:
-            run([*cpp, "-w", str(src), "-o", str(obj)])
-        objects.append(obj)
-    elf = tmp_path / "motor_node.elf"
-    run(["avr-gcc", "-mmcu=atmega328p", "-Os", "-Wl,--gc-sections", "-o", str(elf), *map(str, objects), "-lm"])
-    text, data, bss = map(int, run(["avr-size", str(elf)]).splitlines()[1].split()[:3])
-    assert text + data <= 30720  # the Nano's flash, less the bootloader
-    assert data + bss <= 2048 - 512  # RAM, leaving room for the stack
+@pytest.mark.parametrize("options", [{}, {"side": 1, "channels": 1, "hw_watchdog": True, "pwm_limit": 85}],
+                         ids=["left", "right-1ch-wdt"])
+def test_sketch_compiles_for_atmega328p(options):
+    """The sketch (warnings as errors) with the Arduino core for the Nano; tests/test_firmware_avr.py
+    runs the result on an emulated ATmega328P."""
+    missing = firmware.missing_tools()
+    if missing:
+        message = (f"AVR toolchain or Arduino core missing ({', '.join(missing)}): `make hardware-tools` installs "
+                   f"{' '.join(firmware.AVR_PACKAGES)} with apt as root")
+        if os.environ.get("SACNAV_REQUIRE_AVR") == "1":
+            pytest.fail(message)
+        pytest.skip(message)
+    build = firmware.build_sketch(firmware.SketchOptions(**options))
+    assert build.hex.is_file() and build.elf.is_file()
+    assert build.flash <= firmware.FLASH_MAX  # the Nano's flash, less the bootloader
+    assert build.ram <= firmware.RAM_MAX - 512  # RAM, leaving room for the stack

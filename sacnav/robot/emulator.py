@@ -73,8 +73,8 @@ class EmulatorError(RuntimeError):
     """The emulator cannot be built or run, or the emulated firmware stopped."""
 
 
-class SimavrMissing(EmulatorError):
-    """simavr's development files (or gcc, pkg-config) are not installed."""
+class SimavrMissing(FileNotFoundError):
+    """simavr's development files, gcc or pkg-config (or the AVR toolchain) are not installed."""
 
 
 def missing_tools() -> list[str]:
@@ -425,6 +425,15 @@ class Board:
                 return later[0] if later else None
         return t0
 
+    def stopped_at(self, t0: float, side: int | None = None) -> float | None:
+        """The first time at or after ``t0`` at which both channels are stopped; ``None`` if not
+        up to now."""
+        wiring = WIRING[self._side(side)]
+        for t in [t0, *self.changes((wiring.in1, wiring.in2, wiring.in3, wiring.in4), t0, self.time)]:
+            if self.drive_at(t, side) == (0, 0):
+                return t
+        return None
+
     def _steady(self, pin: int, t0: float, t1: float) -> int:
         duty = self.duty(pin, t0, t1)
         return 1 if duty == 1.0 else 0 if duty == 0.0 else -1
@@ -585,26 +594,31 @@ class EmulatedMotorBus:
         return result
 
     def report(self, after_s: float = 0.3) -> list[str]:
-        """A summary: each board's counters (read over I2C), the command-to-pin latency, and the
-        motor outputs ``after_s`` after the last write."""
+        """A summary: each board's status (read over I2C 5 ms after the last write), the
+        command-to-pin latency, and the motor outputs ``after_s`` after the last write."""
         last = max((t.stop for _, t in self.transfers), default=self.boards["left"].time)
+        for board in self.boards.values():  # the loop takes the last packet in about 0.1 ms
+            board.run_until(max(board.time, last + 0.005))
+        statuses = {side: board.status() for side, board in self.boards.items()}
         for board in self.boards.values():
             board.run_until(max(board.time, last + after_s))
         lines = [f"emulated Nanos (simavr ATmega328P at 16 MHz, I2C at {self.boards['left'].i2c_hz // 1000} kHz):"]
         for side, board in self.boards.items():
-            status = board.status()
-            channels = board.channels(last + after_s - 0.05, last + after_s, board.side)
-            lines.append(f"  {side} 0x{board.address:02X}: {status.accepted} accepted and {status.rejected} rejected "
-                         f"packets, watchdog {'tripped' if status.watchdog_tripped else 'never tripped'}; "
-                         f"{after_s:g} s after the last write: drive A {channels[0].drive:+.3f}, B "
-                         f"{channels[1].drive:+.3f}")
+            status = statuses[side]
+            written = sum(1 for s, _ in self.transfers if s == side)
+            a, b = board.channels(last + after_s - 0.05, last + after_s, board.side)
+            lines.append(f"  {side} 0x{board.address:02X}: {written} packets written; status: last seq "
+                         f"{status.last_seq}, accepted {status.accepted} (mod 256), rejected {status.rejected}, "
+                         f"watchdog {'tripped' if status.watchdog_tripped else 'never tripped'}; {after_s:g} s after "
+                         f"the last write: drive A {a.drive:+.3f}, B {b.drive:+.3f}")
         latencies = self.latencies()
         if latencies:
             first = [1e6 * f for _, f, _ in latencies]
             settled = [1e6 * s for _, _, s in latencies]
-            lines.append(f"  command to pin: first change median {statistics.median(first):.0f} us (max "
-                         f"{max(first):.0f}), settled median {statistics.median(settled):.0f} us (max "
-                         f"{max(settled):.0f}) over {len(latencies)} commands that changed the outputs")
+            lines.append(f"  command STOP to the first motor-pin change: median {statistics.median(first):.0f} us "
+                         f"(max {max(first):.0f}); to the last (a new duty takes effect at the PWM timer's next "
+                         f"update): median {statistics.median(settled):.0f} us (max {max(settled):.0f}); over "
+                         f"{len(latencies)} commands that changed the outputs")
         return lines
 
 
@@ -713,7 +727,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         trials = int(value)
     try:
         require_tools()
-    except SimavrMissing as err:
+    except FileNotFoundError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
     return _figures(trials)

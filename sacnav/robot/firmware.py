@@ -44,7 +44,7 @@ CPP_FLAGS = ["-std=gnu++11", "-fpermissive", "-fno-exceptions", "-fno-threadsafe
 LINK_FLAGS = ["-mmcu=" + MCU, "-Os", "-g", "-flto", "-fuse-linker-plugin", "-Wl,--gc-sections"]
 
 
-class ToolchainMissing(RuntimeError):
+class ToolchainMissing(FileNotFoundError):
     """The AVR compiler or the Arduino core is not installed."""
 
 

@@ -24,6 +24,7 @@ re-raised). No PWM outside the calibration's limit is ever sent: the calibration
 the motor driver refuses anything beyond its limit.
 
     python -m sacnav.robot policy=policy.npz dry_run=true                     # fake bus, recorded scans
+    python -m sacnav.robot policy=policy.npz dry_run=true motor_bus=emulated  # the firmware on emulated Nanos
     python -m sacnav.robot policy=policy.onnx calibration=calib.json goal=[2.0,0.5] lidar.port=/dev/ttyUSB0
 """
 
@@ -40,7 +41,7 @@ from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
@@ -62,6 +63,9 @@ from sacnav.robot.lidar import (
 )
 from sacnav.robot.motors import FakeI2CBus, MotorConfig, MotorDriver
 from sacnav.sim.kinematics import action_to_wheels, body_velocity
+
+if TYPE_CHECKING:
+    from sacnav.robot.emulator import EmulatedMotorBus
 
 DEFAULT_RECORDING = "hardware/data/sim_scans_two_rooms.npz"
 DEFAULT_CALIBRATION = "hardware/data/pwm_calibration_synthetic.json"
@@ -104,6 +108,7 @@ class SafetyConfig:
 
 
 POSE_SOURCES = ("odometry", "replay")
+MOTOR_BUSES = ("fake", "emulated")
 
 
 @dataclass
@@ -117,6 +122,7 @@ class RuntimeConfig:
     log_dir: str = "outputs/robot"  # each run writes steps.csv and run.json in a new folder here
     pose: str | None = None  # odometry (robot default) or replay (dry-run default)
     dry_run: bool = False  # fake motor bus and recorded scans instead of the hardware
+    motor_bus: str = "fake"  # dry run: fake (records packets) or emulated (the firmware on simavr, hardware/README.md)
     recording: str = DEFAULT_RECORDING  # dry run: the scans (and poses, goal) to replay
     realtime: bool = False  # dry run: pace steps by the wall clock (the robot always does)
     quiet: bool = False  # no line per step on the terminal
@@ -138,6 +144,11 @@ class RuntimeConfig:
                 raise ConfigError(f"goal must be two finite numbers [x, y] in m, got {self.goal!r}")
         if self.pose is not None and self.pose not in POSE_SOURCES:
             raise ConfigError(f"unknown pose {self.pose!r}; valid choices: {', '.join(POSE_SOURCES)}")
+        if self.motor_bus not in MOTOR_BUSES:
+            raise ConfigError(f"unknown motor_bus {self.motor_bus!r}; valid choices: {', '.join(MOTOR_BUSES)}")
+        if self.motor_bus != "fake" and not self.dry_run:
+            raise ConfigError(f"motor_bus={self.motor_bus} is for dry runs (dry_run=true); the robot drives its I2C "
+                              f"buses")
         if not isinstance(self.max_steps, int) or self.max_steps < 0:
             raise ConfigError(f"max_steps must be an integer >= 0, got {self.max_steps!r}")
         self.lidar.validate()
@@ -525,7 +536,7 @@ class Assembly:
     """A loop with its parts, as :func:`build` wires them (the fakes are exposed for checks)."""
 
     loop: ControlLoop
-    bus: FakeI2CBus | None
+    bus: FakeI2CBus | EmulatedMotorBus | None
     recording: Recording | None
 
     def close(self) -> None:
@@ -554,7 +565,13 @@ def build(config: RuntimeConfig, echo: Callable[[str], None] | None = None) -> A
         clock: Clock = RealClock() if config.realtime else FakeClock()
         recording = Recording.load(_repo_file(config.recording) if config.recording == DEFAULT_RECORDING
                                    else config.recording)
-        motors, bus = MotorDriver.fake(motor_config, clock.now)
+        if config.motor_bus == "emulated":
+            from sacnav.robot.emulator import EmulatedMotorBus
+
+            bus = EmulatedMotorBus(motor_config, clock.now)
+            motors = bus.driver()
+        else:
+            motors, bus = MotorDriver.fake(motor_config, clock.now)
         scans: ScanSource = ReplayScanSource(recording, clock.now)
         mount = recording.mount()
         goal = config.goal if config.goal is not None else recording.goal
@@ -599,10 +616,11 @@ usage: python -m sacnav.robot policy=FILE [calibration=FILE] [goal=[x,y]] [dry_r
 Runs an exported policy (python -m sacnav.export) on the robot, or with dry_run=true on a fake
 motor bus and a recorded scan file (default hardware/data/sim_scans_two_rooms.npz, with its poses
 and goal). Keys (see sacnav/robot/runtime.py RuntimeConfig): policy, calibration, goal, max_steps,
-log_dir, pose (odometry|replay), dry_run, recording, realtime, quiet, lidar.port, lidar.baudrate,
-lidar.scan_type, lidar.mount.{yaw_deg,clockwise,x,y}, motors.{left_bus,right_bus,left_address,
-right_address,pwm_limit,write_retries}, safety.{max_scan_age_s,min_valid_returns,min_quality,
-bad_input_timeout_s,startup_timeout_s,resend_interval_s}."""
+log_dir, pose (odometry|replay), dry_run, motor_bus (fake|emulated: the firmware on emulated Nanos),
+recording, realtime, quiet, lidar.port, lidar.baudrate, lidar.scan_type,
+lidar.mount.{yaw_deg,clockwise,x,y}, motors.{left_bus,right_bus,left_address,right_address,pwm_limit,
+write_retries}, safety.{max_scan_age_s,min_valid_returns,min_quality,bad_input_timeout_s,
+startup_timeout_s,resend_interval_s}."""
 
 
 def _main(args: dict[str, Any]) -> int:
@@ -629,8 +647,10 @@ def _main(args: dict[str, Any]) -> int:
     if bus is not None:
         pwm = np.array([c[1] for a in (config.motors.left_address, config.motors.right_address)
                         for c in bus.commands(a)])
-        print(f"fake bus: {len(bus.writes)} packets, PWM from {pwm.min():+d} to {pwm.max():+d} "
-              f"(limit +-{max(loop.calibration.limits)})")
+        print(f"{'fake' if isinstance(bus, FakeI2CBus) else 'emulated'} bus: {len(bus.writes)} packets, PWM from "
+              f"{pwm.min():+d} to {pwm.max():+d} (limit +-{max(loop.calibration.limits)})")
+        if not isinstance(bus, FakeI2CBus):
+            print("\n".join(bus.report()))
     print(f"log: {result.log_dir}/steps.csv")
     return result.exit_code
 

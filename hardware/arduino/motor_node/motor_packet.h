@@ -18,9 +18,9 @@
  *
  * A packet is accepted when its length, type, CRC and PWM range are right and its sequence number
  * differs from the last accepted one (a repeated packet, e.g. a bus retry, does not count as a
- * fresh command and does not feed the watchdog). The motors run only while the last accepted
- * packet is younger than MOTOR_WATCHDOG_MS; after that they stop and stay stopped until the next
- * accepted packet.
+ * fresh command and does not feed the watchdog, nor does it restart motors the watchdog stopped).
+ * The motors run only while the last accepted packet is younger than MOTOR_WATCHDOG_MS; after that
+ * they stop and stay stopped until the next accepted packet.
  *
  * Status packet, MOTOR_STATUS_SIZE = 6 bytes, returned on an I2C read:
  *
@@ -71,6 +71,7 @@ typedef struct {
     uint8_t watchdog;      /* 1 once the watchdog has stopped the motors */
     uint8_t accepted;      /* accepted commands, mod 256 */
     uint8_t rejected;      /* rejected packets, saturating */
+    uint8_t seen;          /* 1 once a command was accepted: last_seq is meaningful */
 } motor_link_t;
 
 /* CRC-8/SMBUS over len bytes. */
@@ -128,6 +129,7 @@ MOTOR_PACKET_API void motor_link_init(motor_link_t *link) {
     link->watchdog = 0;
     link->accepted = 0;
     link->rejected = 0;
+    link->seen = 0;
 }
 
 /* Take a received packet at time now_ms. A valid packet with a new sequence number becomes the
@@ -140,12 +142,13 @@ MOTOR_PACKET_API int motor_link_receive(motor_link_t *link, const uint8_t *buf, 
         if (link->rejected < 255) link->rejected++;
         return result;
     }
-    if (link->has_command && seq == link->last_seq) return MOTOR_ERR_DUPLICATE;
+    if (link->seen && seq == link->last_seq) return MOTOR_ERR_DUPLICATE;
     link->pwm[0] = pwm[0];
     link->pwm[1] = pwm[1];
     link->last_seq = seq;
     link->last_ms = now_ms;
     link->has_command = 1;
+    link->seen = 1;
     link->accepted++;
     return MOTOR_OK;
 }
