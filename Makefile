@@ -6,7 +6,8 @@ BIN := $(VENV)/bin
 # Pinned so that pip takes the local CPU wheel instead of a multi-GB CUDA build.
 TORCH_PIN ?= torch==2.13.0
 
-.PHONY: setup train demo test lint bench-env bench-sac bench-planner robot-dry-run clean
+.PHONY: setup train demo test lint bench-env bench-sac bench-planner hardware-tools firmware bench-firmware \
+	robot-dry-run clean
 
 $(BIN)/activate:
 	$(PYTHON) -m venv $(VENV)
@@ -25,7 +26,12 @@ train: setup
 demo: setup
 	$(BIN)/python -m sacnav.demo
 
-test: setup
+# The AVR toolchain, Arduino core and simavr for the firmware tests: installed with apt when missing
+# and run as root; elsewhere a warning, and those tests skip (hardware/README.md).
+hardware-tools:
+	@bash hardware/scripts/install_hardware_tools.sh
+
+test: setup hardware-tools
 	$(BIN)/python -m ruff check .
 	$(BIN)/python -m pytest -n 2
 
@@ -42,13 +48,23 @@ bench-sac: setup
 bench-planner: setup
 	$(BIN)/python benchmarks/planner.py
 
+# The motor firmware for both Nanos (build/avr/), and its figures on the emulated ATmega328P.
+firmware: setup hardware-tools
+	$(BIN)/python -m sacnav.robot.firmware
+
+bench-firmware: setup hardware-tools
+	$(BIN)/python -m sacnav.robot.emulator
+
 # The newest training run's best checkpoint, unless CHECKPOINT=path/to/best.pt is given.
 CHECKPOINT ?= $(lastword $(sort $(wildcard outputs/train/*/*/checkpoints/best.pt)))
 
-robot-dry-run: setup
+# MOTOR_BUS=emulated: the firmware on two emulated Nanos instead of the fake bus.
+MOTOR_BUS ?= fake
+
+robot-dry-run: setup $(if $(filter emulated,$(MOTOR_BUS)),hardware-tools)
 	@test -n "$(CHECKPOINT)" || { echo "no checkpoint: run make train first, or pass CHECKPOINT=path/to/best.pt"; exit 2; }
 	$(BIN)/python -m sacnav.export checkpoint=$(CHECKPOINT) format=npz out=outputs/robot/policy.npz
-	$(BIN)/python -m sacnav.robot policy=outputs/robot/policy.npz dry_run=true
+	$(BIN)/python -m sacnav.robot policy=outputs/robot/policy.npz dry_run=true motor_bus=$(MOTOR_BUS)
 
 clean:
-	rm -rf $(VENV) outputs multirun .pytest_cache
+	rm -rf $(VENV) outputs multirun .pytest_cache build/avr

@@ -675,44 +675,94 @@ def latency_trials(board: Board, commands: Sequence[tuple[int, int]]) -> list[tu
     return result
 
 
+def _stats(values: Sequence[float], scale: float, unit: str, digits: int = 1) -> str:
+    v = sorted(scale * x for x in values)
+    return (f"min {v[0]:.{digits}f} {unit}, median {statistics.median(v):.{digits}f} {unit}, max {v[-1]:.{digits}f} "
+            f"{unit} (n = {len(v)})")
+
+
+def _runtime_figures() -> None:
+    """The 5 Hz control loop on the committed recording, a seeded random policy, two boards."""
+    import itertools
+    import math
+
+    import numpy as np
+
+    from sacnav.config import env_config_from_dict
+    from sacnav.envs.observation import ObservationBuilder
+    from sacnav.robot.calibration import PwmCalibration
+    from sacnav.robot.exported import NumpyPolicy, PolicyMetadata
+    from sacnav.robot.lidar import Recording, ReplayScanSource
+    from sacnav.robot.runtime import DEFAULT_CALIBRATION, DEFAULT_RECORDING, ControlLoop, FakeClock, ReplayPose
+
+    env = env_config_from_dict({"world": "two_rooms", "control_hz": 5})
+    rng = np.random.default_rng(0)
+    sizes = [ObservationBuilder.from_env_config(env).size, 32, 16]
+    trunk = [(rng.normal(0, 1 / math.sqrt(a), (b, a)), rng.normal(0, 0.1, b)) for a, b in itertools.pairwise(sizes)]
+    head = (0.5 * rng.normal(0, 1 / math.sqrt(sizes[-1]), (4, sizes[-1])), np.array([1.0, 0.0, 0.0, 0.0]))
+    limit = env.robot.max_wheel_speed
+    policy = NumpyPolicy(trunk, head, PolicyMetadata(sizes[0], 2, sizes[1:], [-limit] * 2, [limit] * 2, env))
+    recording = Recording.load(fw.REPO / DEFAULT_RECORDING)
+    calibration = PwmCalibration.load(fw.REPO / DEFAULT_CALIBRATION)
+    clock = FakeClock()
+    bus = EmulatedMotorBus(MotorConfig(pwm_limit=max(calibration.limits)), clock.now)
+    scans = ReplayScanSource(recording, clock.now)
+    loop = ControlLoop(policy, calibration, bus.driver(), scans, ReplayPose(recording.poses, lambda: scans.index),
+                       recording.goal, recording.mount(), None, clock)
+    wall = time.perf_counter()
+    result = loop.run()
+    wall = time.perf_counter() - wall
+    latencies = bus.latencies()
+    print(f"runtime: {result.steps} steps at 5 Hz ({result.duration_s:.1f} s simulated, {wall:.1f} s wall for both "
+          f"boards), {len(bus.writes)} packets; command STOP to the first motor-pin change "
+          f"{_stats([f for _, f, _ in latencies], 1e6, 'us', 0)}; to the last "
+          f"{_stats([x for _, _, x in latencies], 1e6, 'us', 0)}")
+    print("\n".join(bus.report()[1:3]))
+
+
 def _figures(trials: int) -> int:
     import platform
 
     cpu = next((line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines()
                 if line.startswith("model name")), platform.processor() or "unknown CPU")
-    print(f"host: {cpu}; {fw._compiler_version()}; simavr "
-          f"{subprocess.run(['pkg-config', '--modversion', 'simavr'], capture_output=True, text=True).stdout.strip()}")
+    simavr = subprocess.run(["pkg-config", "--modversion", "simavr"], capture_output=True, text=True).stdout.strip()
+    print(f"host: {cpu}; {fw._compiler_version()}; simavr {simavr}")
     builds = [build_sketch(SketchOptions(side=side)) for side in (0, 1)]
     for build in builds:
         print(f"{build.options.label()}: flash {build.flash} bytes (.text {build.text} + .data {build.data}) of "
-              f"{fw.FLASH_MAX}, RAM {build.ram} bytes (.data + .bss {build.bss}) of {fw.RAM_MAX}")
+              f"{fw.FLASH_MAX}, RAM {build.ram} bytes (.data {build.data} + .bss {build.bss}) of {fw.RAM_MAX}")
     for build in builds:
-        board = Board(build)
-        booted = board.boot()
-        wall = time.perf_counter()
-        delays = watchdog_trials(board, trials, seed=build.options.side)
-        wall = time.perf_counter() - wall
-        ms = sorted(1e3 * d for d in delays)
-        print(f"{build.options.label()}: boot to I2C ready {1e3 * booted:.2f} ms; watchdog stop after the last valid "
-              f"packet over {trials} trials: min {ms[0]:.3f} ms, median {statistics.median(ms):.3f} ms, max "
-              f"{ms[-1]:.3f} ms; emulation {board.time / wall:.1f} simulated s per wall s")
-        pwm = [(100, -100), (-100, 100), (0, 0), (100, -100), (50, -50), (200, -200), (-30, 30), (0, 0)] * 4
-        lat = latency_trials(board, pwm)
-        first = sorted(1e6 * f for f, _ in lat)
-        settled = sorted(1e6 * s for _, s in lat)
-        print(f"{build.options.label()}: command STOP to first pin change over {len(lat)} commands: min "
-              f"{first[0]:.1f} us, median {statistics.median(first):.1f} us, max {first[-1]:.1f} us; to the new duty "
-              f"in effect: median {statistics.median(settled):.1f} us, max {settled[-1]:.1f} us; one 7-byte write "
-              f"takes {1e6 * (board.last_transfer().stop - board.last_transfer().start):.1f} us at "
-              f"{board.i2c_hz // 1000} kHz")
+        label = build.options.label()
         wiring = WIRING[build.options.side]
-        board.send(200, 100, 100)
+        board = Board(build)
+        print(f"{label}: I2C slave ready {1e3 * board.boot():.2f} ms after power-on")
+        delays = watchdog_trials(board, trials, seed=build.options.side)
+        print(f"{label}: watchdog, last valid packet's STOP to both channels stopped: {_stats(delays, 1e3, 'ms', 3)}")
+        mixed = [(100, -100), (-100, 100), (0, 0), (100, -100), (50, -50), (200, -200), (-30, 30), (0, 0)] * 8
+        flips = [(100, -100), (-100, 100)] * 16
+        first = [f for f, _ in latency_trials(board, flips)]
+        print(f"{label}: command STOP to the first pin change, direction reversals: {_stats(first, 1e6, 'us')}")
+        settled = [s for _, s in latency_trials(board, mixed)]
+        print(f"{label}: command STOP to the new duty in effect, mixed commands: {_stats(settled, 1e6, 'us')}")
+        transfer = board.last_transfer()
+        print(f"{label}: one 7-byte command write at {board.i2c_hz // 1000} kHz: "
+              f"{1e6 * (transfer.stop - transfer.start):.1f} us, longest clock stretch "
+              f"{1e6 * board.max_stretch:.1f} us")
+        board.send(77, 100, 100)
         t0 = board.time + 0.01
-        board.run_until(t0 + 0.0612)
-        print(f"{build.options.label()}: duty at PWM 100 over 61.2 ms, bench model vs simavr's own pin: ENA pin "
-              f"{wiring.en_a} {board.duty(wiring.en_a, t0, t0 + 0.0612):.4f} vs "
-              f"{board.raw_duty(wiring.en_a, t0, t0 + 0.0612):.4f}, ENB pin {wiring.en_b} "
-              f"{board.duty(wiring.en_b, t0, t0 + 0.0612):.4f} vs {board.raw_duty(wiring.en_b, t0, t0 + 0.0612):.4f}")
+        t1 = t0 + 0.0612  # 30 periods of Timer1, 60 of Timer0 (less a fraction)
+        board.run_until(t1)
+        print(f"{label}: PWM 100 over 61.2 ms, bench model vs simavr's own pin waveform: ENA pin {wiring.en_a} "
+              f"{board.duty(wiring.en_a, t0, t1):.4f} vs {board.raw_duty(wiring.en_a, t0, t1):.4f}, ENB pin "
+              f"{wiring.en_b} {board.duty(wiring.en_b, t0, t1):.4f} vs {board.raw_duty(wiring.en_b, t0, t1):.4f}")
+        wall = time.perf_counter()
+        start = board.time
+        for seq in range(100):  # 10 s at the runtime's 10 Hz of packets
+            board.send(seq, 60, 60)
+            board.run_for(0.1)
+        wall = time.perf_counter() - wall
+        print(f"{label}: emulation speed {(board.time - start) / wall:.1f} simulated s per wall s (one board)")
+    _runtime_figures()
     return 0
 
 
