@@ -204,9 +204,9 @@ def test_report_from_fixture_results(tmp_path):
     for seed in study.seeds:
         # sin/cos clearly ahead of the angle; the claim 3 arms indistinguishable.
         _fake_run(run_dir(tmp_path, study, "claim1/setup2_sincos_decoupled", seed), b1, 4,
-                  list(np.clip([0.3, 0.5, 0.7, 0.8, *rng.normal(0, 0.03, 4)], 0, 1)), 20.0)
+                  list(np.clip(np.array([0.3, 0.5, 0.7, 0.8]) + rng.normal(0, 0.03, 4), 0, 1)), 20.0)
         _fake_run(run_dir(tmp_path, study, "claim1/setup1_angle_decoupled", seed), b1, 4,
-                  list(np.clip([0.0, 0.1, 0.05, 0.2, *rng.normal(0, 0.03, 4)], 0, 1)), 20.0)
+                  list(np.clip(np.array([0.0, 0.1, 0.05, 0.2]) + rng.normal(0, 0.03, 4), 0, 1)), 20.0)
     b3 = study.claims["claim3"].budget
     for seed in study.seeds:
         for arm in ("claim3/action_freq_5hz", "claim3/action_freq_20hz"):
