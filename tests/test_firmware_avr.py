@@ -273,6 +273,18 @@ def test_a_board_ignores_other_addresses(build):
     assert board.drive_at(board.time) == (0, 0)
 
 
+@pytest.mark.xfail(strict=True, raises=OSError, reason="Arduino's Wire (twi.c) answers a refused byte (TWSR 0x88) "
+                   "with TWEA=0, which leaves the slave ignoring its own address until reset; the Jetson never "
+                   "writes more than 7 bytes, and the watchdog stops the motors of a deaf board")
+def test_the_board_still_answers_after_an_oversized_write(build):
+    board = boot(build, side=0)
+    with pytest.raises(OSError) as err:
+        board.write(0x08, bytes(40))  # Wire's buffer holds 32 bytes: the 34th is refused
+    assert err.value.errno == errno.EREMOTEIO
+    board.run_for(0.01)
+    board.write(0x08, packet.encode_command(1, 10, 10))  # ENXIO: nobody acknowledges 0x08 any more
+
+
 # ---------------------------------------------------------------------- the watchdog
 @pytest.mark.parametrize("side", [0, 1])
 def test_watchdog_stops_the_motors_250_ms_after_the_last_valid_packet(build, side):

@@ -9,13 +9,14 @@
  * millis() and therefore the firmware's watchdog). What this file adds, because simavr 1.6 (Debian
  * 12) lacks it:
  *
- *  - The TWI in slave mode. simavr 1.6's TWI is a master with a partial slave: it never reports
- *    0x60 (own SLA+W received) before the first data byte, cannot send a second byte in slave
- *    transmitter mode (no 0xB8), and takes the slave ISR's TWDR/TWCR writes for a master sending an
- *    address. So this bench replaces the TWCR write handler and drives TWSR, TWDR and the TWI
- *    interrupt itself, following the datasheet's slave receiver (0x60, 0x80/0x88, 0xA0) and slave
- *    transmitter (0xA8, 0xB8, 0xC0, 0xC8) status sequences, with the bus at a fixed SCL frequency
- *    and clock stretching while TWINT is set.
+ *  - The TWI in slave mode. simavr 1.6's TWI is a master with a partial slave: a write never
+ *    reports 0x60 (own SLA+W received), its STOP gives 0xA8 instead of 0xA0, so Wire's receive
+ *    callback never runs, and a read sends one byte only (no 0xB8); see simavr_twi_probe.c. Its
+ *    TWCR handler would also take the slave ISR's TWDR/TWCR writes for master operation. So this
+ *    bench replaces the TWCR write handler and drives TWSR, TWDR and the TWI interrupt itself,
+ *    following the datasheet's slave receiver (0x60, 0x80/0x88, 0xA0) and slave transmitter (0xA8,
+ *    0xB8, 0xC0, 0xC8) status sequences, with the bus at a fixed SCL frequency and clock stretching
+ *    while TWINT is set.
  *  - The output-compare pins. simavr 1.6 has no phase-correct PWM (WGM 1), which the Arduino core
  *    uses for Timer1 (pins 9, 10) and Timer2 (pins 3, 11). Each pin's level is therefore computed
  *    from the registers the firmware wrote (DDR, PORT, TCCRnA/B, OCRnx) by the datasheet's rules:
@@ -23,7 +24,11 @@
  *    latched at TOP), non-inverting or inverting. Timer0's fast PWM is also emulated by simavr
  *    itself, and its raw pin waveform is kept (bench_raw_duty) to cross-check this model.
  *
- * Times are in CPU cycles since power-on (16 per microsecond), monotonic across resets.
+ * Not modelled: the TWI as master (the firmware never is one), general-call addresses, TCNT writes
+ * (the PWM phase runs from the timer's clock start), and Timer1's 9/10-bit and ICR/OCR-topped modes
+ * (a pin in an unmodelled mode reads as an error, not as a level).
+ *
+ * Times are in CPU cycles since power-on (16 per microsecond); simavr keeps counting across resets.
  */
 #include <stdarg.h>
 #include <stdint.h>
@@ -96,7 +101,6 @@ static int vec_push(vec_t *v, const void *item) {
 typedef struct bench_t {
     avr_t *avr;
     avr_twi_t *twi;
-    uint64_t base;          /* cycles lost by resets (simavr keeps avr->cycle, this is a guard) */
     uint32_t bit_cycles;    /* one SCL period */
     uint64_t stretch_limit; /* longest clock stretch before a transfer fails, cycles */
     uint8_t regs[256];      /* last seen values of WATCHED */
@@ -135,7 +139,7 @@ int bench_log(char *out, int size) {
 }
 
 /* ------------------------------------------------------------------ time */
-static uint64_t now(bench_t *b) { return b->base + b->avr->cycle; }
+static uint64_t now(bench_t *b) { return b->avr->cycle; }  /* simavr 1.6 keeps counting across resets */
 
 uint64_t bench_cycle(bench_t *b) { return now(b); }
 uint32_t bench_frequency(bench_t *b) { return b->avr->frequency; }

@@ -249,7 +249,7 @@ class Board:
 
     @property
     def address(self) -> int | None:
-        """The 7-bit address the firmware set (TWAR), ``None`` before it did."""
+        """The 7-bit address the firmware answers (TWAR), ``None`` while it answers none."""
         lib, h = self._lib, self._handle()
         return lib.bench_twi_address(h) if lib.bench_twi_ready(h) else None
 
@@ -308,7 +308,8 @@ class Board:
             return address
         own = self.address
         if own is None:
-            raise EmulatorError("the firmware has not set its I2C address yet: boot() the board first")
+            raise EmulatorError("the firmware does not acknowledge any I2C address now (TWI off, TWEA clear or no "
+                                "address set); boot() the board first")
         return own
 
     def _check(self, rc: int, address: int, what: str) -> None:
