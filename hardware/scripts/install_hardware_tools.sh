@@ -13,8 +13,11 @@ done
 [ ${#missing[@]} -eq 0 ] && exit 0
 
 fail() {
+    if [ "${SACNAV_REQUIRE_AVR:-0}" = 1 ]; then
+        echo "hardware-tools: $1; SACNAV_REQUIRE_AVR=1 says the firmware tests must run" >&2
+        exit 1
+    fi
     echo "hardware-tools: $1; the AVR firmware tests will skip" >&2
-    [ "${SACNAV_REQUIRE_AVR:-0}" = 1 ] && exit 1
     exit 0
 }
 
