@@ -24,6 +24,7 @@ ENCODER_SOURCES = ("previous_action", "wheel_speed")
 GOAL_FRAMES = ("robot", "world")
 ACTION_MODES = ("decoupled", "coupled")
 REWARD_MODES = ("eq4_6", "eq4_7", "eq4_8")
+COLLISION_MODES = ("fixed", "discounted")
 PEDESTRIAN_MODELS = ("random_walk", "social_force")
 
 
@@ -99,6 +100,9 @@ class ObservationConfig:
     goal_frame: str = "robot"
     lidar: bool = True
     frame_stack: int = 4
+    # Divide the metre- and rad/s-valued entries (goal offset and lidar bins by lidar.range_max,
+    # encoders by robot.max_wheel_speed) so that every input is of order one, next to sin and cos.
+    scale: bool = False
 
 
 @dataclass
@@ -144,6 +148,15 @@ class RewardConfig:
     # episodes on contact; without it, ending an episode early would dodge the remaining
     # negative distance rewards and crashing would pay.
     collision_reward: float = -1000.0
+    # How a collision that ends the episode is charged. "fixed": collision_reward. "discounted":
+    # collision_reward - distance_weight * d / (1 - discount), with d the distance to the goal
+    # (m) when it happens: what staying at distance d for ever would cost under the agent's
+    # discount, so that ending an episode in a crash never beats hovering, however far the goal.
+    collision_mode: str = "fixed"
+    discount: float = 0.995  # the agent's gamma (presets set it to ${agent.gamma})
+    # Reaching an intermediate via-point (task.via_point_spacing > 0) pays this; the episode goes
+    # on towards the next one. None: terminal_reward.
+    via_point_reward: float | None = None
     # Added on every control step with contact when contact does not end the episode
     # (task.terminate_on_collision=false), in every mode: without it eq4_6 and eq4_7 would let the
     # robot lean on walls for free. Ten contact steps cost one collision_reward.
@@ -185,6 +198,13 @@ class TaskConfig:
     start_clearance: float = 0.15  # m, free space around the robot's circle at start and goal
     max_episode_steps: int = 800
     terminate_on_collision: bool = True
+    # Planner in the loop (0: off): at reset, A* on the true map (walls and furniture inflated by
+    # the robot's circumscribed radius) from start to goal is cut into via-points this far apart
+    # along the path (m), as the navigator does on the robot; the policy observes, and the
+    # distance reward measures, the current via-point, which advances when the robot comes within
+    # via_point_reach. Only the last one ends the episode.
+    via_point_spacing: float = 0.0
+    via_point_reach: float = 0.5  # m, as navigator.reach_radius
 
 
 @dataclass
@@ -235,6 +255,9 @@ class EnvConfig:
         _choice("observation.goal_frame", self.observation.goal_frame, GOAL_FRAMES)
         _choice("action.mode", self.action.mode, ACTION_MODES)
         _choice("reward.mode", self.reward.mode, REWARD_MODES)
+        _choice("reward.collision_mode", self.reward.collision_mode, COLLISION_MODES)
+        if not 0.0 < self.reward.discount < 1.0:
+            raise ConfigError(f"reward.discount must be in (0, 1), got {self.reward.discount!r}")
         _choice("pedestrians.model", self.pedestrians.model, PEDESTRIAN_MODELS)
         for key in ("control_hz", "physics_hz"):
             _positive(key, getattr(self, key))
@@ -280,6 +303,10 @@ class EnvConfig:
         _positive("task.goal_tolerance", t.goal_tolerance)
         if t.max_episode_steps < 1:
             raise ConfigError(f"task.max_episode_steps must be >= 1, got {t.max_episode_steps!r}")
+        if not (isinstance(t.via_point_spacing, (int, float)) and t.via_point_spacing >= 0):
+            raise ConfigError(f"task.via_point_spacing must be >= 0 (0: off), got {t.via_point_spacing!r}")
+        if t.via_point_spacing:
+            _positive("task.via_point_reach", t.via_point_reach)
         gmin, gmax = t.goal_distance
         if not 0 <= gmin <= gmax:
             raise ConfigError(f"task.goal_distance must be (min, max) with 0 <= min <= max, got {t.goal_distance!r}")

@@ -16,6 +16,7 @@ of pushing it (:class:`~sacnav.sim.physics.PhysicsWorld`), so they cannot squeez
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Any
 
 import gymnasium as gym
@@ -113,6 +114,8 @@ class SkidSteerNavEnv(gym.Env):
         self.prev_action = np.zeros(2)
         self.wheels = np.zeros(2)
         self.trajectory = [layout.start.copy()]
+        self.via_points = self._plan_via_points(layout)
+        self._via_index = 0
         pose = self.physics.pose
         self.ranges = self._scan(pose)
         obs = self.observations.reset(self._frame(pose))
@@ -151,19 +154,27 @@ class SkidSteerNavEnv(gym.Env):
         pose = physics.pose
         self.trajectory.append(pose)
         self.ranges = self._scan(pose)
-        distance = float(np.hypot(*(self.layout.goal - pose[:2])))
+        # The reward measures the distance to what the policy steers for: the goal, or with the
+        # planner in the loop the current via-point.
+        distance = float(np.hypot(*(self.target - pose[:2])))
         collided = "pedestrian" if physics.contact_pedestrian else ("static" if physics.contact_static else None)
         self.contact_steps += collided is not None
+        final = self._via_index == len(self.via_points) - 1
+        tolerance = cfg.task.goal_tolerance if final else cfg.task.via_point_reach
         if cfg.task.terminate_on_collision:
-            reached = distance <= cfg.task.goal_tolerance and collided is None
+            arrived = distance <= tolerance and collided is None
             ends_in_collision = collided is not None
         else:
             # Contact is only penalised here, so it cannot take a reached goal away.
-            reached, ends_in_collision = distance <= cfg.task.goal_tolerance, False
+            arrived, ends_in_collision = distance <= tolerance, False
+        reached = arrived and final
+        via_reached = arrived and not final
+        if via_reached:
+            self._via_index += 1  # the observation of this step already shows the next via-point
         obs = self.observations.push(self._frame(pose))
         bins = self.observations.pool(self.ranges) if not cfg.observation.lidar else self.observations.last_bins
         reward, terms = self.reward_fn(distance, action, self.prev_action, bins, reached, ends_in_collision,
-                                       contact=collided is not None)
+                                       contact=collided is not None, via_point=via_reached)
         terminated = bool(reached or ends_in_collision)
         truncated = bool(not terminated and self.steps >= cfg.task.max_episode_steps)
         self.prev_action = action
@@ -185,6 +196,45 @@ class SkidSteerNavEnv(gym.Env):
                 raise ValueError(f"reset option {key!r} at {value[:2].tolist()} is not in free space")
             setattr(layout, key, value)
 
+    @property
+    def target(self) -> np.ndarray:
+        """What the policy steers for (x, y), world frame: the goal, or with
+        ``task.via_point_spacing`` the current via-point of the true-map plan."""
+        return self.via_points[self._via_index]
+
+    def _plan_via_points(self, layout: Layout) -> np.ndarray:
+        """Via-points (K, 2) from start to goal, the goal last; just the goal unless the planner is
+        in the loop. Without a path on the true map (cannot happen for sampled layouts, which are
+        checked reachable at 0.1 m), the goal alone."""
+        spacing = self.config.task.via_point_spacing
+        if not spacing:
+            return layout.goal[None].copy()
+        from sacnav.navigation.scenarios import true_map_path
+        from sacnav.planning import via_points
+
+        path = true_map_path(layout, self.config.robot.circumscribed_radius)
+        if path is None:
+            return layout.goal[None].copy()
+        vias = np.asarray(via_points(path, spacing), dtype=np.float64).reshape(-1, 2)
+        vias[-1] = layout.goal  # the plan ends in the goal's cell; the goal is exact
+        return vias
+
+    def set_task(self, **changes: Any) -> None:
+        """Change task or map options between episodes (a curriculum raising the goal distance or
+        the obstacle count), e.g. ``set_task(task={"goal_distance": (1, 3)}, map={"n_obstacles": 4})``;
+        from the next reset on. Options that would change the observation or action space are
+        refused."""
+        allowed = {"task", "map", "pedestrians"}
+        bad = set(changes) - allowed
+        if bad:
+            raise ValueError(f"set_task changes only {sorted(allowed)}, got {sorted(bad)}")
+        config = env_config_from_dict(dataclasses.asdict(self.config), **changes)
+        generator = WorldGenerator(config)
+        if generator.size != self.generator.size:
+            raise ValueError(f"set_task cannot resize the map ({self.generator.size} -> {generator.size}): the "
+                             f"observation space is bounded by its diagonal")
+        self.config, self.generator = config, generator
+
     # ------------------------------------------------------------------ pieces
     def _scan(self, pose: np.ndarray) -> np.ndarray:
         circles = None
@@ -200,7 +250,7 @@ class SkidSteerNavEnv(gym.Env):
             wheels = self.wheels
         else:
             wheels = np.array(wheel_speeds(*self.physics.body_velocity(), cfg.robot))
-        return self.observations.frame(pose, self.layout.goal, wheels, self.ranges)
+        return self.observations.frame(pose, self.target, wheels, self.ranges)
 
     def _info(self, pose, collided, reached, terms) -> dict[str, Any]:
         return {
@@ -215,6 +265,8 @@ class SkidSteerNavEnv(gym.Env):
             "time": self.steps / self.config.control_hz,
             "contact_steps": self.contact_steps,
             "penetration": self.physics.static_penetration,
+            "target": self.target.copy(),
+            "via_points_reached": self._via_index,
         }
 
     def min_pedestrian_distance(self, pose: np.ndarray) -> float:

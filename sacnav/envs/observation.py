@@ -8,7 +8,9 @@ One frame (see :class:`sacnav.config.ObservationConfig`)::
     e1..e4          wheel speeds (rad/s): front-left, rear-left, front-right, rear-right
     X1..Xn          minimum lidar range per bin (m), bin 0 straight ahead, counter-clockwise
 
-The observation is the last ``frame_stack`` frames, newest first, flattened.
+The observation is the last ``frame_stack`` frames, newest first, flattened. With
+``observation.scale`` the goal offset and the bins are divided by the lidar's ``range_max`` and
+the wheel speeds by ``max_wheel_speed``, so that every entry is of order one.
 """
 
 from __future__ import annotations
@@ -49,6 +51,12 @@ class ObservationBuilder:
         self.frame_size = 2 + n_orient + 4 + self.n_bins
         self.size = self.frame_size * config.frame_stack
         self._stack: deque[np.ndarray] = deque(maxlen=config.frame_stack)
+        # Per-entry divisor of one frame (ones unless observation.scale).
+        self.divisor = np.ones(self.frame_size)
+        if config.scale:
+            self.divisor[:2] = lidar.range_max
+            self.divisor[2 + n_orient:6 + n_orient] = max_wheel_speed
+            self.divisor[6 + n_orient:] = lidar.range_max
 
     @classmethod
     def from_env_config(cls, config: EnvConfig, goal_bound: float = 100.0) -> ObservationBuilder:
@@ -81,7 +89,8 @@ class ObservationBuilder:
         low += [self.lidar.range_min] * self.n_bins
         high += [self.lidar.range_max] * self.n_bins
         reps = self.config.frame_stack
-        return spaces.Box(np.tile(np.array(low, np.float32), reps), np.tile(np.array(high, np.float32), reps),
+        low, high = np.array(low) / self.divisor, np.array(high) / self.divisor
+        return spaces.Box(np.tile(low.astype(np.float32), reps), np.tile(high.astype(np.float32), reps),
                           dtype=np.float32)
 
     def frame(self, pose: np.ndarray, goal: np.ndarray, wheels: np.ndarray, ranges: np.ndarray | None) -> np.ndarray:
@@ -99,7 +108,10 @@ class ObservationBuilder:
         parts = [offset, orient, (wl, wl, wr, wr)]
         if self.n_bins:
             parts.append(self.pool(ranges))
-        return np.concatenate(parts).astype(np.float32)
+        frame = np.concatenate(parts)
+        if self.config.scale:
+            frame = frame / self.divisor
+        return frame.astype(np.float32)
 
     def pool(self, ranges: np.ndarray | None) -> np.ndarray:
         """The lidar's minimum range per bin; also stored in :attr:`last_bins`."""

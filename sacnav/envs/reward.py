@@ -43,6 +43,7 @@ class Reward:
         reached: bool,
         collided: bool,
         contact: bool = False,
+        via_point: bool = False,
     ) -> tuple[float, dict[str, float]]:
         """Reward and its terms, for the goal ``distance`` (m) after the step, the clipped policy
         ``action`` and the one before it, the lidar ``bins`` (m), how the step ended (``collided``:
@@ -55,7 +56,14 @@ class Reward:
         elif c.mode == "eq4_8":
             terms["collision_penalty"] = c.collision_weight * collision_penalty(bins, self.a, self.b)
         terms["terminal"] = c.terminal_reward if reached else 0.0
-        terms["collision"] = c.collision_reward if collided else 0.0
+        if via_point:  # an intermediate via-point of the planner in the loop (task.via_point_spacing)
+            terms["via_point"] = c.terminal_reward if c.via_point_reward is None else c.via_point_reward
+        collision = c.collision_reward
+        if c.collision_mode == "discounted":
+            # Staying at this distance for ever would cost distance_weight * d / (1 - gamma): a
+            # crash must cost at least that, or ending the episode pays when the goal is far.
+            collision -= c.distance_weight * distance / (1.0 - c.discount)
+        terms["collision"] = collision if collided else 0.0
         if self.per_step_contact:
             terms["contact"] = c.contact_reward if contact else 0.0
         return float(sum(terms.values())), terms

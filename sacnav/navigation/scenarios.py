@@ -87,16 +87,28 @@ def long_range_pair(env, layout: Layout, rng: np.random.Generator, min_distance:
     return None
 
 
-def reference_length(layout: Layout, robot_radius: float, resolution: float = 0.05) -> tuple[float, bool]:
-    """Length (m) of the A* path from start to goal on the true map inflated by ``robot_radius``,
-    and whether one was found (if not, the straight-line distance is returned)."""
+def true_map_plan(layout: Layout, robot_radius: float, resolution: float = 0.05):
+    """A* from start to goal on the true map (walls and furniture, no people) inflated by
+    ``robot_radius``, at ``resolution`` m (a :class:`~sacnav.planning.PlanResult`)."""
     from sacnav.planning import Costmap, CostmapConfig, OccupancyGrid, PlannerConfig, plan_path
 
     grid = OccupancyGrid.from_layout(layout, resolution)  # walls (outside [0, size]) included
     costmap = Costmap.from_grid(grid, CostmapConfig(robot_radius=robot_radius, margin=0.0,
                                                     inflation_radius=robot_radius, cost_scaling=0.0,
                                                     unknown_is_free=False))
-    result = plan_path(costmap, layout.start[:2], layout.goal, PlannerConfig(cost_weight=0.0, goal_snap_radius=0.0))
+    return plan_path(costmap, layout.start[:2], layout.goal, PlannerConfig(cost_weight=0.0, goal_snap_radius=0.0))
+
+
+def true_map_path(layout: Layout, robot_radius: float, resolution: float = 0.05) -> np.ndarray | None:
+    """The path (N, 2) of :func:`true_map_plan`, world frame, or ``None`` if there is none."""
+    result = true_map_plan(layout, robot_radius, resolution)
+    return np.asarray(result.path, dtype=np.float64) if result.found else None
+
+
+def reference_length(layout: Layout, robot_radius: float, resolution: float = 0.05) -> tuple[float, bool]:
+    """Length (m) of the A* path from start to goal on the true map inflated by ``robot_radius``,
+    and whether one was found (if not, the straight-line distance is returned)."""
+    result = true_map_plan(layout, robot_radius, resolution)
     if result.found:
         return float(result.length), True
     return float(np.hypot(*(layout.goal - layout.start[:2]))), False

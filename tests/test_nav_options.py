@@ -1,0 +1,113 @@
+"""Options for training a navigator (docs/training.md): the planner in the loop, the discounted
+collision penalty, observation scaling and between-episode task changes for curricula."""
+
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+from sacnav.config import ConfigError, RewardConfig, env_config_from_dict
+from sacnav.envs.nav_env import SkidSteerNavEnv
+from sacnav.envs.reward import Reward
+from sacnav.navigation.scenarios import long_range_pair, true_map_path
+from sacnav.planning import path_length
+
+
+def _long_range_env(**task):
+    env = SkidSteerNavEnv(world="two_rooms", task={"via_point_spacing": 4.0, **task})
+    env.reset(seed=5)
+    start, goal = long_range_pair(env, env.layout, np.random.default_rng(5), 8.0)
+    return env, {"start": start, "goal": goal}
+
+
+def test_via_points_follow_the_true_map_plan():
+    env, options = _long_range_env()
+    obs, info = env.reset(seed=5, options=options)
+    vias = env.via_points
+    path = true_map_path(env.layout, env.config.robot.circumscribed_radius)
+    # 4 m apart along the plan, through the door, the goal last.
+    assert len(vias) == int(np.ceil(path_length(path) / 4.0))
+    np.testing.assert_allclose(vias[-1], options["goal"])
+    steps = np.hypot(*np.diff(np.vstack([options["start"][:2], vias]), axis=0).T)
+    assert np.all(steps <= 4.0 + 1e-9)
+    assert (vias[:, 0] < 6.0).any() and (vias[:, 0] > 6.0).any()
+    # The policy observes the current via-point (robot frame), info keeps the final goal.
+    np.testing.assert_allclose(info["target"], vias[0])
+    np.testing.assert_allclose(info["goal"], options["goal"])
+    heading = options["start"][2]
+    d = vias[0] - options["start"][:2]
+    expected = [np.cos(heading) * d[0] + np.sin(heading) * d[1], -np.sin(heading) * d[0] + np.cos(heading) * d[1]]
+    np.testing.assert_allclose(obs[:2], expected, atol=1e-5)
+
+
+def test_reaching_a_via_point_pays_and_goes_on():
+    env, options = _long_range_env()
+    env.reset(seed=5, options=options)
+    first, second = env.via_points[0].copy(), env.via_points[1].copy()
+    env.physics.set_pose(first[0] - 0.2, first[1], 0.0)  # within via_point_reach of the first
+    obs, _, terminated, truncated, info = env.step(np.zeros(2, np.float32))
+    assert not terminated and not truncated and not info["is_success"]
+    assert info["via_points_reached"] == 1
+    np.testing.assert_allclose(info["target"], second)
+    assert info["reward_terms"]["via_point"] == env.config.reward.terminal_reward
+    # The reward measured the distance to the via-point just reached (about 0.2 m).
+    assert -0.25 < info["reward_terms"]["distance"] < -0.15
+    # The next observation already points at the next via-point.
+    pose = info["robot_pose"]
+    assert np.hypot(*obs[:2]) == pytest.approx(np.hypot(*(second - pose[:2])), abs=1e-4)
+
+
+def test_via_point_env_passes_check_env():
+    env, _ = _long_range_env()
+    check_env(env, skip_render_check=True)
+
+
+def test_discounted_collision_costs_at_least_hovering_for_ever():
+    config = RewardConfig(mode="eq4_6", collision_mode="discounted", discount=0.99, collision_reward=-50.0)
+    reward = Reward(config, 18)
+    bins = np.full(18, 8.0)
+    for d in (0.5, 3.0, 12.0):
+        _, terms = reward(d, np.zeros(2), np.zeros(2), bins, False, True)
+        assert terms["collision"] == pytest.approx(-50.0 - d / (1 - 0.99))
+        hover = -config.distance_weight * d / (1 - config.discount)  # sum of gamma^t (-d) for ever
+        assert terms["collision"] + terms["distance"] < hover
+    fixed = Reward(RewardConfig(mode="eq4_6"), 18)(12.0, np.zeros(2), np.zeros(2), bins, False, True)[1]
+    assert fixed["collision"] == -1000.0
+
+
+def test_scaled_observation_is_the_unscaled_one_divided():
+    plain = SkidSteerNavEnv(world="two_rooms")
+    scaled = SkidSteerNavEnv(world="two_rooms", observation={"scale": True})
+    a, _ = plain.reset(seed=3)
+    b, _ = scaled.reset(seed=3)
+    n = plain.observations.frame_size
+    divisor = np.r_[[8.0] * 2, [1.0] * 2, [5.0] * 4, [8.0] * 18]
+    np.testing.assert_allclose(b[:n], a[:n] / divisor, rtol=1e-6)
+    assert scaled.observation_space.contains(b)
+    assert np.abs(scaled.observation_space.high).max() <= np.hypot(12, 6) / 8 + 1e-6
+    check_env(scaled, skip_render_check=True)
+
+
+def test_set_task_applies_from_the_next_reset_and_keeps_the_spaces():
+    env = SkidSteerNavEnv(world="two_rooms")
+    space = env.observation_space
+    env.set_task(task={"goal_distance": (1.0, 2.0)}, map={"n_obstacles": 2})
+    assert env.config.task.max_episode_steps == 800  # other task options kept
+    for seed in range(5):
+        _, info = env.reset(seed=seed)
+        assert 1.0 <= np.hypot(*(info["goal"] - info["robot_pose"][:2])) <= 2.0
+    assert env.observation_space == space
+    with pytest.raises(ValueError, match="cannot resize the map"):
+        env.set_task(map={"two_rooms_size": (10.0, 6.0)})
+    with pytest.raises(ValueError, match=r"set_task changes only"):
+        env.set_task(observation={"frame_stack": 1})
+
+
+@pytest.mark.parametrize("key,value,message", [
+    ("reward", {"collision_mode": "linear"}, "unknown reward.collision_mode 'linear'"),
+    ("reward", {"discount": 1.0}, r"reward.discount must be in \(0, 1\)"),
+    ("task", {"via_point_spacing": -1.0}, "task.via_point_spacing must be >= 0"),
+    ("task", {"via_point_spacing": 2.0, "via_point_reach": 0.0}, "task.via_point_reach must be a positive"),
+])
+def test_bad_values_name_the_key(key, value, message):
+    with pytest.raises(ConfigError, match=message):
+        env_config_from_dict({"world": "two_rooms", key: value})
