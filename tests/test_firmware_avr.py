@@ -129,6 +129,20 @@ def test_sketch_builds_for_the_nano_as_elf_and_hex(build, side):
     assert build(side=side, address=0x30).hex.read_bytes() != fw.hex.read_bytes()
 
 
+def test_the_elf_runs_exactly_like_the_hex(build):
+    fw = build(side=1)
+    runs = []
+    for image in ("hex", "elf"):
+        board = Board(fw, image=image)
+        board.boot()
+        for seq, (a, b) in enumerate(COMMANDS, 1):
+            board.send(seq, a, b)
+            board.run_for(0.02)
+        runs.append(([board.segments(p) for p in WIRING[1].motor_pins], board.status(), board.time))
+    assert runs[0] == runs[1]
+    assert len(runs[0][0][0]) > len(COMMANDS) // 2  # the pins did move
+
+
 def test_sketch_options_are_checked():
     with pytest.raises(ValueError, match="side"):
         firmware.SketchOptions(side=2).validate()

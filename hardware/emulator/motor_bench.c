@@ -2,8 +2,8 @@
  * motor_bench.c - an emulated Arduino Nano (ATmega328P at 16 MHz) on simavr, for the motor firmware.
  *
  * A shared library that sacnav/robot/emulator.py loads with ctypes. It runs the sketch's HEX (the
- * file that would be flashed) on simavr's ATmega328P, plays the Jetson as I2C master at a given bus
- * speed, and records every output pin over simulated time.
+ * file that would be flashed) or its ELF on simavr's ATmega328P, plays the Jetson as I2C master at
+ * a given bus speed, and records every output pin over simulated time.
  *
  * What simavr does here: the CPU, flash, RAM, interrupts, the I/O ports and Timer0 (which drives
  * millis() and therefore the firmware's watchdog). What this file adds, because simavr 1.6 (Debian
@@ -39,6 +39,7 @@
 #include "avr_ioport.h"
 #include "avr_twi.h"
 #include "sim_avr.h"
+#include "sim_elf.h"
 #include "sim_hex.h"
 #include "sim_interrupts.h"
 #include "sim_io.h"
@@ -645,19 +646,38 @@ void bench_close(bench_t *b) {
     free(b);
 }
 
-/* Loads an Intel HEX image into an ATmega328P at 16 MHz, held in reset until the first run.
- * i2c_hz: SCL frequency of the emulated master; stretch_ms: longest clock stretch it accepts. */
-bench_t *bench_open(const char *hex, uint32_t i2c_hz, double stretch_ms, char *err, int err_size) {
+/* The program image of an Intel HEX file, or of an ELF file's .text and .data (path ending .elf). */
+static uint8_t *read_image(const char *path, uint32_t *size, uint32_t *start) {
+    size_t n = strlen(path);
+    if (n < 4 || strcmp(path + n - 4, ".elf") != 0) return read_ihex_file(path, size, start);
+    /* The struct's tail depends on how libsimavr was built (ELF_SYMBOLS): leave it room. */
+    elf_firmware_t *elf = calloc(1, sizeof(elf_firmware_t) + 1024);
+    uint8_t *image = NULL;
+    if (elf && elf_read_firmware(path, elf) == 0 && elf->flash && elf->flashsize) {
+        image = elf->flash;
+        *size = elf->flashsize;
+        *start = elf->flashbase;
+    } else if (elf) {
+        free(elf->flash);
+    }
+    if (elf) free(elf->eeprom);
+    free(elf);
+    return image;
+}
+
+/* Loads a program (Intel HEX, or ELF) into an ATmega328P at 16 MHz, held in reset until the first
+ * run. i2c_hz: SCL frequency of the emulated master; stretch_ms: longest clock stretch it accepts. */
+bench_t *bench_open(const char *path, uint32_t i2c_hz, double stretch_ms, char *err, int err_size) {
     avr_global_logger_set(logger);
     if (!i2c_hz || i2c_hz > F_CPU / 16) {
         fail(err, err_size, "I2C clock must be within 1 Hz .. 1 MHz", NULL);
         return NULL;
     }
     uint32_t size = 0, start = 0;
-    uint8_t *image = read_ihex_file(hex, &size, &start);
+    uint8_t *image = read_image(path, &size, &start);
     if (!image || !size) {
         free(image);
-        fail(err, err_size, "cannot read Intel HEX file", hex);
+        fail(err, err_size, "cannot read the program (Intel HEX, or ELF)", path);
         return NULL;
     }
     bench_t *b = calloc(1, sizeof *b);
@@ -676,7 +696,7 @@ bench_t *bench_open(const char *hex, uint32_t i2c_hz, double stretch_ms, char *e
     if ((uint64_t)start + size > (uint64_t)avr->flashend + 1) {
         free(image);
         bench_close(b);
-        fail(err, err_size, "HEX image does not fit the ATmega328P's 32 KiB flash", hex);
+        fail(err, err_size, "the program does not fit the ATmega328P's 32 KiB flash", path);
         return NULL;
     }
     avr_loadcode(avr, image, size, start);

@@ -192,17 +192,24 @@ class Channel:
 
 
 class Board:
-    """One emulated Nano (ATmega328P, 16 MHz) running ``firmware`` from power-on.
+    """One emulated Nano (ATmega328P, 16 MHz) running ``firmware`` from power-on: its HEX (the
+    file that is flashed) unless ``image="elf"``, or a ``.hex`` / ``.elf`` path.
 
     Times are simulated seconds since power-on; the board runs only when told to (``run_until``)
     or while an I2C transfer takes place (which advances it by the transfer's duration).
     """
 
-    def __init__(self, firmware: Firmware | str | Path, i2c_hz: int = I2C_HZ, stretch_ms: float = 25.0):
+    def __init__(self, firmware: Firmware | str | Path, i2c_hz: int = I2C_HZ, stretch_ms: float = 25.0,
+                 image: str = "hex"):
         if not isinstance(i2c_hz, int) or not 1 <= i2c_hz <= 1_000_000:
             raise ValueError(f"i2c_hz must be an integer in 1..1000000 Hz, got {i2c_hz!r}")
+        if image not in ("hex", "elf"):
+            raise ValueError(f"image must be 'hex' (the file flashed) or 'elf', got {image!r}")
         self.firmware = firmware if isinstance(firmware, Firmware) else None
-        path = firmware.hex if isinstance(firmware, Firmware) else Path(firmware)
+        if isinstance(firmware, Firmware):
+            path = firmware.hex if image == "hex" else firmware.elf
+        else:
+            path = Path(firmware)
         self._lib = _library()
         err = ctypes.create_string_buffer(512)
         handle = self._lib.bench_open(str(path).encode(), i2c_hz, float(stretch_ms), err, len(err))
