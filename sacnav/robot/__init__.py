@@ -10,6 +10,8 @@
   torch) with the env config they were trained in.
 - :mod:`sacnav.robot.runtime`: the control loop, its safety stops and logs, and the dry run
   (``python -m sacnav.robot``); :mod:`sacnav.robot.record` makes the recordings it replays.
+- :mod:`sacnav.robot.firmware` and :mod:`sacnav.robot.emulator`: the Nanos' sketch built for the
+  ATmega328P, and run on emulated boards (simavr) over I2C, alone or under the dry run.
 
 Nothing here imports torch; hardware packages (smbus2, rplidar) are imported only by the real
 adapters.
