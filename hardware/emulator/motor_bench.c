@@ -25,8 +25,8 @@
  *    itself, and its raw pin waveform is kept (bench_raw_duty) to cross-check this model.
  *
  * Not modelled: the TWI as master (the firmware never is one), general-call addresses, TCNT writes
- * (the PWM phase runs from the timer's clock start), and Timer1's 9/10-bit and ICR/OCR-topped modes
- * (a pin in an unmodelled mode reads as an error, not as a level).
+ * (the PWM phase runs from the timer's clock start), and the 9/10-bit and ICR- or OCR-topped PWM
+ * modes (a pin in an unmodelled mode reads as an error, not as a level).
  *
  * Times are in CPU cycles since power-on (16 per microsecond); simavr keeps counting across resets.
  */
@@ -51,7 +51,7 @@
 
 /* Data-space addresses of the ATmega328P registers the bench watches (datasheet register summary). */
 enum {
-    R_PINB = 0x23, R_DDRB = 0x24, R_PORTB = 0x25, R_DDRC = 0x27, R_PORTC = 0x28,
+    R_DDRB = 0x24, R_PORTB = 0x25, R_DDRC = 0x27, R_PORTC = 0x28,
     R_DDRD = 0x2A, R_PORTD = 0x2B, R_TCCR0A = 0x44, R_TCCR0B = 0x45, R_OCR0A = 0x47, R_OCR0B = 0x48,
     R_TCCR1A = 0x80, R_TCCR1B = 0x81, R_OCR1AL = 0x88, R_OCR1AH = 0x89, R_OCR1BL = 0x8A, R_OCR1BH = 0x8B,
     R_TCCR2A = 0xB0, R_TCCR2B = 0xB1, R_OCR2A = 0xB3, R_OCR2B = 0xB4,
@@ -62,7 +62,6 @@ static const uint16_t WATCHED[] = {R_DDRB, R_PORTB, R_DDRC, R_PORTC, R_DDRD, R_P
 
 #define TWINT 0x80
 #define TWEA 0x40
-#define TWSTA 0x20
 #define TWSTO 0x10
 #define TWEN 0x04
 
@@ -447,6 +446,7 @@ int bench_twi_ready(bench_t *b) {
 
 uint8_t bench_twi_address(bench_t *b) { return (uint8_t)(b->avr->data[b->twi->r_twar] >> 1); }
 
+/* Runs the CPU up to cycle; I2C_CPU_STOPPED if the program stopped, -1 if recording ran out of memory. */
 int bench_run_until(bench_t *b, uint64_t cycle) {
     while (now(b) < cycle) {
         if (step(b)) return I2C_CPU_STOPPED;
