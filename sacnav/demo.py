@@ -1,24 +1,30 @@
-"""Demo job: drive one episode with a reactive goal seeker and write a GIF.
+"""Demo job: one seeded episode of a navigator, written as a GIF with its plan drawn.
 
-    python -m sacnav.demo                         # two_rooms, 5 Hz
-    python -m sacnav.demo env=restaurant seed=3   # any env option: env.control_hz=20 ...
+    python -m sacnav.demo                              # the shipped 5 Hz policy with A* via-points
+    python -m sacnav.demo controller=dwa_astar         # a classic baseline, no policy needed
+    python -m sacnav.demo policy=<run>/checkpoints/best.pt episode=3 scenario=standard
+    python -m sacnav.demo env=restaurant policy=policies/<restaurant policy>.npz
 
-The GIF lands in the Hydra run directory (``outputs/demo/<time>/demo.gif``).
+The episode is episode ``episode`` of the evaluation's seeded test set (``sacnav.evaluate``'s
+``seed`` and ``scenario``), driven through the evaluation's own rollout, so what the GIF shows is
+what the benchmark measures. Frames show the map, the robot and its scan, the people, the A* path
+ahead (green), the via-points still to come (rings) and the current one (filled). The GIF lands in
+the Hydra run directory (``outputs/demo/<time>/demo.gif``).
 """
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import hydra
 import numpy as np
 from hydra.core.hydra_config import HydraConfig
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
+from sacnav.checkpoint import CheckpointError
 from sacnav.conf_store import register_configs
-from sacnav.config import EnvConfig, env_config_from_dict
-from sacnav.envs.nav_env import SkidSteerNavEnv
-from sacnav.render import record_episode
+from sacnav.config import ConfigError, EnvConfig
 from sacnav.sim.kinematics import wheel_speeds
 from sacnav.sim.lidar import bin_center_angles
 
@@ -60,15 +66,60 @@ class GoalSeeker:
         return np.array([wl, wr])
 
 
+def record(env, controller, spec, scenario: str, path: Path) -> tuple:
+    """Run one episode through :func:`sacnav.evaluate.run_episode`, drawing a frame per step with
+    the navigator's plan; returns the episode's run and the video path."""
+    from sacnav.evaluate import run_episode
+    from sacnav.navigation.scenarios import reference_length
+    from sacnav.render import Renderer, write_video
+
+    renderer, frames = Renderer(), []
+
+    def draw(env, controller) -> None:
+        scene = env.scene()
+        nav = controller.navigator
+        if nav is not None and nav.grid is not None:
+            scene = dataclasses.replace(scene, path=nav.remaining_path(scene.pose), via_points=nav.vias.copy(),
+                                        target=nav.target.copy())
+        frames.append(renderer.draw(scene))
+
+    env.reset(seed=spec.seed, options=spec.options or None)
+    ref = reference_length(env.layout, env.config.robot.circumscribed_radius)[0]
+    run = run_episode(env, controller, spec, scenario, ref, on_step=draw)
+    return run, write_video(frames, path, env.config.control_hz)
+
+
 @hydra.main(config_path="../conf", config_name="demo", version_base="1.3")
 def main(cfg: DictConfig) -> None:
-    env_config = env_config_from_dict(cfg.env)
-    env = SkidSteerNavEnv(config=env_config, render_mode="rgb_array")
+    from sacnav.envs.nav_env import SkidSteerNavEnv
+    from sacnav.evaluate import evaluation_env_config
+    from sacnav.navigation.controllers import SAC_CONTROLLERS, make_controller
+    from sacnav.navigation.scenarios import make_test_set
+
+    try:
+        env_raw = OmegaConf.to_container(cfg.env, resolve=True)
+        if cfg.max_steps:
+            env_raw.setdefault("task", {})["max_episode_steps"] = int(cfg.max_steps)
+        policy = None
+        if cfg.controller in SAC_CONTROLLERS:
+            from sacnav.policy import load_policy
+
+            if not cfg.policy:
+                raise ConfigError(f"controller={cfg.controller} needs policy=PATH (a .pt, .npz or .onnx policy)")
+            policy = load_policy(cfg.policy)
+        env_config = evaluation_env_config(env_raw, policy)
+        env = SkidSteerNavEnv(config=env_config, render_mode="rgb_array")
+        controller = make_controller(cfg.controller, env_config, policy)
+        spec = make_test_set(env, cfg.scenario, cfg.episode + 1, cfg.seed)[cfg.episode]
+    except (ConfigError, CheckpointError, ValueError) as err:
+        print(f"sacnav.demo: error: {err}")
+        raise SystemExit(2) from None
     path = Path(HydraConfig.get().runtime.output_dir) / cfg.video
-    info = record_episode(env, GoalSeeker(env_config), path, seed=cfg.seed, max_steps=cfg.max_steps)
-    outcome = "success" if info["is_success"] else ("collision" if info["collision"] else "not reached")
-    print(f"{env_config.world}: {outcome} after {info['steps']} steps ({info['time']:.1f} s), "
-          f"return {info['return']:.1f}, final distance {info['distance_to_goal']:.2f} m")
+    run, path = record(env, controller, spec, cfg.scenario, path)
+    r = run.record
+    print(f"{env_config.world} {cfg.scenario} episode {cfg.episode} (seed {spec.seed}), {cfg.controller}: "
+          f"{r.outcome} after {r.steps} steps ({r.time:.1f} s), path {r.path_length:.1f} m, {r.replans} plans, "
+          f"final distance {r.final_distance:.2f} m")
     print(f"video: {path}")
 
 

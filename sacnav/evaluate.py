@@ -20,6 +20,7 @@ from __future__ import annotations
 import csv
 import json
 import sys
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
@@ -96,8 +97,11 @@ class EpisodeRun:
     via_points: np.ndarray  # (K, 2) every via-point handed out, in order
 
 
-def run_episode(env, controller: Controller, spec: EpisodeSpec, scenario: str, ref_length: float) -> EpisodeRun:
-    """Drive one episode of ``env`` (decoupled wheel-speed actions) with ``controller``."""
+def run_episode(env, controller: Controller, spec: EpisodeSpec, scenario: str, ref_length: float,
+                on_step: Callable[[Any, Controller], None] | None = None) -> EpisodeRun:
+    """Drive one episode of ``env`` (decoupled wheel-speed actions) with ``controller``;
+    ``on_step(env, controller)`` is called after the reset and after every step (the demo draws
+    its frames there)."""
     robot = env.config.robot
     _, info = env.reset(seed=spec.seed, options=spec.options or None)
     zero = np.zeros(2)
@@ -107,9 +111,13 @@ def run_episode(env, controller: Controller, spec: EpisodeSpec, scenario: str, r
     min_ped = info["min_pedestrian_distance"]
     discomfort = 0
     terminated = truncated = False
+    if on_step is not None:
+        on_step(env, controller)
     while not (terminated or truncated):
         wheels = controller.act(state)
         _, _, terminated, truncated, info = env.step(wheels)
+        if on_step is not None:
+            on_step(env, controller)
         v, omega = body_velocity(wheels[0], wheels[1], robot)
         state = NavState(info["robot_pose"], np.asarray(wheels, np.float64), np.array([v, omega]),
                          env.ranges.copy(), info["goal"], info["time"])

@@ -49,17 +49,30 @@ def test_hydra_rejects_unknown_keys():
             compose(config_name="demo", overrides=["env.control_rate=20"])
 
 
-def test_demo_job_writes_a_gif(tmp_path, monkeypatch):
+@pytest.mark.parametrize("overrides,frames", [
+    ([], 6),  # the default: the shipped 5 Hz policy with A* via-points on two_rooms
+    (["env=restaurant", "controller=dwa_astar", "scenario=standard"], 6),
+])
+def test_demo_job_writes_a_gif(tmp_path, overrides, frames):
     import subprocess
     import sys
 
     out = subprocess.run(
-        [sys.executable, "-m", "sacnav.demo", "max_steps=5", f"hydra.run.dir={tmp_path}", "env=restaurant"],
+        [sys.executable, "-m", "sacnav.demo", "max_steps=5", f"hydra.run.dir={tmp_path}", *overrides],
         capture_output=True, text=True, cwd=CONF.parent, timeout=120,
     )
-    assert out.returncode == 0, out.stderr
+    assert out.returncode == 0, out.stderr + out.stdout
     gif = tmp_path / "demo.gif"
     assert gif.exists() and gif.stat().st_size > 1000
     import imageio.v3 as iio
 
-    assert iio.imread(gif).shape[0] == 6  # the first frame plus 5 steps
+    assert iio.imread(gif).shape[0] == frames  # the first frame plus 5 steps
+
+
+def test_demo_refuses_a_missing_policy(tmp_path):
+    import subprocess
+    import sys
+
+    out = subprocess.run([sys.executable, "-m", "sacnav.demo", "policy=nope.npz", f"hydra.run.dir={tmp_path}"],
+                         capture_output=True, text=True, cwd=CONF.parent, timeout=120)
+    assert out.returncode == 2 and "no exported policy at nope.npz" in out.stdout + out.stderr

@@ -26,6 +26,7 @@ from gymnasium import spaces
 from sacnav.config import EnvConfig, env_config_from_dict
 from sacnav.envs.observation import ObservationBuilder
 from sacnav.envs.reward import Reward
+from sacnav.envs.scene import Scene
 from sacnav.sim.distance_field import DistanceField
 from sacnav.sim.kinematics import action_to_wheels, body_velocity, wheel_speeds
 from sacnav.sim.layouts import Layout, WorldGenerator
@@ -293,7 +294,21 @@ class SkidSteerNavEnv(gym.Env):
 
         if self._renderer is None:
             self._renderer = Renderer()
-        return self._renderer.draw(self)
+        return self._renderer.draw(self.scene())
+
+    def scene(self) -> Scene:
+        """The current state as a :class:`~sacnav.envs.scene.Scene` (what frames draw)."""
+        if self.layout is None:
+            raise RuntimeError("call reset() before scene()")
+        layout, pose, cfg = self.layout, self.physics.pose, self.config
+        final = self._via_index == len(self.via_points) - 1
+        return Scene(size=layout.size, walls=layout.walls, solids=layout.solids, footprints=layout.footprints,
+                     goal=layout.goal.copy(), goal_tolerance=cfg.task.goal_tolerance, pose=pose,
+                     robot_size=(cfg.robot.length, cfg.robot.width), trajectory=np.asarray(self.trajectory)[:, :2],
+                     ray_angles=pose[2] + self.lidar.ray_angles(), ranges=self.ranges.copy(),
+                     pedestrians=self.pedestrian_positions.copy(), pedestrian_radius=cfg.pedestrians.radius,
+                     target=None if final else self.target.copy(),
+                     via_points=None if final else self.via_points[self._via_index:].copy())
 
     @property
     def pedestrian_positions(self) -> np.ndarray:
