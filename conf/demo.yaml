@@ -8,7 +8,7 @@ defaults:
 
 controller: sac_astar     # sac | sac_astar | dwa_astar | pure_pursuit_astar
 policy: policies/thesis_5hz_two_rooms.npz   # for sac and sac_astar: a .pt, .npz or .onnx policy
-scenario: long_range      # standard | long_range
+scenario: long_range      # standard | same_room | long_range
 seed: 2000000             # the evaluation's test set: episode k resets with the k-th seed from here
 episode: 0
 max_steps: null           # cut the episode short (env.task.max_episode_steps)

@@ -11,7 +11,7 @@ defaults:
 controller: sac_astar     # sac | sac_astar | dwa_astar | pure_pursuit_astar, a list [a,b], or all
 episodes: 100
 seed: 2000000             # episode k resets with seed + k
-scenario: standard        # standard | long_range
+scenario: standard        # standard | same_room (two_rooms) | long_range
 min_distance: 8.0         # m, long_range
 checkpoint: null          # a training run's checkpoints/best.pt (SAC controllers)
 out: outputs/eval/${now:%Y-%m-%d_%H-%M-%S}

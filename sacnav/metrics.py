@@ -211,6 +211,12 @@ class PairedComparison:
     p_value: float
 
 
+def mcnemar_exact_p(only_a: int, only_b: int) -> float:
+    """McNemar's exact two-sided p-value from the discordant counts: the binomial tail at 1/2."""
+    n, k = only_a + only_b, min(only_a, only_b)
+    return min(1.0, 2.0 * sum(math.comb(n, i) for i in range(k + 1)) / 2.0**n) if n else 1.0
+
+
 def paired_success(a: Sequence[EpisodeRecord], b: Sequence[EpisodeRecord]) -> PairedComparison:
     """Compare two controllers episode by episode; both lists must hold the same episodes."""
     by_episode = {(r.seed, r.episode): r for r in b}
@@ -220,10 +226,7 @@ def paired_success(a: Sequence[EpisodeRecord], b: Sequence[EpisodeRecord]) -> Pa
     only_a = sum(x and not y for x, y in pairs)
     only_b = sum(y and not x for x, y in pairs)
     both = sum(x and y for x, y in pairs)
-    n = only_a + only_b
-    k = min(only_a, only_b)
-    # Exact two-sided binomial tail at p = 1/2.
-    p = min(1.0, 2.0 * sum(math.comb(n, i) for i in range(k + 1)) / 2.0**n) if n else 1.0
+    p = mcnemar_exact_p(only_a, only_b)
     return PairedComparison(a[0].controller if a else "", b[0].controller if b else "", len(a), both, only_a,
                             only_b, len(a) - both - only_a - only_b, p)
 

@@ -111,3 +111,19 @@ def test_set_task_applies_from_the_next_reset_and_keeps_the_spaces():
 def test_bad_values_name_the_key(key, value, message):
     with pytest.raises(ConfigError, match=message):
         env_config_from_dict({"world": "two_rooms", key: value})
+
+
+def test_same_room_scenario_keeps_start_and_goal_on_one_side():
+    from sacnav.navigation.scenarios import make_test_set
+
+    env = SkidSteerNavEnv(world="two_rooms")
+    specs = make_test_set(env, "same_room", 12, 2_000_000)
+    standard = make_test_set(env, "standard", 30, 2_000_000)
+    kept = []
+    for spec in standard:
+        env.reset(seed=spec.seed)
+        if (env.layout.start[0] < 6.0) == (env.layout.goal[0] < 6.0):
+            kept.append(spec.seed)
+    # The same seeds as the standard set, less those across the wall, in order.
+    assert [s.seed for s in specs] == kept[:12]
+    assert [s.index for s in specs] == list(range(12))

@@ -215,10 +215,15 @@ def test_report_from_fixture_results(tmp_path):
     for seed in study.seeds:
         out = tmp_path / "thesis" / "claim5" / f"seed{seed}"
         out.mkdir(parents=True)
+        wins = {"sac": 5 + seed, "sac_astar": 50 + 2 * seed}  # successes out of 100
         est = {"n": 100, "low": 0.0, "high": 1.0}
         (out / "summary.json").write_text(json.dumps([
-            {"controller": "sac", "metrics": {"success_rate": {**est, "value": 0.05 + 0.01 * seed}}},
-            {"controller": "sac_astar", "metrics": {"success_rate": {**est, "value": 0.5 + 0.02 * seed}}}]))
+            {"controller": k, "world": "two_rooms", "scenario": "long_range",
+             "metrics": {"success_rate": {**est, "value": v / 100}}} for k, v in wins.items()]))
+        # sac's successes are a subset of sac_astar's: all discordant episodes favour sac_astar.
+        _write_csv(out / "episodes.csv", [{"controller": k, "scenario": "long_range", "episode": i,
+                                           "outcome": "success" if i < v else "timeout"}
+                                          for k, v in wins.items() for i in range(100)])
     results = collect(tmp_path, study)
     rows1 = {r.metric: r for r in results["claim1"].rows}
     assert rows1["final"].verdict == rows1["mean"].verdict == "holds"
@@ -234,6 +239,8 @@ def test_report_from_fixture_results(tmp_path):
     pending = [r for r in results["claim3"].rows if "matched_horizon" in r.contrast.better + r.contrast.worse]
     assert pending and all(r.verdict == "pending" and "seed(s) 0, 1, 2, 3, 4 missing" in r.note for r in pending)
     assert [r.verdict for r in results["claim5"].rows] == ["holds"]
+    assert results["claim5"].rows[0].diff.value == pytest.approx(np.mean([0.45 + 0.01 * s for s in study.seeds]))
+    assert "seed 0: 45:0 discordant, p = 5.7e-14" in results["claim5"].rows[0].note
     assert results["claim4"].rows[0].verdict == "pending"
 
     report = write_report(tmp_path, study, tmp_path / "docs" / "reproduction.md")

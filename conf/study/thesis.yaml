@@ -73,6 +73,7 @@ claims:
     policies: claim3/action_freq_5hz
     controllers: [sac, sac_astar]
     references: [dwa_astar, pure_pursuit_astar]
-    overrides: [env=two_rooms, scenario=long_range, episodes=100]
+    scenarios: [long_range]
+    overrides: [env=two_rooms, episodes=100]
     contrasts:
       - {better: sac_astar, worse: sac, label: SAC + A* - SAC alone}

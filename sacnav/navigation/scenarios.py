@@ -5,6 +5,9 @@ fixes the layout (obstacles re-placed, restaurant furniture jittered), the start
 pedestrians' starts and their random walk. Scenarios:
 
 - ``standard``: start and goal as the world samples them (the training distribution).
+- ``same_room``: the ``standard`` episodes whose start and goal lie in the same room of
+  ``two_rooms`` (left or right of the dividing wall); in the other worlds, ``standard``. Episode
+  ``k`` is the ``k``-th such seed from ``S`` on.
 - ``long_range``: start and goal more than ``min_distance`` m apart (default 8 m) on the same
   layout; in ``two_rooms`` in different rooms, so the path leads through the door (thesis
   Fig. 4.13); drawn from a generator seeded with the episode seed, then passed to
@@ -24,7 +27,7 @@ import numpy as np
 from sacnav.config import ConfigError
 from sacnav.sim.layouts import Layout
 
-SCENARIOS = ("standard", "long_range")
+SCENARIOS = ("standard", "same_room", "long_range")
 
 
 @dataclass
@@ -42,8 +45,21 @@ def make_test_set(env, scenario: str, episodes: int, seed: int, min_distance: fl
         raise ConfigError(f"unknown scenario {scenario!r}; valid choices: {', '.join(SCENARIOS)}")
     if episodes < 1:
         raise ConfigError(f"episodes must be >= 1, got {episodes!r}")
-    if scenario == "standard":
+    if scenario == "standard" or (scenario == "same_room" and env.config.world != "two_rooms"):
         return [EpisodeSpec(k, seed + k) for k in range(episodes)]
+    if scenario == "same_room":
+        half = env.generator.size[0] / 2
+        specs = []
+        s = seed
+        while len(specs) < episodes:
+            if s - seed >= 10 * episodes + 100:
+                raise RuntimeError(f"found only {len(specs)} of {episodes} two_rooms episodes with start and goal "
+                                   f"in the same room")
+            env.reset(seed=s)
+            if (env.layout.start[0] < half) == (env.layout.goal[0] < half):
+                specs.append(EpisodeSpec(len(specs), s))
+            s += 1
+        return specs
     specs: list[EpisodeSpec] = []
     s = seed
     while len(specs) < episodes:

@@ -1,9 +1,10 @@
 """Claims measured by ``python -m sacnav.evaluate`` on trained policies (e.g. the thesis's Fig. 4.13).
 
-Each seed's policy (the ``weights.pt`` of that seed's run of ``claim.policies``) runs the claim's
-controllers on the same seeded test set into ``results/<study>/<claim>/seed<k>/``; the reference
-controllers, which use no policy, run once into ``results/<study>/<claim>/references/``. An
-evaluation is complete when its ``summary.json`` holds every controller asked of it.
+Each seed's policy (the ``actor.npz`` of that seed's run of ``claim.policies``, the file the robot
+would run) drives the claim's controllers on the same seeded test sets into
+``results/<study>/<claim>/seed<k>/``, one evaluation per scenario merged into one folder; the
+reference controllers, which use no policy, run once into ``results/<study>/<claim>/references/``.
+An evaluation is complete when its ``summary.json`` holds every controller for every scenario.
 """
 
 from __future__ import annotations
@@ -22,38 +23,44 @@ class EvaluationStatus:
     label: str
     path: Path
     controllers: list[str]
-    checkpoint: Path | None
+    policy: Path | None
+    missing: list[str]  # scenarios still to evaluate
     state: str  # "complete", "missing", "blocked" (its policy is not trained yet)
 
 
-def _complete(path: Path, controllers: list[str]) -> bool:
+def _done_scenarios(path: Path, controllers: list[str]) -> set[str]:
     summary = path / "summary.json"
     if not summary.exists():
-        return False
-    done = {e["controller"] for e in json.loads(summary.read_text())}
-    return set(controllers) <= done
+        return set()
+    have: dict[str, set[str]] = {}
+    for e in json.loads(summary.read_text()):
+        have.setdefault(e["scenario"], set()).add(e["controller"])
+    return {s for s, names in have.items() if set(controllers) <= names}
 
 
 def evaluation_status(results: Path, study: Study, claim: Claim, seeds: list[int]) -> list[EvaluationStatus]:
     base = results / study.name / claim.key
     out = []
     for seed in seeds:
-        weights = run_dir(results, study, claim.policies, seed) / "weights.pt"
+        policy = run_dir(results, study, claim.policies, seed) / "actor.npz"
         path = base / f"seed{seed}"
-        state = "complete" if _complete(path, claim.controllers) else ("missing" if weights.exists() else "blocked")
-        out.append(EvaluationStatus(f"{claim.key}/seed{seed}", path, claim.controllers, weights, state))
+        missing = [s for s in claim.scenarios if s not in _done_scenarios(path, claim.controllers)]
+        state = "complete" if not missing else ("missing" if policy.exists() else "blocked")
+        out.append(EvaluationStatus(f"{claim.key}/seed{seed}", path, claim.controllers, policy, missing, state))
     if claim.references:
         path = base / "references"
-        state = "complete" if _complete(path, claim.references) else "missing"
-        out.append(EvaluationStatus(f"{claim.key}/references", path, claim.references, None, state))
+        missing = [s for s in claim.scenarios if s not in _done_scenarios(path, claim.references)]
+        out.append(EvaluationStatus(f"{claim.key}/references", path, claim.references, None, missing,
+                                    "missing" if missing else "complete"))
     return out
 
 
-def evaluate_command(claim: Claim, status: EvaluationStatus, workers: int) -> list[str]:
+def evaluate_command(claim: Claim, status: EvaluationStatus, scenario: str, workers: int) -> list[str]:
     cmd = [sys.executable, "-m", "sacnav.evaluate", f"controller=[{','.join(status.controllers)}]",
-           *claim.overrides, f"out={status.path.resolve()}", "figures=false", f"workers={workers}"]
-    if status.checkpoint is not None:
-        cmd.append(f"checkpoint={status.checkpoint.resolve()}")
+           *claim.overrides, f"scenario={scenario}", f"out={status.path.resolve()}", "figures=false",
+           f"workers={workers}"]
+    if status.policy is not None:
+        cmd.append(f"checkpoint={status.policy.resolve()}")
     return cmd
 
 
@@ -61,11 +68,12 @@ def run_evaluations(results: Path, study: Study, claim: Claim, seeds: list[int],
     """Run every missing evaluation of ``claim``; 1 if one failed."""
     for status in evaluation_status(results, study, claim, seeds):
         if status.state == "blocked":
-            print(f"{claim.key}: skipped {status.label}: needs {status.checkpoint} (run {claim.policies} first)",
+            print(f"{claim.key}: skipped {status.label}: needs {status.policy} (run {claim.policies} first)",
                   file=sys.stderr)
-        elif status.state == "missing":
-            print(f"{claim.key}: evaluating {status.label} (log: {log})", flush=True)
-            if launch(evaluate_command(claim, status, workers), log):
+            continue
+        for scenario in status.missing:
+            print(f"{claim.key}: evaluating {status.label} on {scenario} (log: {log})", flush=True)
+            if launch(evaluate_command(claim, status, scenario, workers), log):
                 print(f"{claim.key}: evaluation {status.label} failed; see {log}", file=sys.stderr)
                 return 1
     return 0

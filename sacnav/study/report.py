@@ -65,10 +65,10 @@ def _control_hz(run: Path) -> float:
 def collect_training(results: Path, study: Study, claim: Claim) -> ClaimResult:
     out = ClaimResult(claim)
     for arm in claim.arms:
-        owner = study.claims[arm.split("/")[0]]
         curves: dict[int, RunCurve] = {}
         for seed in study.seeds:
-            status = run_status(results, study, owner, arm, seed)
+            # Arms of other claims or studies are read at this claim's budget (the same runs).
+            status = run_status(results, study, claim, arm, seed)
             if status.state != "complete":
                 out.pending.append(f"{status.label} ({status.state})")
                 continue
@@ -98,33 +98,72 @@ def collect_training(results: Path, study: Study, claim: Claim) -> ClaimResult:
     return out
 
 
+def _episodes(path: Path) -> dict[tuple[str, str], dict[int, bool]]:
+    """Success per episode index, by (controller, scenario), from an evaluation's episodes.csv."""
+    import csv
+
+    out: dict[tuple[str, str], dict[int, bool]] = {}
+    if (path / "episodes.csv").exists():
+        with (path / "episodes.csv").open(newline="") as f:
+            for r in csv.DictReader(f):
+                out.setdefault((r["controller"], r["scenario"]), {})[int(r["episode"])] = r["outcome"] == "success"
+    return out
+
+
+def mcnemar(a: dict[int, bool], b: dict[int, bool]) -> dict:
+    """Paired success of two controllers on the episodes both ran (exact two-sided McNemar)."""
+    from sacnav.metrics import mcnemar_exact_p
+
+    keys = sorted(set(a) & set(b))
+    only_a = sum(a[k] and not b[k] for k in keys)
+    only_b = sum(b[k] and not a[k] for k in keys)
+    return {"episodes": len(keys), "only_a": only_a, "only_b": only_b, "p_value": mcnemar_exact_p(only_a, only_b)}
+
+
 def collect_evaluation(results: Path, study: Study, claim: Claim) -> ClaimResult:
+    """Per seed and scenario: success of every controller; per contrast: McNemar per policy and
+    the paired t interval across policies (references, which use no policy, pair with each)."""
     out = ClaimResult(claim)
     base = results / study.name / claim.key
+
+    def summaries(path: Path) -> dict[tuple[str, str], dict]:
+        if not (path / "summary.json").exists():
+            return {}
+        return {(e["controller"], e["scenario"]): e["metrics"] for e in json.loads((path / "summary.json").read_text())}
+
+    ref_dir = results / study.name / (claim.references_from or claim.key) / "references"
+    refs, ref_eps = summaries(ref_dir), _episodes(ref_dir)
+    out.references = refs
     for seed in study.seeds:
         path = base / f"seed{seed}"
-        if not (path / "summary.json").exists():
-            out.pending.append(f"{claim.key}/seed{seed} (missing)")
-            continue
-        out.evaluations[seed] = {"summary": {e["controller"]: e["metrics"] for e in json.loads(
-            (path / "summary.json").read_text())},
-            "pairs": json.loads((path / "comparisons.json").read_text()) if (path / "comparisons.json").exists()
-            else []}
-    if (base / "references" / "summary.json").exists():
-        out.references = {e["controller"]: e["metrics"] for e in json.loads(
-            (base / "references" / "summary.json").read_text())}
+        summary = summaries(path)
+        missing = [sc for sc in claim.scenarios if not all((c, sc) in summary for c in claim.controllers)]
+        if missing:
+            out.pending.append(f"{claim.key}/seed{seed} ({', '.join(missing)} missing)")
+        if summary:
+            out.evaluations[seed] = {"summary": summary, "episodes": _episodes(path)}
     for c in claim.contrasts:
         a, b = c.better.split("/", 1)[1], c.worse.split("/", 1)[1]
-        try:
-            values = {s: e["summary"][a]["success_rate"]["value"] - e["summary"][b]["success_rate"]["value"]
-                      for s, e in out.evaluations.items() if a in e["summary"] and b in e["summary"]}
-            diffs = seeded_values(f"{claim.key} ({a} - {b})", values, study.seeds)
-        except StudyError as err:
-            out.rows.append(Row(claim.key, c, "success", None, "pending", str(err)))
-            continue
-        d = paired_difference(diffs)
-        out.rows.append(Row(claim.key, c, "success", d, verdict(d, c.direction),
-                            "difference of success rates, paired by policy"))
+        for scenario in claim.scenarios:
+            values, pairs = {}, {}
+            for seed, e in out.evaluations.items():
+                sa = e["summary"].get((a, scenario), refs.get((a, scenario)))
+                sb = e["summary"].get((b, scenario), refs.get((b, scenario)))
+                if sa is None or sb is None:
+                    continue
+                values[seed] = sa["success_rate"]["value"] - sb["success_rate"]["value"]
+                ea = e["episodes"].get((a, scenario), ref_eps.get((a, scenario), {}))
+                eb = e["episodes"].get((b, scenario), ref_eps.get((b, scenario), {}))
+                pairs[seed] = mcnemar(ea, eb)
+            try:
+                diffs = seeded_values(f"{claim.key} ({a} - {b}, {scenario})", values, study.seeds)
+            except StudyError as err:
+                out.rows.append(Row(claim.key, c, scenario, None, "pending", str(err)))
+                continue
+            d = paired_difference(diffs)
+            note = "; ".join(f"seed {s}: {m['only_a']}:{m['only_b']} discordant, p = {m['p_value']:.2g}"
+                             for s, m in sorted(pairs.items()))
+            out.rows.append(Row(claim.key, c, scenario, d, verdict(d, c.direction), note))
     return out
 
 
@@ -199,15 +238,14 @@ def _arm_table(result: ClaimResult) -> list[str]:
 
 def _evaluation_table(result: ClaimResult) -> list[str]:
     c = result.claim
-    lines = ["| policy | " + " | ".join(f"{k} success" for k in c.controllers) + " | paired (McNemar) |",
-             "|---" * (len(c.controllers) + 2) + "|"]
+    names = c.controllers + sorted({k for k, _ in result.references})
+    lines = ["| policy | scenario | " + " | ".join(f"{k} success" for k in names) + " |",
+             "|---" * (len(names) + 2) + "|"]
     for seed, e in sorted(result.evaluations.items()):
-        cells = [str(_estimate(e["summary"].get(k, {}).get("success_rate"))) for k in c.controllers]
-        pairs = [f"{p['a']} vs {p['b']}: {p['only_a']}:{p['only_b']} discordant, p = {p['p_value']:.2g}"
-                 for p in e["pairs"]]
-        lines.append(f"| {c.policies} seed {seed} | " + " | ".join(cells) + f" | {'; '.join(pairs) or '-'} |")
-    for k, m in result.references.items():
-        lines.append(f"| reference: {k} (no policy) | {_estimate(m['success_rate'])} |" + " |" * len(c.controllers))
+        for scenario in c.scenarios:
+            cells = [_estimate((e["summary"].get((k, scenario)) or result.references.get((k, scenario)) or {})
+                               .get("success_rate")) for k in names]
+            lines.append(f"| {c.policies} seed {seed} | {scenario} | " + " | ".join(cells) + " |")
     return lines
 
 
@@ -245,8 +283,12 @@ def render(results: Path, study: Study, figures: Path, report: Path) -> str:
                 row = cells.get(metric)
                 return "-" if row is None else f"{_fmt_diff(row.diff)} **{row.verdict}**"
 
-            first = cell("success") if r.claim.kind == "evaluate" else cell("final")
-            lines.append(f"| {key}: {r.claim.title} | {contrast.label} | {budget} | {first} | {cell('mean')} | "
+            if r.claim.kind == "evaluate":
+                for scenario in r.claim.scenarios:
+                    lines.append(f"| {key}: {r.claim.title} | {contrast.label}, {scenario} | {budget} | "
+                                 f"{cell(scenario)} | - | - |")
+                continue
+            lines.append(f"| {key}: {r.claim.title} | {contrast.label} | {budget} | {cell('final')} | {cell('mean')} | "
                          f"{cell('spread')} |")
     for key in study.order:
         r = collected[key]
@@ -268,7 +310,7 @@ def render(results: Path, study: Study, figures: Path, report: Path) -> str:
         lines += ["", "| contrast | metric | difference [95 % CI] | interval | verdict | note |",
                   "|---|---|---|---|---|---|"]
         for row in r.rows:
-            name = TRAIN_METRICS.get(row.metric, (row.metric,))[0]
+            name = TRAIN_METRICS.get(row.metric, (f"success, {row.metric}",))[0]
             method = "-" if row.diff is None else row.diff.method
             lines.append(f"| {row.contrast.label} | {name} | {_fmt_diff(row.diff)} | {method} | **{row.verdict}** | "
                          f"{row.note} |")

@@ -26,7 +26,7 @@ from typing import Any
 
 from hydra.experimental.callback import Callback
 
-from sacnav.study.spec import Claim, Study
+from sacnav.study.spec import Claim, Study, split_arm
 
 ROOT = Path(__file__).resolve().parents[2]
 # Files of a run that are committed; the rest (checkpoints with replay buffers, TensorBoard
@@ -54,7 +54,8 @@ class RunStatus:
 
 
 def run_dir(results: Path, study: Study, arm: str, seed: int) -> Path:
-    return results / study.name / arm / f"seed{seed}"
+    owner, key = split_arm(arm, study.name)
+    return results / owner / key / f"seed{seed}"
 
 
 def last_eval_step(path: Path) -> int:

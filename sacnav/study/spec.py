@@ -46,15 +46,17 @@ class Claim:
     # arm -> the arm whose same-seed weights.pt it starts from (its config's init_from)
     starts_from: dict[str, str] = field(default_factory=dict)
     # kind == "evaluate"
-    policies: str = ""  # arm key whose seeds' policies are evaluated
+    policies: str = ""  # arm key whose seeds' policies (actor.npz) are evaluated
     controllers: list[str] = field(default_factory=list)
     references: list[str] = field(default_factory=list)  # baselines that need no policy, run once
+    references_from: str = ""  # or read another evaluation claim's references (same test sets)
+    scenarios: list[str] = field(default_factory=lambda: ["standard"])  # test sets, each evaluated
     overrides: list[str] = field(default_factory=list)
 
     @property
     def own_arms(self) -> list[str]:
-        """Arms trained by this claim (others it only reads)."""
-        return [a for a in self.arms if a.split("/")[0] == self.key]
+        """Arms trained by this claim (others it only reads, from another claim or study)."""
+        return [a for a in self.arms if ":" not in a and a.split("/")[0] == self.key]
 
     @property
     def eval_every(self) -> int:
@@ -72,9 +74,8 @@ class Study:
 
     @property
     def kept_weights(self) -> set[str]:
-        """Arms whose runs keep ``weights.pt``: other arms start from them, or claims evaluate them."""
-        return ({a for c in self.claims.values() for a in c.starts_from.values()}
-                | {c.policies for c in self.claims.values() if c.kind == "evaluate"})
+        """Arms whose runs keep ``weights.pt`` (networks for ``init_from``): other arms start from them."""
+        return {a for c in self.claims.values() for a in c.starts_from.values()}
 
     def arm_config(self, arm: str) -> str:
         """The ``+arm=`` value of an arm key."""
@@ -82,7 +83,14 @@ class Study:
 
 
 def _arm_key(claim: str, arm: str) -> str:
+    """``arm`` of ``claim``, ``claim/arm`` of another claim, or ``study:claim/arm`` of another study
+    (its runs are read from ``results/<study>/``, never trained here)."""
     return arm if "/" in arm else f"{claim}/{arm}"
+
+
+def split_arm(arm: str, study: str) -> tuple[str, str]:
+    """``(study, "claim/arm")`` of an arm key."""
+    return tuple(arm.split(":", 1)) if ":" in arm else (study, arm)  # type: ignore[return-value]
 
 
 def load_study(name: str, conf: Path = CONF) -> Study:
@@ -131,18 +139,34 @@ def _check(study: Study, conf: Path, path: Path) -> None:
                 raise ConfigError(f"{path}: claims.{c.key}: budget {c.budget} must be a positive multiple of "
                                   f"milestones {c.milestones}")
             for arm in c.arms:
-                if arm not in every_arm:
+                owner, key = split_arm(arm, study.name)
+                if owner == study.name and arm not in every_arm:
                     raise ConfigError(f"{path}: claims.{c.key} arm {arm!r} is trained by no claim")
-                if not (conf / "arm" / study.name / f"{arm}.yaml").exists():
-                    raise ConfigError(f"{path}: arm {arm!r} has no config at conf/arm/{study.name}/{arm}.yaml")
+                if not (conf / "arm" / owner / f"{key}.yaml").exists():
+                    raise ConfigError(f"{path}: arm {arm!r} has no config at conf/arm/{owner}/{key}.yaml")
             names = {x for k in c.contrasts for x in (k.better, k.worse)}
         else:
-            if c.policies not in every_arm:
+            owner, key = split_arm(c.policies, study.name)
+            trained_here = owner != study.name or c.policies in every_arm
+            if not trained_here or not (conf / "arm" / owner / f"{key}.yaml").exists():
                 raise ConfigError(f"{path}: claims.{c.key}.policies {c.policies!r} is trained by no claim")
             names = {x for k in c.contrasts for x in (k.better, k.worse)}
             names = {n.split("/", 1)[1] for n in names}
-            if not names <= set(c.controllers):
-                raise ConfigError(f"{path}: claims.{c.key} contrasts name controllers outside {c.controllers}")
+            refs = list(c.references)
+            if c.references_from:
+                other = study.claims.get(c.references_from)
+                if other is None or other.kind != "evaluate" or other.scenarios != c.scenarios:
+                    raise ConfigError(f"{path}: claims.{c.key}.references_from {c.references_from!r} must be an "
+                                      f"evaluation claim with the same scenarios")
+                refs += other.references
+            if not names <= set(c.controllers) | set(refs):
+                raise ConfigError(f"{path}: claims.{c.key} contrasts name controllers outside "
+                                  f"{c.controllers + refs}")
+            from sacnav.navigation.scenarios import SCENARIOS
+
+            bad = [x for x in c.scenarios if x not in SCENARIOS]
+            if bad or not c.scenarios:
+                raise ConfigError(f"{path}: claims.{c.key}.scenarios {c.scenarios}; expected some of {SCENARIOS}")
             continue
         if not names <= set(c.arms):
             raise ConfigError(f"{path}: claims.{c.key} contrasts name arms outside {c.arms}: "

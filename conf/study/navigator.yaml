@@ -1,0 +1,133 @@
+# The navigator study (issue "a learned navigator that beats the classic baselines"): each lever
+# of docs/training.md against the thesis's 5 Hz policy over 3 seeds, then every policy on the
+# navigation benchmark (sac and sac_astar against dwa_astar and pure_pursuit_astar, same episodes).
+#   python -m sacnav.study navigator --dry-run
+#   python -m sacnav.study navigator --claims collision_discounted,bench_collision_discounted
+# The baseline arm is the thesis study's (results/thesis/claim3/action_freq_5hz, seeds 0-2): it is
+# read, never trained here. Budgets: the thesis's 80,000 steps, fixed before any result.
+name: navigator
+seeds: [0, 1, 2]
+eval:
+  episodes: 100
+  seed: 1000000
+order: [collision_discounted, goal_4m, planner_in_loop, frame_stack1, obs_scaled,
+        bench_thesis, bench_collision_discounted, bench_goal_4m, bench_planner_in_loop, bench_frame_stack1,
+        bench_obs_scaled]
+claims:
+  collision_discounted:
+    title: a crash costs at least hovering for ever
+    thesis: ours (the collision penalty consistent with the discount; docs/training.md)
+    world: two_rooms, 5 Hz
+    budget: 80000
+    milestones: 4
+    arms: [thesis:claim3/action_freq_5hz, nav_collision_discounted]
+    contrasts:
+      - {better: nav_collision_discounted, worse: thesis:claim3/action_freq_5hz, label: discounted - fixed penalty}
+  goal_4m:
+    title: training goals 1 to 4 m away, as the via-points
+    thesis: ours (train on what it is deployed on)
+    world: two_rooms, 5 Hz
+    budget: 80000
+    milestones: 4
+    arms: [thesis:claim3/action_freq_5hz, nav_goal_4m]
+    contrasts:
+      - {better: nav_goal_4m, worse: thesis:claim3/action_freq_5hz, label: goals <= 4 m - anywhere}
+  planner_in_loop:
+    title: the planner in the loop during training
+    thesis: ours (true-map A* via-points as the training goals)
+    world: two_rooms, 5 Hz
+    budget: 80000
+    milestones: 4
+    arms: [thesis:claim3/action_freq_5hz, nav_planner_in_loop]
+    contrasts:
+      - {better: nav_planner_in_loop, worse: thesis:claim3/action_freq_5hz, label: via-points - goals}
+  frame_stack1:
+    title: one frame instead of four
+    thesis: ours (a Jackal benchmark found stacking hurt a static-world MLP)
+    world: two_rooms, 5 Hz
+    budget: 80000
+    milestones: 4
+    arms: [thesis:claim3/action_freq_5hz, nav_frame_stack1]
+    contrasts:
+      - {better: nav_frame_stack1, worse: thesis:claim3/action_freq_5hz, label: 1 frame - 4 frames, direction: none}
+  obs_scaled:
+    title: observations of order one
+    thesis: ours (goal and bins in lidar ranges, wheel speeds in limits)
+    world: two_rooms, 5 Hz
+    budget: 80000
+    milestones: 4
+    arms: [thesis:claim3/action_freq_5hz, nav_obs_scaled]
+    contrasts:
+      - {better: nav_obs_scaled, worse: thesis:claim3/action_freq_5hz, label: scaled - metres}
+  bench_thesis:
+    title: the thesis's policy on the navigation benchmark
+    thesis: sac_astar at or above dwa_astar (the target)
+    world: two_rooms
+    kind: evaluate
+    policies: thesis:claim3/action_freq_5hz
+    controllers: [sac, sac_astar]
+    references: [dwa_astar, pure_pursuit_astar]
+    scenarios: [long_range, standard, same_room]
+    overrides: [env=two_rooms, episodes=100]
+    contrasts:
+      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar}
+  bench_collision_discounted:
+    title: the collision_discounted policy on the navigation benchmark
+    thesis: sac_astar at or above dwa_astar (the target)
+    world: two_rooms
+    kind: evaluate
+    policies: collision_discounted/nav_collision_discounted
+    controllers: [sac, sac_astar]
+    references_from: bench_thesis
+    scenarios: [long_range, standard, same_room]
+    overrides: [env=two_rooms, episodes=100]
+    contrasts:
+      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar}
+  bench_goal_4m:
+    title: the goal_4m policy on the navigation benchmark
+    thesis: sac_astar at or above dwa_astar (the target)
+    world: two_rooms
+    kind: evaluate
+    policies: goal_4m/nav_goal_4m
+    controllers: [sac, sac_astar]
+    references_from: bench_thesis
+    scenarios: [long_range, standard, same_room]
+    overrides: [env=two_rooms, episodes=100]
+    contrasts:
+      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar}
+  bench_planner_in_loop:
+    title: the planner_in_loop policy on the navigation benchmark
+    thesis: sac_astar at or above dwa_astar (the target)
+    world: two_rooms
+    kind: evaluate
+    policies: planner_in_loop/nav_planner_in_loop
+    controllers: [sac, sac_astar]
+    references_from: bench_thesis
+    scenarios: [long_range, standard, same_room]
+    overrides: [env=two_rooms, episodes=100]
+    contrasts:
+      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar}
+  bench_frame_stack1:
+    title: the frame_stack1 policy on the navigation benchmark
+    thesis: sac_astar at or above dwa_astar (the target)
+    world: two_rooms
+    kind: evaluate
+    policies: frame_stack1/nav_frame_stack1
+    controllers: [sac, sac_astar]
+    references_from: bench_thesis
+    scenarios: [long_range, standard, same_room]
+    overrides: [env=two_rooms, episodes=100]
+    contrasts:
+      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar}
+  bench_obs_scaled:
+    title: the obs_scaled policy on the navigation benchmark
+    thesis: sac_astar at or above dwa_astar (the target)
+    world: two_rooms
+    kind: evaluate
+    policies: obs_scaled/nav_obs_scaled
+    controllers: [sac, sac_astar]
+    references_from: bench_thesis
+    scenarios: [long_range, standard, same_room]
+    overrides: [env=two_rooms, episodes=100]
+    contrasts:
+      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar}
