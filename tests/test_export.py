@@ -121,7 +121,8 @@ import sys
 sys.modules["torch"] = None  # any import of torch now fails
 import numpy as np
 from sacnav.robot.exported import load_exported
-from sacnav.robot.runtime import RuntimeConfig, build
+from sacnav.robot.config import RuntimeConfig
+from sacnav.robot.runtime import build
 policy = load_exported({str(npz)!r})
 action = policy(np.zeros(policy.obs_dim, np.float32))
 assert action.shape == (2,) and np.all(np.abs(action) <= 5.0)

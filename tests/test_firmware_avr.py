@@ -26,11 +26,15 @@ from sacnav.config import ConfigError, env_config_from_dict
 from sacnav.envs.observation import ObservationBuilder
 from sacnav.robot import emulator, firmware, packet
 from sacnav.robot.calibration import PwmCalibration
+from sacnav.robot.clock import FakeClock
+from sacnav.robot.config import RuntimeConfig, SafetyConfig
 from sacnav.robot.emulator import WIRING, Board, Channel, EmulatedMotorBus, expected_duty
 from sacnav.robot.exported import NumpyPolicy, PolicyMetadata
 from sacnav.robot.lidar import Recording, ReplayScanSource
+from sacnav.robot.loop import ControlLoop
 from sacnav.robot.motors import MotorBusError, MotorConfig
-from sacnav.robot.runtime import ControlLoop, FakeClock, ReplayPose, RuntimeConfig, SafetyConfig, main
+from sacnav.robot.pose import ReplayPose
+from sacnav.robot.runtime import main
 
 ROOT = Path(__file__).resolve().parents[1]
 ENV = env_config_from_dict({"world": "two_rooms", "control_hz": 5})

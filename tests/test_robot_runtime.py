@@ -20,6 +20,8 @@ import pytest
 from sacnav.config import ConfigError, LidarConfig, RobotConfig, env_config_from_dict
 from sacnav.envs.nav_env import SkidSteerNavEnv
 from sacnav.robot.calibration import PwmCalibration
+from sacnav.robot.clock import FakeClock
+from sacnav.robot.config import RuntimeConfig, SafetyConfig
 from sacnav.robot.exported import NumpyPolicy, PolicyMetadata
 from sacnav.robot.lidar import (
     LidarMount,
@@ -31,19 +33,12 @@ from sacnav.robot.lidar import (
     robot_to_device,
     scan_to_ranges,
 )
+from sacnav.robot.loop import ControlLoop
 from sacnav.robot.motors import MotorBusError, MotorConfig, MotorDriver, PwmLimitError
+from sacnav.robot.pose import Odometry, ReplayPose
 from sacnav.robot.record import record_episode
-from sacnav.robot.runtime import (
-    ControlLoop,
-    FakeClock,
-    Odometry,
-    ReplayPose,
-    RuntimeConfig,
-    SafetyConfig,
-    StepLog,
-    build,
-    main,
-)
+from sacnav.robot.runtime import build, main
+from sacnav.robot.steplog import StepLog
 from sacnav.sim.kinematics import body_velocity
 from sacnav.sim.lidar import pool_min_bins
 

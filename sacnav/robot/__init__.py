@@ -8,7 +8,10 @@
   replayed recording.
 - :mod:`sacnav.robot.exported`: exported policies (ONNX, or numpy ``.npz`` for boards without
   torch) with the env config they were trained in.
-- :mod:`sacnav.robot.runtime`: the control loop, its safety stops and logs, and the dry run
+- :mod:`sacnav.robot.loop`: the control loop and its safety stops, on a :mod:`~sacnav.robot.clock`,
+  with a :mod:`~sacnav.robot.pose` estimator (odometry, or a recording's poses), writing a
+  :mod:`~sacnav.robot.steplog`; :mod:`sacnav.robot.config` holds what it is run with.
+- :mod:`sacnav.robot.runtime`: the loop wired for the robot or its dry run, and the CLI
   (``python -m sacnav.robot``); :mod:`sacnav.robot.record` makes the recordings it replays.
 - :mod:`sacnav.robot.firmware` and :mod:`sacnav.robot.emulator`: the Nanos' sketch built for the
   ATmega328P, and run on emulated boards (simavr) over I2C, alone or under the dry run.

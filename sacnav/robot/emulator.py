@@ -699,9 +699,12 @@ def _runtime_figures() -> None:
     from sacnav.config import env_config_from_dict
     from sacnav.envs.observation import ObservationBuilder
     from sacnav.robot.calibration import PwmCalibration
+    from sacnav.robot.clock import FakeClock
+    from sacnav.robot.config import DEFAULT_CALIBRATION, DEFAULT_RECORDING
     from sacnav.robot.exported import NumpyPolicy, PolicyMetadata
     from sacnav.robot.lidar import Recording, ReplayScanSource
-    from sacnav.robot.runtime import DEFAULT_CALIBRATION, DEFAULT_RECORDING, ControlLoop, FakeClock, ReplayPose
+    from sacnav.robot.loop import ControlLoop
+    from sacnav.robot.pose import ReplayPose
 
     env = env_config_from_dict({"world": "two_rooms", "control_hz": 5})
     rng = np.random.default_rng(0)
