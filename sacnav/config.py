@@ -386,10 +386,8 @@ def env_config_from_dict(values: Mapping[str, Any] | None = None, **overrides: A
 
 def _plain(value: Any) -> Any:
     """Turn OmegaConf containers into plain Python, leave everything else alone."""
-    try:
-        from omegaconf import DictConfig, ListConfig, OmegaConf
-    except ImportError:  # pragma: no cover - omegaconf is a dependency
-        return value
+    from omegaconf import DictConfig, ListConfig, OmegaConf
+
     if isinstance(value, (DictConfig, ListConfig)):
         return OmegaConf.to_container(value, resolve=True)
     return value

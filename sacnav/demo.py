@@ -25,7 +25,7 @@ from omegaconf import DictConfig, OmegaConf
 from sacnav.checkpoint import CheckpointError
 from sacnav.conf_store import register_configs
 from sacnav.config import ConfigError, EnvConfig
-from sacnav.sim.kinematics import wheel_speeds
+from sacnav.sim.kinematics import command_to_wheels
 from sacnav.sim.lidar import bin_center_angles
 
 register_configs()
@@ -59,8 +59,7 @@ class GoalSeeker:
         robot = cfg.robot
         v = robot.max_speed * max(0.0, np.cos(error)) * min(1.0, float(bins.min()) / self.influence)
         omega = self.gain * error
-        wl, wr = wheel_speeds(v, omega, robot)
-        wl, wr = np.clip([wl, wr], -robot.max_wheel_speed, robot.max_wheel_speed)
+        wl, wr = command_to_wheels(v, omega, robot)
         if cfg.action.mode == "coupled":
             return np.array([(wl + wr) / 2, (wl - wr) / 2])
         return np.array([wl, wr])

@@ -34,7 +34,6 @@ from sacnav.metrics import (
     EpisodeRecord,
     outcome_of,
     paired_success,
-    path_length,
     summarize,
     summary_json,
 )
@@ -42,7 +41,7 @@ from sacnav.navigation.controllers import CONTROLLERS, SAC_CONTROLLERS, Controll
 from sacnav.navigation.navigator import NavigatorConfig
 from sacnav.navigation.scenarios import SCENARIOS, EpisodeSpec, make_test_set, reference_length
 from sacnav.navigation.state import NavState
-from sacnav.planning import DWAConfig, PurePursuitConfig
+from sacnav.planning import DWAConfig, PurePursuitConfig, path_length
 from sacnav.sim.kinematics import body_velocity
 
 
@@ -132,7 +131,7 @@ def run_episode(env, controller: Controller, spec: EpisodeSpec, scenario: str, r
     record = EpisodeRecord(
         controller=controller.name, world=env.config.world, scenario=scenario, episode=spec.index, seed=spec.seed,
         outcome=outcome_of(info, terminated, truncated), steps=env.steps, time=float(info["time"]),
-        path_length=path_length(trajectory), reference_length=ref_length,
+        path_length=path_length(trajectory[:, :2]), reference_length=ref_length,
         start_goal_distance=float(np.hypot(*(layout.goal - layout.start[:2]))),
         min_pedestrian_distance=float(min_ped), discomfort_steps=int(discomfort),
         replans=controller.navigator.replans if controller.navigator else 0,

@@ -233,9 +233,3 @@ def paired_success(a: Sequence[EpisodeRecord], b: Sequence[EpisodeRecord]) -> Pa
 
 def summary_json(summary: dict[str, Estimate]) -> dict[str, dict]:
     return {k: asdict(v) for k, v in summary.items()}
-
-
-def path_length(positions: np.ndarray) -> float:
-    """Length (m) of the polyline through ``positions`` (N, 2)."""
-    p = np.asarray(positions, dtype=np.float64)
-    return float(np.hypot(*np.diff(p[:, :2], axis=0).T).sum()) if len(p) > 1 else 0.0

@@ -10,7 +10,6 @@ from sacnav.metrics import (
     mean_interval,
     outcome_of,
     paired_success,
-    path_length,
     summarize,
     wilson_interval,
 )
@@ -121,5 +120,7 @@ def test_csv_row_round_trip():
 
 
 def test_path_length():
-    assert path_length(np.array([[0, 0, 0], [3, 4, 1], [3, 5, 2]], float)) == pytest.approx(6.0)
-    assert path_length(np.zeros((1, 3))) == 0.0
+    from sacnav.planning import path_length
+
+    assert path_length(np.array([[0, 0], [3, 4], [3, 5]], float)) == pytest.approx(6.0)
+    assert path_length(np.zeros((1, 2))) == 0.0

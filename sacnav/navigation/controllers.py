@@ -25,7 +25,7 @@ from sacnav.navigation.navigator import NavigatorConfig, ViaPointNavigator
 from sacnav.navigation.state import NavState, ScanGeometry
 from sacnav.planning import DWAConfig, DWAController, PurePursuit, PurePursuitConfig, scan_to_points
 from sacnav.policy import Policy
-from sacnav.sim.kinematics import action_to_wheels, wheel_speeds
+from sacnav.sim.kinematics import action_to_wheels, command_to_wheels
 
 CONTROLLERS = ("sac", "sac_astar", "dwa_astar", "pure_pursuit_astar")
 SAC_CONTROLLERS = ("sac", "sac_astar")
@@ -114,8 +114,7 @@ class LocalPlannerController(Controller):
             v, omega = self.local.compute(state.pose, state.velocity, path, points)
         else:
             v, omega = self.local.compute(state.pose, path)
-        wl, wr = wheel_speeds(v, omega, self.robot)
-        return np.clip(np.array([wl, wr], dtype=np.float64), -self.robot.max_wheel_speed, self.robot.max_wheel_speed)
+        return np.array(command_to_wheels(v, omega, self.robot), dtype=np.float64)
 
 
 def make_controller(name: str, env_config: EnvConfig, policy: Policy | None = None,

@@ -86,7 +86,7 @@ def long_range_pair(env, layout: Layout, rng: np.random.Generator, min_distance:
                           f"is only {sx} x {sy} m")
     for _ in range(tries):
         pts = rng.uniform((0.0, 0.0), (sx, sy), size=(400, 2))
-        free = pts[gen._free(pts, layout.static_solids, layout.footprints)]
+        free = pts[gen.free_points(pts, layout.static_solids, layout.footprints)]
         if len(free) < 2:
             continue
         a, b = free[: len(free) // 2], free[len(free) // 2:]

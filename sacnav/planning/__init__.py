@@ -8,7 +8,7 @@ output ``(v m/s, omega rad/s)``. See ``docs/planning.md``.
 """
 
 from sacnav.planning.costmap import INSCRIBED, LETHAL, Costmap, CostmapConfig
-from sacnav.planning.dwa import DWAConfig, DWAController, DWADebug, command_to_wheels
+from sacnav.planning.dwa import DWAConfig, DWAController, DWADebug
 from sacnav.planning.grid import (
     EnvPoseSource,
     GridConfig,
@@ -24,6 +24,7 @@ from sacnav.planning.mapio import load_npz, load_ros_map, save_npz, save_ros_map
 from sacnav.planning.path import cumulative_length, distance_to_path, point_at, project, via_points
 from sacnav.planning.planner import PlannerConfig, PlanResult, astar, path_length, plan_path, simplify_path
 from sacnav.planning.pure_pursuit import PurePursuit, PurePursuitConfig
+from sacnav.sim.kinematics import command_to_wheels
 
 __all__ = [
     "INSCRIBED",

@@ -57,7 +57,7 @@ import numpy as np
 
 from sacnav.config import ConfigError, RobotConfig
 from sacnav.planning.path import cumulative_length, point_at, project
-from sacnav.sim.kinematics import wheel_speeds
+from sacnav.sim.geometry import wrap_angle
 
 FOOTPRINTS = ("circle", "rectangle")
 
@@ -282,7 +282,7 @@ class DWAController:
         goal_cost = np.where(reachable, goal_cost, straight + n * res)
         # Heading: against the wavefront's downhill direction (round obstacles), else the target's.
         direction = np.where(reachable & np.isfinite(descent), descent, np.arctan2(rel[:, 1], rel[:, 0]))
-        heading_err = np.abs((direction - end[:, 2] + np.pi) % (2 * np.pi) - np.pi)
+        heading_err = np.abs(wrap_angle(direction - end[:, 2]))
         heading_err = np.where(straight < 1e-6, 0.0, heading_err)
         # Path distance: to the nearest path point that is not blocked (all of them if none is free).
         ref = local[free] if free.any() else local
@@ -314,11 +314,6 @@ class DWAController:
             return np.zeros((0, 2))
         ij = np.argwhere(costmap.occupied[i0:i1, j0:j1]) + np.array([i0, j0])
         return costmap.cell_to_world(ij).reshape(-1, 2)
-
-    def wheel_speeds(self, v: float, omega: float) -> tuple[float, float]:
-        """(left, right) wheel speeds (rad/s) for a command, clipped to ``max_wheel_speed``."""
-        return command_to_wheels(v, omega, self.robot)
-
 
 _NEIGHBOURS = np.array([[-1, -1], [-1, 0], [-1, 1], [0, -1], [0, 1], [1, -1], [1, 0], [1, 1]])
 _NEIGHBOUR_STEP = np.hypot(_NEIGHBOURS[:, 0], _NEIGHBOURS[:, 1])
@@ -353,15 +348,6 @@ def _field_lookup(field: np.ndarray, uv: np.ndarray) -> tuple[np.ndarray, np.nda
     best = slope[np.arange(len(k)), k]
     direction = np.where(on & np.isfinite(nearest) & (best < 0), _NEIGHBOUR_ANGLE[k], np.nan)
     return value, direction
-
-
-def command_to_wheels(v: float, omega: float, robot: RobotConfig) -> tuple[float, float]:
-    """(left, right) wheel speeds (rad/s) for ``(v, omega)``: :func:`sacnav.sim.kinematics.wheel_speeds`,
-    scaled down together (keeping the curvature) when one would exceed ``max_wheel_speed``."""
-    wl, wr = wheel_speeds(float(v), float(omega), robot)
-    peak = max(abs(float(wl)), abs(float(wr)))
-    scale = min(1.0, robot.max_wheel_speed / peak) if peak > 0 else 1.0
-    return float(wl) * scale, float(wr) * scale
 
 
 @numba.njit(cache=True, nogil=True)

@@ -15,12 +15,6 @@ def wrap_angle(angle: np.ndarray | float) -> np.ndarray | float:
     return (np.asarray(angle) + np.pi) % (2.0 * np.pi) - np.pi
 
 
-def rotation(angle: float) -> np.ndarray:
-    """2x2 rotation matrix taking robot-frame vectors to the world frame."""
-    c, s = np.cos(angle), np.sin(angle)
-    return np.array([[c, -s], [s, c]])
-
-
 @dataclass
 class Shapes:
     """A set of oriented boxes and circles (world frame, m).

@@ -29,6 +29,17 @@ def wheel_speeds(v, omega, robot: RobotConfig):
     return (np.asarray(v) - omega * half_track) / r, (np.asarray(v) + omega * half_track) / r
 
 
+def command_to_wheels(v: float, omega: float, robot: RobotConfig) -> tuple[float, float]:
+    """(left, right) wheel speeds (rad/s) for ``(v m/s, omega rad/s)``, within ``max_wheel_speed``:
+    when one wheel would exceed it, both are scaled down together, which keeps the curvature
+    ``omega / v`` (the path) and gives up speed. The one wheel saturation of sacnav, used by every
+    controller that commands ``(v, omega)``."""
+    wl, wr = wheel_speeds(float(v), float(omega), robot)
+    peak = max(abs(float(wl)), abs(float(wr)))
+    scale = min(1.0, robot.max_wheel_speed / peak) if peak > 0 else 1.0
+    return float(wl) * scale, float(wr) * scale
+
+
 def action_to_wheels(action: np.ndarray, mode: str, limit: float) -> np.ndarray:
     """Map a policy action to (left, right) wheel speeds (rad/s), clipped to ``+-limit``.
 

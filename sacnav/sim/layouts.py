@@ -105,19 +105,22 @@ class WorldGenerator:
             f"task.goal_distance={self.config.task.goal_distance}; lower map.n_obstacles or the distance"
         )
 
-    def _free(self, points: np.ndarray, solids: Shapes, footprints: Shapes) -> np.ndarray:
+    def free_points(self, points: np.ndarray, solids: Shapes, footprints: Shapes) -> np.ndarray:
+        """Which ``points`` (N, 2) may hold a start or a goal: inside the map, and the robot's
+        circumscribed disc plus ``task.start_clearance`` clear of ``solids`` and ``footprints``.
+        The one free-space test of sacnav: sampling, reset options and test sets all use it."""
+        points = np.asarray(points, float).reshape(-1, 2)
+        sx, sy = self.size
         clear = self._robot_r + self.config.task.start_clearance
-        ok = solids.signed_distance(points) > clear
+        ok = (points > 0.0).all(1) & (points < (sx, sy)).all(1)
+        ok &= solids.signed_distance(points) > clear
         if footprints.n_boxes or footprints.n_circles:
             ok &= footprints.signed_distance(points) > clear
         return ok
 
     def is_free(self, layout: Layout, point: np.ndarray) -> bool:
-        """Whether the robot's circumscribed disc at ``point`` clears walls and furniture."""
-        sx, sy = layout.size
-        inside = 0.0 < point[0] < sx and 0.0 < point[1] < sy
-        solids = layout.static_solids.signed_distance(np.asarray(point, float)[None])[0]
-        return bool(inside and solids > self._robot_r)
+        """Whether ``point`` may hold a start or a goal of ``layout`` (see :meth:`free_points`)."""
+        return bool(self.free_points(np.asarray(point, float)[None], layout.static_solids, layout.footprints)[0])
 
     def _start_goal(self, rng, solids: Shapes, footprints: Shapes) -> tuple[np.ndarray, np.ndarray]:
         sx, sy = self.size
@@ -130,7 +133,7 @@ class WorldGenerator:
             )
         for _ in range(200):
             start = rng.uniform((0, 0), (sx, sy))
-            if not self._free(start[None], solids, footprints)[0]:
+            if not self.free_points(start[None], solids, footprints)[0]:
                 continue
             # Goals in a ring around the start, a batch at a time.
             ang = rng.uniform(-np.pi, np.pi, 64)
@@ -138,7 +141,7 @@ class WorldGenerator:
             goals = start + np.stack([np.cos(ang), np.sin(ang)], 1) * dist[:, None]
             inside = (goals > 0).all(1) & (goals < (sx, sy)).all(1)
             goals = goals[inside]
-            ok = self._free(goals, solids, footprints) if len(goals) else np.zeros(0, bool)
+            ok = self.free_points(goals, solids, footprints) if len(goals) else np.zeros(0, bool)
             if ok.any():
                 heading = rng.uniform(-np.pi, np.pi)
                 return np.array([start[0], start[1], heading]), goals[np.argmax(ok)]
