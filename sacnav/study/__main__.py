@@ -43,8 +43,9 @@ def plan(results: Path, study: Study, claims: list[str], seeds: list[int], jobs:
     for key in claims:
         claim = study.claims[key]
         if claim.kind == "evaluate":
-            todo = [s for s in evaluation_status(results, study, claim, seeds) if s.state != "complete"]
-            lines.append(f"{key}: {len(todo)} evaluation(s) to run: {', '.join(s.label for s in todo) or 'none'}")
+            evals = [s for s in evaluation_status(results, study, claim, seeds) if s.state != "complete"]
+            lines.append(f"{key}: {len(evals)} evaluation(s) to run: "
+                         f"{', '.join(f'{s.label} ({s.state})' for s in evals) or 'none'}")
             continue
         statuses = _statuses(results, study, claim, seeds)
         todo = [s for s in statuses if s.state != "complete"]

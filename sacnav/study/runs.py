@@ -20,6 +20,7 @@ import shutil
 import subprocess
 import sys
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -92,7 +93,7 @@ def training_overrides(study: Study, claim: Claim, threads: int) -> list[str]:
 
 
 def sweep_command(study: Study, claim: Claim, arms: list[str], seeds: list[int], results: Path, launcher: str,
-                  jobs: int, threads: int, extra: list[str] = ()) -> list[str]:
+                  jobs: int, threads: int, extra: Sequence[str] = ()) -> list[str]:
     """The Hydra multirun that trains ``arms`` x ``seeds`` of ``claim`` into ``results``."""
     keep = ",".join(study.arm_config(a) for a in sorted(study.kept_weights))
     cmd = [sys.executable, "-m", "sacnav.train", "-m",
