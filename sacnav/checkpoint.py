@@ -2,8 +2,11 @@
 
 A checkpoint is a dict of tensors and plain Python values saved with ``torch.save``. Writing goes
 to a temporary file in the same directory, is flushed to disk, then renamed over the old file, so a
-kill at any moment leaves either the old or the new checkpoint, never half of one. Reading uses
-``torch.load(weights_only=True)``, which refuses anything but tensors and plain containers.
+kill at any moment leaves either the old or the new checkpoint, never half of one. A write that
+fails (disk full, no permission) removes its temporary file, leaves the old checkpoint as it was
+and raises :class:`CheckpointError` naming the path; a kill leaves the temporary file behind, which
+:func:`remove_stale_temporaries` clears. Reading uses ``torch.load(weights_only=True)``, which
+refuses anything but tensors and plain containers.
 """
 
 from __future__ import annotations
@@ -17,6 +20,7 @@ import torch
 
 FORMAT = "sacnav-checkpoint"
 VERSION = 1
+_TMP_PREFIX = ".{}."  # temporary files: .<name>.<random>.tmp beside the checkpoint
 
 
 class CheckpointError(RuntimeError):
@@ -24,21 +28,36 @@ class CheckpointError(RuntimeError):
 
 
 def save_checkpoint(state: dict[str, Any], path: str | Path) -> Path:
-    """Atomically write ``state`` (tensors and plain values) to ``path``."""
+    """Atomically write ``state`` (tensors and plain values) to ``path``; raise
+    :class:`CheckpointError` naming ``path`` if the write fails, the old file left untouched."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     payload = {"format": FORMAT, "version": VERSION, **state}
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    tmp = None
     try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=_TMP_PREFIX.format(path.name), suffix=".tmp", dir=path.parent)
         with os.fdopen(fd, "wb") as f:
             torch.save(payload, f)
             f.flush()
             os.fsync(f.fileno())
         os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
+    except BaseException as err:
+        if tmp is not None:
+            Path(tmp).unlink(missing_ok=True)
+        # torch.save reports a failed write of the file object as a RuntimeError, the OS as OSError.
+        if isinstance(err, Exception):
+            raise CheckpointError(f"could not write checkpoint {path} ({type(err).__name__}: {err}); the previous "
+                                  f"checkpoint there, if any, is unchanged") from err
         raise
     return path
+
+
+def remove_stale_temporaries(directory: str | Path) -> list[Path]:
+    """Delete the temporary files that writers killed mid-write left in ``directory``."""
+    stale = sorted(Path(directory).glob(_TMP_PREFIX.format("*") + "*.tmp"))
+    for p in stale:
+        p.unlink(missing_ok=True)
+    return stale
 
 
 def load_checkpoint(path: str | Path) -> dict[str, Any]:

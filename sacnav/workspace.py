@@ -11,12 +11,22 @@ Run directory layout (fixed, so scripts and notebooks find things without search
 
 Checkpoints are taken at the end of an episode, before the next reset, so that the only
 environment state to keep is its random generator: a resumed run resets from the same state and
-continues the same trajectory.
+continues the same trajectory. The one exception is the last checkpoint of a finished run, taken
+wherever ``total_steps`` falls: it also keeps the running episode's return, length and the
+environment generator's state before that episode's reset, and a run continued from it with a
+larger ``total_steps`` replays the episode's actions from the replay buffer to rebuild the
+environment, then carries on with that episode (checked against the stored last observation and
+generator state; on a mismatch it warns and starts a new episode).
+
+Random generator states saved: torch (CPU, and every CUDA device's when CUDA is available),
+numpy's global, Python's, the workspace's own (random actions before learning) and the
+environment's; the replay buffer keeps its own sampling generator.
 """
 
 from __future__ import annotations
 
 import random
+import sys
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -28,7 +38,13 @@ import torch
 
 from sacnav.agents.replay import ReplayBuffer
 from sacnav.agents.sac import SAC, SACConfig
-from sacnav.checkpoint import CheckpointError, check_compatible, load_checkpoint, save_checkpoint
+from sacnav.checkpoint import (
+    CheckpointError,
+    check_compatible,
+    load_checkpoint,
+    remove_stale_temporaries,
+    save_checkpoint,
+)
 from sacnav.config import ConfigError, EnvConfig, env_config_from_dict, from_dict
 from sacnav.logger import Logger
 
@@ -109,6 +125,11 @@ class RunConfig:
 
 
 TRAIN_KEYS = {f for f in TrainConfig.__dataclass_fields__}
+# The CSV columns, in order (train.csv and eval.csv exist with these headers from the start).
+TRAIN_COLUMNS = ("step", "episode", "return", "length", "success", "collision", "collision_with", "terminated",
+                 "truncated", "distance_to_goal", "wall_time")
+EVAL_COLUMNS = ("step", "episodes", "return", "return_std", "length", "success_rate", "collision_rate",
+                "timeout_rate")
 ENV_GROUPS = ("observation", "action", "reward")
 
 
@@ -182,14 +203,17 @@ class Workspace:
         self.last_checkpoint_step = 0
         self.next_eval = tc.eval.every if tc.eval.every else tc.total_steps
         self._env_seeded = False
-        # The running episode.
+        # The running episode; _ep_start is the env generator's state before its reset (None: the
+        # seeded first reset), so that a finished run's last episode can be replayed.
         self._obs: np.ndarray | None = None
         self._ep_return, self._ep_length = 0.0, 0
+        self._ep_start: dict[str, Any] | None = None
         self._recent: list[dict[str, Any]] = []
         self._metrics: dict[str, torch.Tensor] = {}
         self._last_eval: dict[str, float] = {}
 
         resume_step = None
+        remove_stale_temporaries(self.ckpt_dir)  # left by a kill during a checkpoint write
         resuming = tc.resume is True or (tc.resume == "auto" and (self.ckpt_dir / "last.pt").exists())
         if resuming:
             resume_step = self._resume()
@@ -198,7 +222,7 @@ class Workspace:
         # A fresh start under resume=auto may follow a start killed before its first checkpoint:
         # truncating its logs at step 0 keeps them free of the dead attempt's rows.
         log_from = 0 if (tc.resume == "auto" and not resuming) else resume_step
-        self.logger = Logger(self.run_dir, tc.logging.tensorboard, log_from)
+        self.logger = Logger(self.run_dir, tc.logging.tensorboard, log_from, TRAIN_COLUMNS, EVAL_COLUMNS)
         if resume_step is None:
             self.logger.text("config", "```\n" + _yaml(config) + "\n```")
 
@@ -214,18 +238,25 @@ class Workspace:
             "buffer": self.buffer.state_dict(),
             "counters": {"step": self.step, "episode": self.episode, "best_score": float(self.best_score),
                          "last_checkpoint_step": self.last_checkpoint_step, "next_eval": self.next_eval,
-                         "env_seeded": self._env_seeded},
+                         "env_seeded": self._env_seeded, "last_eval": dict(self._last_eval),
+                         "episode_return": self._ep_return, "episode_length": self._ep_length},
             "rng": {
                 "torch": torch.get_rng_state(),
+                "cuda": torch.cuda.get_rng_state_all() if torch.cuda.is_available() else None,
                 "numpy_global": _np_state(np.random.get_state()),
                 "python": _py_state(random.getstate()),
                 "workspace": self.rng.bit_generator.state,
                 "env": self.env.unwrapped.np_random.bit_generator.state if self._env_seeded else None,
+                "episode_start": self._ep_start,
             },
             "config": _plain_config(self.config),
         }
 
     def save(self, name: str = "last") -> Path:
+        """Write ``checkpoints/<name>.pt``; the logs it covers are handed to the OS first."""
+        logger = getattr(self, "logger", None)
+        if logger is not None:
+            logger.flush()
         return save_checkpoint(self.state(), self.ckpt_dir / f"{name}.pt")
 
     def _resume(self) -> int:
@@ -240,8 +271,13 @@ class Workspace:
         c = state["counters"]
         self.step, self.episode, self.best_score = c["step"], c["episode"], c["best_score"]
         self.last_checkpoint_step, self.next_eval = c["last_checkpoint_step"], c["next_eval"]
+        self._last_eval = dict(c.get("last_eval", {}))
+        tc = self.config.train
+        if not tc.eval.every:
+            self.next_eval = tc.total_steps  # "only at the end", of a run that may have grown
         rng = state["rng"]
         torch.set_rng_state(rng["torch"])
+        _set_cuda_rng(rng.get("cuda"))
         np.random.set_state(_np_state_back(rng["numpy_global"]))
         random.setstate(_py_state_back(rng["python"]))
         self.rng.bit_generator.state = rng["workspace"]
@@ -249,7 +285,33 @@ class Workspace:
             self.env.reset(seed=0)  # create the env's generator, then put the saved state in it
             self.env.unwrapped.np_random.bit_generator.state = rng["env"]
             self._env_seeded = True
+        self._ep_start = rng.get("episode_start")
+        if c.get("episode_length", 0):
+            self._continue_episode(c["episode_return"], c["episode_length"], rng.get("episode_start"), rng["env"])
         return self.step
+
+    def _continue_episode(self, ret: float, length: int, start: dict[str, Any] | None, end: dict[str, Any]) -> None:
+        """Rebuild the episode a finished run stopped in: reset the env as that episode was reset
+        and step it through the ``length`` actions at the end of the replay buffer."""
+        env, buf = self.env, self.buffer
+        if length <= buf.size:
+            if start is None:
+                obs = env.reset(seed=self.config.train.seed)[0]
+            else:
+                env.unwrapped.np_random.bit_generator.state = start
+                obs = env.reset()[0]
+            rows = (buf.position - length + np.arange(length)) % buf.capacity
+            actions = buf.data[rows][:, buf._slices["action"]].numpy()
+            for action in actions:
+                obs = env.step(self.agent.to_env(action))[0]
+            last = buf.data[rows[-1], buf._slices["next_obs"]].numpy()
+            if np.array_equal(np.asarray(obs, np.float32).reshape(-1), last) and \
+                    env.unwrapped.np_random.bit_generator.state == end:
+                self._obs, self._ep_return, self._ep_length, self._ep_start = obs, ret, length, start
+                return
+        print(f"sacnav: warning: could not rebuild the last episode ({length} steps) of the finished run; the "
+              f"continued run starts a new one", file=sys.stderr)
+        env.unwrapped.np_random.bit_generator.state = end
 
     def _init_from(self, path: str) -> None:
         """Network weights (actor, critics, targets, temperature) from another run; fresh
@@ -316,10 +378,13 @@ class Workspace:
     def train_steps(self, n: int, bar=None) -> None:
         """``n`` more environment steps with their updates, logs, evaluations and checkpoints."""
         tc, ac = self.config.train, self.config.agent
-        if self._obs is None:
-            self._obs = self._reset()
         t0, s0 = time.perf_counter(), self.step
         for _ in range(n):
+            # The next episode starts with the next step, not when the last one ends: a run that
+            # stops at an episode's end has no episode running, and one continued from there
+            # resets exactly as an uninterrupted run does.
+            if self._obs is None:
+                self._obs = self._reset()
             obs = self._obs
             if self.step < ac.learning_starts:
                 action = self.rng.uniform(-1.0, 1.0, self.act_dim).astype(np.float32)
@@ -344,7 +409,7 @@ class Workspace:
             if terminated or truncated:
                 self._end_episode(terminated, truncated, info, bar, (self.step - s0) / max(time.perf_counter() - t0,
                                                                                           1e-9))
-                self._obs = self._reset()
+                self._obs = None
             if bar is not None:
                 bar.update(1)
 
@@ -382,14 +447,16 @@ class Workspace:
     def _reset(self) -> np.ndarray:
         if not self._env_seeded:
             self._env_seeded = True
+            self._ep_start = None
             return self.env.reset(seed=self.config.train.seed)[0]
+        self._ep_start = self.env.unwrapped.np_random.bit_generator.state
         return self.env.reset()[0]
 
     def _episode_row(self, ret, length, terminated, truncated, info) -> dict[str, Any]:
         return {
             "step": self.step, "episode": self.episode, "return": ret, "length": length,
             "success": float(bool(info.get("is_success", False))),
-            "collision": float(bool(info.get("collision", False))),
+            "collision": float(_touched(info)),
             "collision_with": info.get("collision_with", "none"),
             "terminated": int(terminated), "truncated": int(truncated),
             "distance_to_goal": float(info.get("distance_to_goal", np.nan)),
@@ -412,7 +479,7 @@ class Workspace:
             returns.append(total)
             lengths.append(n)
             success.append(float(bool(info.get("is_success", False))))
-            collision.append(float(bool(info.get("collision", False))))
+            collision.append(float(_touched(info)))
             timeout.append(float(truncated and not terminated))
         row = {"step": self.step, "episodes": ec.episodes, "return": float(np.mean(returns)),
                "return_std": float(np.std(returns)), "length": float(np.mean(lengths)),
@@ -429,6 +496,12 @@ class Workspace:
 
 
 # ---------------------------------------------------------------------- helpers
+def _touched(info: dict[str, Any]) -> bool:
+    """Whether the episode ending with ``info`` had contact: its last step where contact ends
+    episodes, any step (``contact_steps``) where it is only penalised."""
+    return bool(info.get("collision", False)) or info.get("contact_steps", 0) > 0
+
+
 def _plain_config(config: RunConfig) -> dict[str, Any]:
     env = asdict(config.env)
     env["kind"] = "gym" if isinstance(config.env, GymEnvConfig) else "sacnav"
@@ -453,6 +526,21 @@ def _flat_hparams(config: RunConfig) -> dict[str, Any]:
 
     walk("", _plain_config(config))
     return flat
+
+
+def _set_cuda_rng(states: list[torch.Tensor] | None) -> None:
+    """Restore the CUDA generators saved with a checkpoint (one per device), where possible."""
+    if states is None:
+        return
+    if not torch.cuda.is_available():
+        print("sacnav: warning: the checkpoint holds CUDA generator states but CUDA is not available; random draws "
+              "on the GPU will not continue exactly", file=sys.stderr)
+        return
+    n = torch.cuda.device_count()
+    if len(states) != n:
+        print(f"sacnav: warning: the checkpoint holds {len(states)} CUDA generator states, this machine has {n} "
+              f"devices; restoring the first {min(n, len(states))}", file=sys.stderr)
+    torch.cuda.set_rng_state_all(states[:n])
 
 
 def _np_state(state: tuple) -> dict[str, Any]:
