@@ -48,7 +48,10 @@ def load_run(path: str | Path) -> Run:
     if hydra_cfg.exists():
         from omegaconf import OmegaConf
 
-        config = OmegaConf.to_container(OmegaConf.load(hydra_cfg), resolve=False)
+        container = OmegaConf.to_container(OmegaConf.load(hydra_cfg), resolve=False)
+        if not isinstance(container, dict):
+            raise ValueError(f"{hydra_cfg} does not hold a mapping")
+        config = container
     return Run(path, config, _columns(path / "train.csv"), _columns(path / "eval.csv"))
 
 

@@ -35,6 +35,7 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import asdict, dataclass, fields
+from typing import Any
 
 import numpy as np
 from scipy.special import stdtrit
@@ -101,11 +102,13 @@ class EpisodeRecord:
     def from_row(cls, row: dict) -> EpisodeRecord:
         """The record of a CSV row; rows written before the later columns existed get their defaults."""
         kinds = {f.name: f.type for f in fields(cls)}
-        values = {}
+        values: dict[str, Any] = {}
         for name, kind in kinds.items():
             v = row.get(name)
             if name in LATER_FIELDS and v in (None, ""):
                 continue
+            if v is None:
+                raise ValueError(f"episode row has no {name!r} column (columns: {', '.join(map(str, row))})")
             values[name] = int(v) if kind == "int" else float(v) if kind == "float" else str(v)
         return cls(**values)
 

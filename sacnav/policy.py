@@ -36,7 +36,11 @@ class Policy(Protocol):
     act_dim: int
     action_low: np.ndarray  # env units (rad/s for sacnav worlds)
     action_high: np.ndarray
-    path: Path | None  # the file it was loaded from
+
+    @property
+    def path(self) -> Path | None:
+        """The file it was loaded from."""
+        ...
 
     @property
     def env_config(self) -> EnvConfig | None:

@@ -92,7 +92,7 @@ class Renderer:
         draw.line([origin, px(nose)[0]], fill=COLOURS["heading"], width=2 * self.ss)
 
         if self.ss > 1:
-            image = image.resize((w // self.ss, h // self.ss), Image.LANCZOS)
+            image = image.resize((w // self.ss, h // self.ss), Image.Resampling.LANCZOS)
         return np.asarray(image)
 
 

@@ -37,7 +37,7 @@ class ReplayBuffer:
         self.capacity, self.obs_dim, self.act_dim = capacity, obs_dim, act_dim
         # Row layout: obs | next_obs | action | reward | terminated | truncated
         o, a = obs_dim, act_dim
-        self._slices = {
+        self._slices: dict[str, slice | int] = {
             "obs": slice(0, o), "next_obs": slice(o, 2 * o), "action": slice(2 * o, 2 * o + a),
             "reward": 2 * o + a, "terminated": 2 * o + a + 1, "truncated": 2 * o + a + 2,
         }

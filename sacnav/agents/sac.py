@@ -172,8 +172,9 @@ class SAC(nn.Module):
     @torch.no_grad()
     def polyak_update(self) -> None:
         """theta' <- (1 - tau) theta' + tau theta over all critic parameters at once."""
-        target = list(self.critic_target.parameters())
-        torch._foreach_lerp_(target, list(self.critic.parameters()), self.config.tau)
+        target: list[torch.Tensor] = list(self.critic_target.parameters())
+        source: list[torch.Tensor] = list(self.critic.parameters())
+        torch._foreach_lerp_(target, source, self.config.tau)
 
     # ------------------------------------------------------------------ checkpoints
     def training_state(self) -> dict:

@@ -17,7 +17,7 @@ of pushing it (:class:`~sacnav.sim.physics.PhysicsWorld`), so they cannot squeez
 from __future__ import annotations
 
 import dataclasses
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import gymnasium as gym
 import numpy as np
@@ -33,6 +33,9 @@ from sacnav.sim.layouts import Layout, WorldGenerator
 from sacnav.sim.lidar import Lidar
 from sacnav.sim.pedestrians import Crowd, make_crowd
 from sacnav.sim.physics import PhysicsWorld
+
+if TYPE_CHECKING:
+    from sacnav.render import Renderer
 
 
 class SkidSteerNavEnv(gym.Env):
@@ -88,7 +91,7 @@ class SkidSteerNavEnv(gym.Env):
         self.physics: PhysicsWorld | None = None
         self.crowd: Crowd | None = None
         self.trajectory: list[np.ndarray] = []
-        self._renderer = None
+        self._renderer: Renderer | None = None
 
     # ------------------------------------------------------------------ episode
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
@@ -137,7 +140,7 @@ class SkidSteerNavEnv(gym.Env):
         v, omega = body_velocity(self.wheels[0], self.wheels[1], cfg.robot)
         v, omega = float(v), float(omega)
 
-        physics, crowd = self.physics, self.crowd
+        physics, crowd = self.physics, self._crowd()
         physics.clear_contacts()
         ped_dt = 1.0 / cfg.pedestrians.update_hz
         for _ in range(cfg.substeps):
@@ -237,10 +240,25 @@ class SkidSteerNavEnv(gym.Env):
         self.config, self.generator = config, generator
 
     # ------------------------------------------------------------------ pieces
+    def _layout(self) -> Layout:
+        if self.layout is None:
+            raise RuntimeError("call reset() first")
+        return self.layout
+
+    def _physics(self) -> PhysicsWorld:
+        if self.physics is None:
+            raise RuntimeError("call reset() first")
+        return self.physics
+
+    def _crowd(self) -> Crowd:
+        if self.crowd is None:
+            raise RuntimeError("call reset() first")
+        return self.crowd
+
     def _scan(self, pose: np.ndarray) -> np.ndarray:
         circles = None
-        self._ped_positions = self.physics.pedestrian_positions()
-        if self.crowd.count:
+        self._ped_positions = self._physics().pedestrian_positions()
+        if self._crowd().count:
             circles = (self._ped_positions, self._ped_radii)
         return self.lidar.scan(pose[:2], pose[2], circles, self.np_random)
 
@@ -250,29 +268,30 @@ class SkidSteerNavEnv(gym.Env):
             # The wheel command of the previous step stands in for encoders (thesis eq. 4.3).
             wheels = self.wheels
         else:
-            wheels = np.array(wheel_speeds(*self.physics.body_velocity(), cfg.robot))
+            wheels = np.array(wheel_speeds(*self._physics().body_velocity(), cfg.robot))
         return self.observations.frame(pose, self.target, wheels, self.ranges)
 
-    def _info(self, pose, collided, reached, terms) -> dict[str, Any]:
+    def _info(self, pose: np.ndarray, collided: str | None, reached: bool, terms: dict[str, float]) -> dict[str, Any]:
+        goal = self._layout().goal
         return {
-            "distance_to_goal": float(np.hypot(*(self.layout.goal - pose[:2]))),
+            "distance_to_goal": float(np.hypot(*(goal - pose[:2]))),
             "is_success": bool(reached),
             "collision": collided is not None,
             "collision_with": collided or "none",
             "min_pedestrian_distance": self.min_pedestrian_distance(pose),
             "robot_pose": pose.copy(),
-            "goal": self.layout.goal.copy(),
+            "goal": goal.copy(),
             "reward_terms": terms,
             "time": self.steps / self.config.control_hz,
             "contact_steps": self.contact_steps,
-            "penetration": self.physics.static_penetration,
+            "penetration": self._physics().static_penetration,
             "target": self.target.copy(),
             "via_points_reached": self._via_index,
         }
 
     def min_pedestrian_distance(self, pose: np.ndarray) -> float:
         """Distance (m) from the chassis outline at ``pose`` to the nearest pedestrian's edge."""
-        if not self.crowd.count:
+        if not self._crowd().count:
             return float("inf")
         r = self.config.robot
         rel = self._ped_positions - pose[:2]
@@ -300,7 +319,7 @@ class SkidSteerNavEnv(gym.Env):
         """The current state as a :class:`~sacnav.envs.scene.Scene` (what frames draw)."""
         if self.layout is None:
             raise RuntimeError("call reset() before scene()")
-        layout, pose, cfg = self.layout, self.physics.pose, self.config
+        layout, pose, cfg = self.layout, self._physics().pose, self.config
         final = self._via_index == len(self.via_points) - 1
         return Scene(size=layout.size, walls=layout.walls, solids=layout.solids, footprints=layout.footprints,
                      goal=layout.goal.copy(), goal_tolerance=cfg.task.goal_tolerance, pose=pose,

@@ -18,6 +18,7 @@ from __future__ import annotations
 from collections import deque
 
 import numpy as np
+import numpy.typing as npt
 from gymnasium import spaces
 
 from sacnav.config import EnvConfig, LidarConfig, ObservationConfig
@@ -89,8 +90,8 @@ class ObservationBuilder:
         low += [self.lidar.range_min] * self.n_bins
         high += [self.lidar.range_max] * self.n_bins
         reps = self.config.frame_stack
-        low, high = np.array(low) / self.divisor, np.array(high) / self.divisor
-        return spaces.Box(np.tile(low.astype(np.float32), reps), np.tile(high.astype(np.float32), reps),
+        lo, hi = np.array(low) / self.divisor, np.array(high) / self.divisor
+        return spaces.Box(np.tile(lo.astype(np.float32), reps), np.tile(hi.astype(np.float32), reps),
                           dtype=np.float32)
 
     def frame(self, pose: np.ndarray, goal: np.ndarray, wheels: np.ndarray, ranges: np.ndarray | None) -> np.ndarray:
@@ -105,7 +106,7 @@ class ObservationBuilder:
         else:
             orient = [np.sin(alpha), np.cos(alpha)]
         wl, wr = np.minimum(np.maximum(wheels, -self.encoder_bound), self.encoder_bound)
-        parts = [offset, orient, (wl, wl, wr, wr)]
+        parts: list[npt.ArrayLike] = [offset, orient, (wl, wl, wr, wr)]
         if self.n_bins:
             parts.append(self.pool(ranges))
         frame = np.concatenate(parts)
@@ -116,7 +117,8 @@ class ObservationBuilder:
     def pool(self, ranges: np.ndarray | None) -> np.ndarray:
         """The lidar's minimum range per bin; also stored in :attr:`last_bins`."""
         if ranges is None or np.shape(ranges) != (self.lidar.n_rays,):
-            raise ValueError(f"expected a scan of {self.lidar.n_rays} ranges, got shape {np.shape(ranges)}")
+            shape = () if ranges is None else np.shape(ranges)  # np.shape(None) == ()
+            raise ValueError(f"expected a scan of {self.lidar.n_rays} ranges, got shape {shape}")
         self.last_bins = pool_min_bins(ranges, self.lidar.n_bins)
         return self.last_bins
 

@@ -96,6 +96,8 @@ class SACController(Controller):
 class LocalPlannerController(Controller):
     """A* via-points followed by a classic local controller (DWA or pure pursuit)."""
 
+    navigator: ViaPointNavigator
+
     def __init__(self, name: str, navigator: ViaPointNavigator, robot: RobotConfig, scan: ScanGeometry,
                  local: DWAController | PurePursuit):
         self.name, self.navigator, self.robot, self.scan, self.local = name, navigator, robot, scan, local
@@ -131,6 +133,7 @@ def make_controller(name: str, env_config: EnvConfig, policy: Policy | None = No
         if policy is None:
             raise ConfigError(f"controller {name!r} needs a trained policy: pass checkpoint=PATH")
         return SACController(policy, nav)
+    assert nav is not None  # only "sac" has none
     if name == "dwa_astar":
         return LocalPlannerController(name, nav, robot, scan, DWAController(dwa or DWAConfig(), robot,
                                                                            1.0 / env_config.control_hz))

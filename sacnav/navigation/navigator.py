@@ -154,8 +154,13 @@ class ViaPointNavigator:
         return self.target
 
     # ------------------------------------------------------------------ planning
+    def _grid(self) -> OccupancyGrid:
+        if self.grid is None:
+            raise RuntimeError("call reset() first")
+        return self.grid
+
     def _costmap(self) -> Costmap:
-        return Costmap.from_grid(self.grid, self.costmap_config)
+        return Costmap.from_grid(self._grid(), self.costmap_config)
 
     def _pass_via_point(self, pose: np.ndarray) -> None:
         """Take the next via-point of the current path beyond reach (A* failed or backs off)."""
@@ -199,7 +204,7 @@ class ViaPointNavigator:
         ahead = ahead[np.hypot(*(ahead - pose[:2]).T) > r]
         if not len(ahead):
             return False
-        grid = self.grid
+        grid = self._grid()
         cells = grid.world_to_cell(ahead)
         cells = cells[grid.in_bounds(cells)]
         occupied = grid.occupied()

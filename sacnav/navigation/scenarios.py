@@ -49,17 +49,17 @@ def make_test_set(env, scenario: str, episodes: int, seed: int, min_distance: fl
         return [EpisodeSpec(k, seed + k) for k in range(episodes)]
     if scenario == "same_room":
         half = env.generator.size[0] / 2
-        specs = []
+        same_room: list[EpisodeSpec] = []
         s = seed
-        while len(specs) < episodes:
+        while len(same_room) < episodes:
             if s - seed >= 10 * episodes + 100:
-                raise RuntimeError(f"found only {len(specs)} of {episodes} two_rooms episodes with start and goal "
+                raise RuntimeError(f"found only {len(same_room)} of {episodes} two_rooms episodes with start and goal "
                                    f"in the same room")
             env.reset(seed=s)
             if (env.layout.start[0] < half) == (env.layout.goal[0] < half):
-                specs.append(EpisodeSpec(len(specs), s))
+                same_room.append(EpisodeSpec(len(same_room), s))
             s += 1
-        return specs
+        return same_room
     specs: list[EpisodeSpec] = []
     s = seed
     while len(specs) < episodes:

@@ -180,8 +180,8 @@ class DWAController:
         extra_w = [x for x in (0.0, w0) if w_lo <= x <= w_hi]
         vs = np.unique(np.concatenate([vs, extra_v]))
         ws = np.unique(np.concatenate([ws, extra_w]))
-        v, w = np.meshgrid(vs, ws, indexing="ij")
-        v, w = v.ravel(), w.ravel()
+        grid_v, grid_w = np.meshgrid(vs, ws, indexing="ij")
+        v, w = grid_v.ravel(), grid_w.ravel()
         # Skid-steer wheel limit: clip the yaw rate onto |v| + |omega| h <= r w_max.
         w_cap = np.maximum(self.wheel_limit - np.abs(v), 0.0) / self.half_track
         w = np.clip(w, -w_cap, w_cap)

@@ -32,21 +32,31 @@ def _as_ros(map_: OccupancyGrid | RosOccupancyGrid) -> RosOccupancyGrid:
     return map_.to_ros() if isinstance(map_, OccupancyGrid) else map_
 
 
+def _origin(values, source: str | os.PathLike) -> tuple[float, float, float]:
+    """A map origin ``(x, y, yaw)`` read from ``source``."""
+    origin = tuple(float(v) for v in values)
+    if len(origin) != 3:
+        raise ValueError(f"{source}: map origin must be (x, y, yaw), got {origin!r}")
+    return origin[0], origin[1], origin[2]
+
+
 def save_npz(path: str | os.PathLike, map_: OccupancyGrid | RosOccupancyGrid) -> None:
     """Write a map to ``path`` (.npz)."""
     ros = _as_ros(map_)
-    extra = {}
+    extra: dict[str, np.ndarray] = {}
     if isinstance(map_, OccupancyGrid):
         extra = {"logodds": map_.logodds, "seen": map_.seen}
+    # numpy's stub: mypy fears that **extra could fill savez_compressed's allow_pickle: bool
     np.savez_compressed(path, data=np.asarray(ros.data, np.int8), resolution=ros.resolution, width=ros.width,
-                        height=ros.height, origin=np.asarray(ros.origin, float), frame_id=ros.frame_id, **extra)
+                        height=ros.height, origin=np.asarray(ros.origin, float), frame_id=ros.frame_id,
+                        **extra)  # type: ignore[arg-type]
 
 
 def load_npz(path: str | os.PathLike, config: GridConfig | None = None) -> OccupancyGrid:
     """Read a map written by :func:`save_npz`; log-odds are restored when the file has them."""
     with np.load(path) as f:
         ros = RosOccupancyGrid(float(f["resolution"]), int(f["width"]), int(f["height"]),
-                               tuple(float(v) for v in f["origin"]), f["data"].astype(np.int8), str(f["frame_id"]))
+                               _origin(f["origin"], path), f["data"].astype(np.int8), str(f["frame_id"]))
         grid = OccupancyGrid.from_ros(ros, config)
         if "logodds" in f:
             grid.logodds[:] = f["logodds"]
@@ -116,8 +126,8 @@ def load_ros_map(yaml_path: str | os.PathLike) -> RosOccupancyGrid:
     data[p > float(meta["occupied_thresh"])] = 100
     data[p < float(meta["free_thresh"])] = 0
     height, width = img.shape
-    origin = tuple(float(v) for v in meta["origin"])
-    return RosOccupancyGrid(float(meta["resolution"]), width, height, origin, data.reshape(-1))
+    return RosOccupancyGrid(float(meta["resolution"]), width, height, _origin(meta["origin"], yaml_path),
+                            data.reshape(-1))
 
 
 def show_map(map_, ax=None, path=None, start=None, goal=None, vias=None, points=None, title: str | None = None):

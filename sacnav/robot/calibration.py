@@ -329,7 +329,8 @@ def fit(data: Measurements, degree: int = 7, pwm_limit: int = PWM_MAX, dead_band
                                f"{data.source or 'the data'} has {distinct} ({len(data.pwm)} rows)")
     poly = Polynomial.fit(data.pwm, data.wheel_speed, degree)
     rms = float(np.sqrt(np.mean((poly(data.pwm) - data.wheel_speed) ** 2)))
-    return PwmCalibration(tuple(poly.coef), tuple(poly.domain), tuple(poly.window), pwm_limit=pwm_limit,
+    domain, window = (float(poly.domain[0]), float(poly.domain[1])), (float(poly.window[0]), float(poly.window[1]))
+    return PwmCalibration(tuple(poly.coef), domain, window, pwm_limit=pwm_limit,
                           dead_band=dead_band, source=data.source, rms_error=rms, n_points=len(data.pwm))
 
 

@@ -215,7 +215,7 @@ class Board:
         handle = self._lib.bench_open(str(path).encode(), i2c_hz, float(stretch_ms), err, len(err))
         if not handle:
             raise EmulatorError(f"cannot load {path} into the emulated ATmega328P: {err.value.decode()}")
-        self._h = ctypes.c_void_p(handle)
+        self._h: ctypes.c_void_p | None = ctypes.c_void_p(handle)
         self.i2c_hz = i2c_hz
         self.side = self.firmware.options.side if self.firmware else None
 
@@ -446,6 +446,11 @@ class Board:
         duty = self.duty(pin, t0, t1)
         return 1 if duty == 1.0 else 0 if duty == 0.0 else -1
 
+    @property
+    def wiring(self) -> Wiring:
+        """The pins of this board's side (``ValueError`` for firmware of no known side)."""
+        return WIRING[self._side(None)]
+
     def _side(self, side: int | None) -> int:
         side = self.side if side is None else side
         if side not in WIRING:
@@ -453,9 +458,10 @@ class Board:
         return side
 
     def _handle(self) -> ctypes.c_void_p:
-        if not getattr(self, "_h", None):
+        h: ctypes.c_void_p | None = getattr(self, "_h", None)
+        if not h:
             raise EmulatorError("the emulated board is closed")
-        return self._h
+        return h
 
 
 def _cycles(t: float) -> int:
@@ -592,7 +598,7 @@ class EmulatedMotorBus:
         result = []
         for side in SIDES:
             board = self.boards[side]
-            times = board.change_times(WIRING[board.side].motor_pins)
+            times = board.change_times(board.wiring.motor_pins)
             mine = [t for s, t in self.transfers if s == side]
             for i, transfer in enumerate(mine):
                 end = mine[i + 1].start if i + 1 < len(mine) else board.time
@@ -672,7 +678,7 @@ def watchdog_trials(board: Board, trials: int, seed: int = 0, pwm: int = 100) ->
 def latency_trials(board: Board, commands: Sequence[tuple[int, int]]) -> list[tuple[float, float]]:
     """``(first, settled)`` s from each command's STOP to the first and the last change of the
     motor pins (the last one is the new duty taking effect at the PWM timer's next update)."""
-    pins = WIRING[board.side].motor_pins
+    pins = board.wiring.motor_pins
     result = []
     for seq, (a, b) in enumerate(commands, 1):
         transfer = board.send(seq % 256, a, b)
@@ -718,6 +724,8 @@ def _runtime_figures() -> None:
     clock = FakeClock()
     bus = EmulatedMotorBus(MotorConfig(pwm_limit=max(calibration.limits)), clock.now)
     scans = ReplayScanSource(recording, clock.now)
+    if recording.poses is None or recording.goal is None:
+        raise EmulatorError(f"the recording {DEFAULT_RECORDING} has no poses or no goal")
     loop = ControlLoop(policy, calibration, bus.driver(), scans, ReplayPose(recording.poses, lambda: scans.index),
                        recording.goal, recording.mount(), None, clock)
     wall = time.perf_counter()

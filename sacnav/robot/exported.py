@@ -170,7 +170,8 @@ class NumpyPolicy(ExportedPolicy):
             arrays[f"trunk_{i}_weight"], arrays[f"trunk_{i}_bias"] = w, b
         arrays["head_weight"], arrays["head_bias"] = self.head
         with path.open("wb") as f:  # a file object: np.savez would append .npz to other suffixes
-            np.savez(f, **arrays)
+            # numpy's stub: mypy fears that **arrays could fill savez's allow_pickle: bool
+            np.savez(f, **arrays)  # type: ignore[arg-type]
         return path
 
     @classmethod

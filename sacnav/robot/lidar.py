@@ -235,7 +235,8 @@ class Recording:
             value = getattr(self, key)
             if value is not None:
                 arrays[key] = np.asarray(value, dtype=np.float64)
-        np.savez_compressed(path, **arrays)
+        # numpy's stub: mypy fears that **arrays could fill savez_compressed's allow_pickle: bool
+        np.savez_compressed(path, **arrays)  # type: ignore[arg-type]
         return path
 
     @classmethod

@@ -84,9 +84,9 @@ class ControlLoop:
     """
 
     def __init__(self, policy: ExportedPolicy, calibration: PwmCalibration, motors: MotorDriver, scans: ScanSource,
-                 pose: PoseEstimator, goal: Sequence[float], mount: LidarMount, safety: SafetyConfig | None = None,
-                 clock: Clock | None = None, log: StepLog | None = None, max_steps: int = 0,
-                 echo: Callable[[str], None] | None = None):
+                 pose: PoseEstimator, goal: Sequence[float] | np.ndarray, mount: LidarMount,
+                 safety: SafetyConfig | None = None, clock: Clock | None = None, log: StepLog | None = None,
+                 max_steps: int = 0, echo: Callable[[str], None] | None = None):
         env = policy.env_config
         if env is None:
             raise ConfigError(f"policy {policy.path} was trained on a Gymnasium env "

@@ -69,7 +69,9 @@ def build(config: RuntimeConfig, echo: Callable[[str], None] | None = None) -> A
                           f"{config.motors.pwm_limit}; refit with pwm_limit={config.motors.pwm_limit}")
     # The driver refuses anything beyond the calibrated range, whatever asks for it.
     motor_config = MotorConfig(**{**asdict(config.motors), "pwm_limit": max(calibration.limits)})
-    bus, recording = None, None
+    bus: FakeI2CBus | EmulatedMotorBus | None = None
+    recording: Recording | None = None
+    goal: Sequence[float] | np.ndarray | None
     if config.dry_run:
         clock: Clock = RealClock() if config.realtime else FakeClock()
         recording = Recording.load(_repo_file(config.recording) if config.recording == DEFAULT_RECORDING
@@ -81,7 +83,8 @@ def build(config: RuntimeConfig, echo: Callable[[str], None] | None = None) -> A
             motors = bus.driver()
         else:
             motors, bus = MotorDriver.fake(motor_config, clock.now)
-        scans: ScanSource = ReplayScanSource(recording, clock.now)
+        replay = ReplayScanSource(recording, clock.now)
+        scans: ScanSource = replay
         mount = recording.mount()
         goal = config.goal if config.goal is not None else recording.goal
         if goal is None:
@@ -90,7 +93,7 @@ def build(config: RuntimeConfig, echo: Callable[[str], None] | None = None) -> A
         if pose_kind == "replay":
             if recording.poses is None:
                 raise ConfigError(f"recording {config.recording} has no poses; use pose=odometry")
-            pose: PoseEstimator = ReplayPose(recording.poses, lambda: scans.index)
+            pose: PoseEstimator = ReplayPose(recording.poses, lambda: replay.index)
         else:
             pose = Odometry(env.robot)
     else:
@@ -100,6 +103,8 @@ def build(config: RuntimeConfig, echo: Callable[[str], None] | None = None) -> A
         scans = RPLidarSource(lid.port, lid.baudrate, lid.scan_type, clock.now)
         mount = lid.mount
         goal = config.goal
+        if goal is None:  # config.validate() requires it on the robot
+            raise ConfigError("goal=[x,y] is required on the robot (m; odometry starts at (0, 0) facing +x)")
         if (config.pose or "odometry") != "odometry":
             raise ConfigError("on the robot the pose comes from odometry (pose=odometry)")
         pose = Odometry(env.robot)

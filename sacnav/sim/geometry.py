@@ -195,8 +195,8 @@ def rasterize(shapes: Shapes, size: tuple[float, float], resolution: float, infl
         dx = (jj + 0.5) * resolution - shapes.circle_centers[:, 0, None]
         dy = (ii + 0.5) * resolution - shapes.circle_centers[:, 1, None]
         inside = dx[:, None, :] ** 2 + dy[:, :, None] ** 2 < reach[:, None, None] ** 2
-        k, a, b = np.nonzero(inside & valid)
-        grid[ii[k, a], jj[k, b]] = True
+        hit, a, b = np.nonzero(inside & valid)
+        grid[ii[hit, a], jj[hit, b]] = True
 
     # A shape thinner than a cell may cover no cell centre: keep at least the cell of its centre.
     cells = np.floor(shapes.centers() / resolution).astype(int)

@@ -154,7 +154,10 @@ class WorldGenerator:
         """two_rooms: ``n_obstacles`` primitives and furniture re-placed at random."""
         sx, sy = self.size
         keep_clear = np.array([start[:2], goal])
-        solids, footprints, centers, radii = [], [], [], []
+        solids: list[Shapes] = []
+        footprints: list[Shapes] = []
+        centers: list[np.ndarray] = []
+        radii: list[float] = []
         n, tries = self.config.map.n_obstacles, 0
         while len(centers) < n and tries < 50 * max(n, 1):
             tries += 1

@@ -18,13 +18,16 @@ from sacnav.sim.distance_field import DistanceField
 
 
 class Crowd:
-    """Base: sampling free positions and the shared non-overlap constraint."""
+    """Base: sampling free positions and the shared non-overlap constraint.
+
+    ``obstacles`` may be ``None`` for an empty crowd (``count == 0``), which never queries it.
+    """
 
     def __init__(
         self,
         config: PedestrianConfig,
         count: int,
-        obstacles: DistanceField,
+        obstacles: DistanceField | None,
         size: tuple[float, float],
         robot_radius: float,
     ):
@@ -37,9 +40,16 @@ class Crowd:
         self.position = np.zeros((count, 2))
         self.velocity = np.zeros((count, 2))
 
+    @property
+    def field(self) -> DistanceField:
+        """The distance field of walls and furniture; only an empty crowd may lack one."""
+        if self.obstacles is None:
+            raise RuntimeError(f"a crowd of {self.count} pedestrians needs the obstacles' distance field")
+        return self.obstacles
+
     def _clear(self, points: np.ndarray) -> np.ndarray:
         """Safe lower bound on the clearance (m) of pedestrian discs at ``points`` (N, 2)."""
-        return self.obstacles.lower_bound(points) - self.radius
+        return self.field.lower_bound(points) - self.radius
 
     def sample_free(self, rng: np.random.Generator, n: int, avoid: np.ndarray, avoid_dist: float) -> np.ndarray:
         """``n`` free positions, apart from each other and ``avoid_dist`` from the points ``avoid``."""
@@ -183,9 +193,9 @@ class SocialForceCrowd(Crowd):
         force += (mag[..., None] * n).sum(1)
 
         # Nearest wall or furniture footprint.
-        d = np.maximum(self.obstacles.distance(self.position) - self.radius, 0.0)
+        d = np.maximum(self.field.distance(self.position) - self.radius, 0.0)
         mag = cfg.obstacle_strength / cfg.obstacle_range * np.exp(-d / cfg.obstacle_range)
-        force += mag[:, None] * self.obstacles.gradient(self.position)
+        force += mag[:, None] * self.field.gradient(self.position)
 
         velocity = self.velocity + force * dt
         speed = np.linalg.norm(velocity, axis=1)
@@ -195,9 +205,13 @@ class SocialForceCrowd(Crowd):
 
 
 def make_crowd(
-    config: PedestrianConfig, count: int, obstacles: DistanceField, size: tuple[float, float], robot_radius: float
+    config: PedestrianConfig,
+    count: int,
+    obstacles: DistanceField | None,
+    size: tuple[float, float],
+    robot_radius: float,
 ) -> Crowd:
-    """The crowd model named by ``config.model``."""
+    """The crowd model named by ``config.model`` (``obstacles`` may be ``None`` when ``count`` is 0)."""
     models = {"random_walk": RandomWalkCrowd, "social_force": SocialForceCrowd}
     if config.model not in models:
         raise ValueError(f"unknown pedestrians.model {config.model!r}; valid choices: {', '.join(models)}")
