@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import types
+import typing
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -345,8 +347,10 @@ def from_dict(cls: type, values: Mapping[str, Any], prefix: str = "") -> Any:
 
 
 def _build(cls: type, values: Mapping[str, Any], prefix: str) -> Any:
-    """Build dataclass ``cls`` from a mapping, recursing into nested dataclasses."""
+    """Build dataclass ``cls`` from a mapping, recursing into nested dataclasses; every value is
+    checked against its field's annotation (:func:`check_type`)."""
     fields = {f.name: f for f in dataclasses.fields(cls)}
+    hints = typing.get_type_hints(cls)
     kwargs: dict[str, Any] = {}
     for key, value in values.items():
         if key not in fields:
@@ -361,11 +365,56 @@ def _build(cls: type, values: Mapping[str, Any], prefix: str) -> Any:
                 kwargs[key] = _build(type(default), value, f"{prefix}{key}.")
             else:
                 raise ConfigError(f"option {prefix}{key} must be a mapping, got {value!r}")
-        elif isinstance(default, tuple) and value is not None:
-            kwargs[key] = tuple(value)
-        else:
-            kwargs[key] = value
+            continue
+        check_type(prefix + key, value, hints[key])
+        kwargs[key] = tuple(value) if isinstance(default, tuple) and value is not None else value
     return cls(**kwargs)
+
+
+def _type_name(hint: Any) -> str:
+    if hint is type(None):
+        return "null"
+    if typing.get_origin(hint) in (typing.Union, types.UnionType):
+        return " or ".join(_type_name(h) for h in typing.get_args(hint))
+    origin = typing.get_origin(hint)
+    if origin is not None:
+        args = ", ".join(_type_name(a) for a in typing.get_args(hint) if a is not Ellipsis)
+        return f"{origin.__name__}[{args}]"
+    return getattr(hint, "__name__", str(hint))
+
+
+def _matches(value: Any, hint: Any) -> bool:
+    origin, args = typing.get_origin(hint), typing.get_args(hint)
+    if hint is Any:
+        return True
+    if hint is type(None):
+        return value is None
+    if origin in (typing.Union, types.UnionType):
+        return any(_matches(value, h) for h in args)
+    if hint is bool:
+        return isinstance(value, bool)
+    if hint is int:
+        return isinstance(value, int) and not isinstance(value, bool)
+    if hint is float:
+        return isinstance(value, (int, float)) and not isinstance(value, bool)
+    if hint is str:
+        return isinstance(value, str)
+    if origin in (tuple, list):
+        if not isinstance(value, (tuple, list)):
+            return False
+        if origin is tuple and args and Ellipsis not in args:
+            return len(value) == len(args) and all(_matches(v, h) for v, h in zip(value, args, strict=True))
+        return all(_matches(v, args[0]) for v in value) if args else True
+    if origin is dict or hint is dict:
+        return isinstance(value, Mapping)
+    return True  # annotations this check does not know are left to the dataclass's own validation
+
+
+def check_type(key: str, value: Any, hint: Any) -> None:
+    """:class:`ConfigError` naming ``key`` and the expected type unless ``value`` fits ``hint``
+    (a field annotation: int, float (ints accepted), str, bool, tuples, lists, ``X | None``)."""
+    if not _matches(value, hint):
+        raise ConfigError(f"{key} must be {_type_name(hint)}, got {value!r} ({type(value).__name__})")
 
 
 def env_config_from_dict(values: Mapping[str, Any] | None = None, **overrides: Any) -> EnvConfig:

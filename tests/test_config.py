@@ -76,3 +76,21 @@ def test_demo_refuses_a_missing_policy(tmp_path):
     out = subprocess.run([sys.executable, "-m", "sacnav.demo", "policy=nope.npz", f"hydra.run.dir={tmp_path}"],
                          capture_output=True, text=True, cwd=CONF.parent, timeout=120)
     assert out.returncode == 2 and "no exported policy at nope.npz" in out.stdout + out.stderr
+
+
+@pytest.mark.parametrize("values,message", [
+    ({"control_hz": "abc"}, r"control_hz must be float, got 'abc' \(str\)"),
+    ({"task": {"max_episode_steps": 2.5}}, r"task.max_episode_steps must be int, got 2.5"),
+    ({"task": {"goal_distance": [1, "x"]}}, r"task.goal_distance must be tuple\[float, float\]"),
+    ({"observation": {"lidar": 1}}, r"observation.lidar must be bool, got 1 \(int\)"),
+    ({"pedestrians": {"count": "five"}}, r"pedestrians.count must be int or null, got 'five'"),
+])
+def test_wrong_types_name_the_key_and_the_type(values, message):
+    with pytest.raises(ConfigError, match=message):
+        env_config_from_dict({"world": "empty", **values})
+
+
+def test_right_types_pass_including_ints_for_floats():
+    config = env_config_from_dict({"world": "empty", "control_hz": 5, "task": {"goal_distance": [1, 4]},
+                                   "pedestrians": {"count": None}})
+    assert config.task.goal_distance == (1, 4) and config.control_hz == 5
