@@ -12,8 +12,10 @@ one gather; the :class:`Batch` fields are views into it.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import SupportsFloat
 
 import numpy as np
+import numpy.typing as npt
 import torch
 
 
@@ -53,7 +55,9 @@ class ReplayBuffer:
     def __len__(self) -> int:
         return self.size
 
-    def add(self, obs, action, reward: float, next_obs, terminated: bool, truncated: bool) -> None:
+    def add(self, obs: npt.ArrayLike, action: npt.ArrayLike, reward: SupportsFloat, next_obs: npt.ArrayLike,
+            terminated: bool, truncated: bool) -> None:
+        """Store one transition (``reward`` as Gymnasium's ``step`` returns it)."""
         row, s = self._row, self._slices
         row[s["obs"]] = obs
         row[s["next_obs"]] = next_obs
