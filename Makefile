@@ -55,8 +55,9 @@ firmware: setup hardware-tools
 bench-firmware: setup hardware-tools
 	$(BIN)/python -m sacnav.robot.emulator
 
-# The newest training run's best checkpoint, unless CHECKPOINT=path/to/best.pt is given.
-CHECKPOINT ?= $(lastword $(sort $(wildcard outputs/train/*/*/checkpoints/best.pt)))
+# The newest training run's best checkpoint, else the shipped thesis policy, unless
+# CHECKPOINT=path/to/best.pt (or a .npz policy) is given.
+CHECKPOINT ?= $(or $(lastword $(sort $(wildcard outputs/train/*/*/checkpoints/best.pt))),policies/thesis_5hz_two_rooms.npz)
 
 # MOTOR_BUS=emulated: the firmware on two emulated Nanos instead of the fake bus.
 MOTOR_BUS ?= fake

@@ -15,20 +15,31 @@ the Hydra run directory (``outputs/demo/<time>/demo.gif``).
 from __future__ import annotations
 
 import dataclasses
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
-import hydra
 import numpy as np
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
-from sacnav.checkpoint import CheckpointError
-from sacnav.conf_store import register_configs
 from sacnav.config import ConfigError, EnvConfig
 from sacnav.sim.kinematics import command_to_wheels
 from sacnav.sim.lidar import bin_center_angles
 
-register_configs()
+
+@dataclass
+class DemoConfig:
+    """Options of ``python -m sacnav.demo`` (``conf/demo.yaml``)."""
+
+    controller: str = "sac_astar"  # sac | sac_astar | dwa_astar | pure_pursuit_astar
+    policy: str | None = "policies/thesis_5hz_two_rooms.npz"  # for sac and sac_astar: .pt, .npz or .onnx
+    scenario: str = "long_range"  # standard | same_room | long_range
+    seed: int = 2_000_000  # the evaluation's test set: episode k resets with the k-th seed from here
+    episode: int = 5  # long_range episode 5: one the shipped policy reaches (docs: README, policies/README.md)
+    max_steps: int | None = None  # cut the episode short (env.task.max_episode_steps)
+    video: str = "demo.gif"
+    env: Any = None  # the world's group
 
 
 class GoalSeeker:
@@ -88,31 +99,28 @@ def record(env, controller, spec, scenario: str, path: Path) -> tuple:
     return run, write_video(frames, path, env.config.control_hz)
 
 
-@hydra.main(config_path="../conf", config_name="demo", version_base="1.3")
-def main(cfg: DictConfig) -> None:
+def demo(cfg: DictConfig) -> None:
     from sacnav.envs.nav_env import SkidSteerNavEnv
     from sacnav.evaluate import evaluation_env_config
     from sacnav.navigation.controllers import SAC_CONTROLLERS, make_controller
     from sacnav.navigation.scenarios import make_test_set
 
-    try:
-        env_raw = OmegaConf.to_container(cfg.env, resolve=True)
-        if cfg.max_steps:
-            env_raw.setdefault("task", {})["max_episode_steps"] = int(cfg.max_steps)
-        policy = None
-        if cfg.controller in SAC_CONTROLLERS:
-            from sacnav.policy import load_policy
+    env_raw: dict[str, Any] = OmegaConf.to_container(cfg.env, resolve=True)  # type: ignore[assignment]
+    if cfg.max_steps:
+        env_raw.setdefault("task", {})["max_episode_steps"] = int(cfg.max_steps)
+    policy = None
+    if cfg.controller in SAC_CONTROLLERS:
+        from sacnav.policy import load_policy
 
-            if not cfg.policy:
-                raise ConfigError(f"controller={cfg.controller} needs policy=PATH (a .pt, .npz or .onnx policy)")
-            policy = load_policy(cfg.policy)
-        env_config = evaluation_env_config(env_raw, policy)
-        env = SkidSteerNavEnv(config=env_config, render_mode="rgb_array")
-        controller = make_controller(cfg.controller, env_config, policy)
-        spec = make_test_set(env, cfg.scenario, cfg.episode + 1, cfg.seed)[cfg.episode]
-    except (ConfigError, CheckpointError, ValueError) as err:
-        print(f"sacnav.demo: error: {err}")
-        raise SystemExit(2) from None
+        if not cfg.policy:
+            raise ConfigError(f"controller={cfg.controller} needs policy=PATH (a .pt, .npz or .onnx policy)")
+        policy = load_policy(cfg.policy)
+    env_config = evaluation_env_config(env_raw, policy)
+    env = SkidSteerNavEnv(config=env_config, render_mode="rgb_array")
+    controller = make_controller(cfg.controller, env_config, policy)
+    if cfg.episode < 0:
+        raise ConfigError(f"episode must be >= 0, got {cfg.episode}")
+    spec = make_test_set(env, cfg.scenario, cfg.episode + 1, cfg.seed)[cfg.episode]
     path = Path(HydraConfig.get().runtime.output_dir) / cfg.video
     run, path = record(env, controller, spec, cfg.scenario, path)
     r = run.record
@@ -120,6 +128,12 @@ def main(cfg: DictConfig) -> None:
           f"{r.outcome} after {r.steps} steps ({r.time:.1f} s), path {r.path_length:.1f} m, {r.replans} plans, "
           f"final distance {r.final_distance:.2f} m")
     print(f"video: {path}")
+
+
+def main() -> None:
+    from sacnav.errors import run_hydra_app
+
+    run_hydra_app("sacnav.demo", "demo", demo)
 
 
 if __name__ == "__main__":
