@@ -1,30 +1,15 @@
 # Training: python -m sacnav.train [+experiment=NAME] [key=value ...]
-# Every key and its default is in the dataclasses: TrainConfig (sacnav/workspace.py),
-# SACConfig (sacnav/agents/sac.py), EnvConfig and its groups (sacnav/config.py).
+# Every key and its default: TrainConfig (sacnav/workspace.py), SACConfig (sacnav/agents/sac.py),
+# EnvConfig and its groups (sacnav/config.py); registered as schemas by sacnav/conf_store.py, so
+# this file holds only the groups and Hydra's settings.
 defaults:
+  - train_schema
   - env: two_rooms
   - agent: sac
   - observation: thesis
   - action: coupled
   - reward: eq4_8
   - _self_
-
-seed: 0
-total_steps: 100000
-device: cpu
-threads: 2
-resume: false
-init_from: null
-deterministic: false
-checkpoint_every: 5000
-eval:
-  every: 5000
-  episodes: 20
-  seed: 1000000
-logging:
-  tensorboard: true
-  progress: true
-  log_every: 1000
 
 hydra:
   run:
@@ -33,6 +18,7 @@ hydra:
     dir: multirun/${now:%Y-%m-%d}/${now:%H-%M-%S}
     subdir: ${hydra.job.num}_${hydra.job.override_dirname}
   job:
+    name: train
     chdir: false
     config:
       override_dirname:

@@ -18,18 +18,26 @@ from typing import Any
 
 import torch
 
+from sacnav.errors import SacnavError
+
 FORMAT = "sacnav-checkpoint"
 VERSION = 1
 _TMP_PREFIX = ".{}."  # temporary files: .<name>.<random>.tmp beside the checkpoint
 
 
-class CheckpointError(RuntimeError):
-    """A checkpoint is missing, corrupt, or does not fit the run that loads it."""
+class CheckpointError(SacnavError, RuntimeError):
+    """A checkpoint is missing, corrupt, or does not fit the run that loads it (exit status 2)."""
+
+
+class CheckpointWriteError(CheckpointError):
+    """A checkpoint could not be written (disk full, permissions): a failure while running."""
+
+    exit_code = 1
 
 
 def save_checkpoint(state: dict[str, Any], path: str | Path) -> Path:
     """Atomically write ``state`` (tensors and plain values) to ``path``; raise
-    :class:`CheckpointError` naming ``path`` if the write fails, the old file left untouched."""
+    :class:`CheckpointWriteError` naming ``path`` if the write fails, the old file left untouched."""
     path = Path(path)
     payload = {"format": FORMAT, "version": VERSION, **state}
     tmp = None
@@ -46,7 +54,7 @@ def save_checkpoint(state: dict[str, Any], path: str | Path) -> Path:
             Path(tmp).unlink(missing_ok=True)
         # torch.save reports a failed write of the file object as a RuntimeError, the OS as OSError.
         if isinstance(err, Exception):
-            raise CheckpointError(f"could not write checkpoint {path} ({type(err).__name__}: {err}); the previous "
+            raise CheckpointWriteError(f"could not write checkpoint {path} ({type(err).__name__}: {err}); the previous "
                                   f"checkpoint there, if any, is unchanged") from err
         raise
     return path

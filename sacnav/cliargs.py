@@ -10,14 +10,14 @@ from __future__ import annotations
 
 import sys
 from collections.abc import Callable, Sequence
-from typing import Any, NoReturn
+from typing import Any
 
 import yaml
 
-from sacnav.config import ConfigError
+from sacnav.errors import SacnavError, exit_codes
 
 
-class UsageError(ValueError):
+class UsageError(SacnavError, ValueError):
     """Bad command-line arguments."""
 
 
@@ -60,19 +60,20 @@ def parse_key_values(argv: Sequence[str]) -> dict[str, Any]:
     return out
 
 
-def run_cli(main: Callable[[dict[str, Any]], int], argv: Sequence[str] | None, usage: str) -> int:
-    """Parse ``argv``, call ``main(args)``; print ``usage`` for ``-h``/``--help`` and an error line
-    (exit status 2) for bad arguments (:class:`UsageError`, :class:`~sacnav.config.ConfigError`)."""
+def run_cli(main: Callable[[dict[str, Any]], int], argv: Sequence[str] | None, usage: str,
+            prog: str | None = None) -> int:
+    """Parse ``argv`` and call ``main(args)`` with sacnav's exit codes (:mod:`sacnav.errors`):
+    ``usage`` for ``-h``/``--help``; one line and status 2 for bad input (any
+    :class:`~sacnav.errors.SacnavError` of exit code 2: bad arguments, values, files)."""
     argv = list(sys.argv[1:] if argv is None else argv)
     if any(a in ("-h", "--help", "help") for a in argv):
         print(usage)
         return 0
-    try:
+    with exit_codes(prog or _prog(usage)):
         return main(parse_key_values(argv))
-    except (UsageError, ConfigError) as err:
-        _fail(err, usage)
 
 
-def _fail(err: Exception, usage: str) -> NoReturn:
-    print(f"error: {err}\n\n{usage}", file=sys.stderr)
-    raise SystemExit(2)
+def _prog(usage: str) -> str:
+    """``sacnav.export`` from ``usage: python -m sacnav.export ...``."""
+    words = usage.split()
+    return words[3] if words[1:3] == ["python", "-m"] and len(words) > 3 else "sacnav"

@@ -20,6 +20,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+from sacnav.errors import SacnavError
+
 WORLDS = ("empty", "two_rooms", "restaurant")
 ORIENTATIONS = ("angle", "sincos")
 ENCODER_SOURCES = ("previous_action", "wheel_speed")
@@ -35,8 +37,8 @@ PEDESTRIAN_MODELS = ("random_walk", "social_force")
 MAX_PHYSICS_STEP = 0.015
 
 
-class ConfigError(ValueError):
-    """A configuration value is unknown, of the wrong type or out of range."""
+class ConfigError(SacnavError, ValueError):
+    """A configuration value is unknown, of the wrong type or out of range (exit status 2)."""
 
 
 @dataclass

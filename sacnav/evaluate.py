@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import csv
 import json
-import sys
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -337,31 +336,22 @@ def config_from_hydra(cfg) -> tuple[EvaluateConfig, dict[str, Any]]:
 
 
 def _main(cfg) -> None:
-    try:
-        config, env_raw = config_from_hydra(cfg)
-        evaluate(config, env_raw)
-    except (ConfigError, CheckpointError) as err:
-        print(f"sacnav.evaluate: error: {err}", file=sys.stderr)
-        raise SystemExit(2) from None
+    config, env_raw = config_from_hydra(cfg)
+    evaluate(config, env_raw)
     print(f"results in {config.out}")
 
 
 @dataclass
-class _EvaluateSchema(EvaluateConfig):
+class EvaluateSchema(EvaluateConfig):
     """The Hydra schema of ``conf/evaluate.yaml``: the options plus the world's ``env`` group."""
 
     env: Any = None
 
 
 def main() -> None:
-    import hydra
-    from hydra.core.config_store import ConfigStore
+    from sacnav.errors import run_hydra_app
 
-    from sacnav.conf_store import register_configs
-
-    register_configs()
-    ConfigStore.instance().store(name="evaluate_schema", node=_EvaluateSchema)
-    hydra.main(config_path="../conf", config_name="evaluate", version_base="1.3")(_main)()
+    run_hydra_app("sacnav.evaluate", "evaluate", _main)
 
 
 if __name__ == "__main__":

@@ -15,7 +15,6 @@ on random observations; the export fails if they differ by more than ``tolerance
 from __future__ import annotations
 
 import hashlib
-import sys
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -25,7 +24,6 @@ import torch
 from torch import nn
 
 from sacnav import __version__
-from sacnav.checkpoint import CheckpointError
 from sacnav.policy import Policy, TorchPolicy, load_policy
 from sacnav.robot.exported import (
     ONNX_METADATA_KEY,
@@ -46,6 +44,12 @@ usage: python -m sacnav.export checkpoint=PATH format=onnx|npz [out=FILE] [toler
 Writes the actor of a sacnav training checkpoint (checkpoints/best.pt or last.pt of a run) as ONNX
 or as a numpy .npz, with the action bounds and env config as metadata, then checks the file
 against torch. out defaults to the checkpoint's path with the format's suffix."""
+
+
+class ExportMismatch(ExportError):
+    """The written file does not reproduce the torch actor: a failure while running (exit 1)."""
+
+    exit_code = 1
 
 
 def actor_layers(policy: Policy) -> tuple[list[tuple[np.ndarray, np.ndarray]], tuple[np.ndarray, np.ndarray]]:
@@ -167,7 +171,7 @@ def export(checkpoint: str | Path, fmt: str, out: str | Path | None = None,
     exported = OnnxPolicy(path) if fmt == "onnx" else NumpyPolicy.load(path)
     error = max_difference(policy, exported, sample_observations(policy, 256))
     if not error <= tolerance:
-        raise ExportError(f"{path} differs from the torch actor by {error:.3g} (more than {tolerance:g})")
+        raise ExportMismatch(f"{path} differs from the torch actor by {error:.3g} (more than {tolerance:g})")
     return path, error
 
 
@@ -186,12 +190,8 @@ def _main(args: dict[str, Any]) -> int:
     if not isinstance(tolerance, (int, float)) or tolerance <= 0:
         raise UsageError(f"tolerance must be a positive number, got {tolerance!r}")
     torch.set_num_threads(1)
-    try:
-        out = args.get("out")
-        path, error = export(str(args["checkpoint"]), fmt, None if out is None else str(out), float(tolerance))
-    except (CheckpointError, ExportError) as err:
-        print(f"error: {err}", file=sys.stderr)
-        return 1
+    out = args.get("out")
+    path, error = export(str(args["checkpoint"]), fmt, None if out is None else str(out), float(tolerance))
     print(f"wrote {path} ({fmt}); max |torch - {fmt}| = {error:.2e} on 256 random observations")
     return 0
 

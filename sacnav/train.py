@@ -10,18 +10,13 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import hydra
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
-from sacnav.conf_store import register_configs
 from sacnav.workspace import Workspace, run_config_from_hydra
 
-register_configs()
 
-
-@hydra.main(config_path="../conf", config_name="config", version_base="1.3")
-def main(cfg: DictConfig) -> float:
+def train(cfg: DictConfig) -> float:
     config = run_config_from_hydra(cfg)  # fails here, before any training, on a bad value
     run_dir = Path(HydraConfig.get().runtime.output_dir)
     result = Workspace(config, run_dir).train()
@@ -30,6 +25,12 @@ def main(cfg: DictConfig) -> float:
         print("final evaluation: " + ", ".join(f"{k} {v:.3g}" for k, v in result.items()))
     # Hydra sweepers (e.g. Optuna) read the return value.
     return float(result.get("success_rate", result.get("return", 0.0))) if result else 0.0
+
+
+def main() -> None:
+    from sacnav.errors import run_hydra_app
+
+    run_hydra_app("sacnav.train", "config", train)
 
 
 if __name__ == "__main__":

@@ -289,7 +289,7 @@ def test_persistent_bad_scans_abort_with_the_motors_stopped(episode, calibration
     faults = {i: np.zeros((0, 3)) for i in range(3, len(recording.scans))}
     loop, bus, _ = make_loop(recording, calibration, tmp_path, faults=faults)
     result = loop.run()
-    assert result.status == "safety_abort" and "valid returns" in result.reason and result.exit_code == 3
+    assert result.status == "safety_abort" and "valid returns" in result.reason and result.exit_code == 1
     assert result.stopped_steps == 6  # 1.0 s at 5 Hz: steps 3 to 8
     assert bus.last_pwm(LEFT) == (0, 0) == bus.last_pwm(RIGHT)
     assert json.loads((tmp_path / "run.json").read_text())["result"]["status"] == "safety_abort"
@@ -391,7 +391,9 @@ def test_dry_run_cli_on_the_committed_recording(episode, tmp_path, capsys):
     with pytest.raises(SystemExit):
         main(["dry_run=true"])  # no policy
     assert "policy=FILE is required" in capsys.readouterr().err
-    assert main([f"policy={tmp_path / 'missing.npz'}", "dry_run=true"]) == 2
-    assert "no exported policy" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exit_info:
+        main([f"policy={tmp_path / 'missing.npz'}", "dry_run=true"])
+    assert exit_info.value.code == 2
+    assert capsys.readouterr().err.startswith("sacnav.robot: error: no exported policy")
     built = build(RuntimeConfig(policy=str(path), dry_run=True, log_dir=str(tmp_path / "l2"), quiet=True))
     assert built.bus is not None and built.loop.period == pytest.approx(0.2)

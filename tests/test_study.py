@@ -190,8 +190,11 @@ def test_dry_run_lists_only_unfinished_runs(tmp_path, capsys):
 
 
 def test_bad_command_line_exits_2(capsys):
-    assert study_main(["thesis", "--claims", "9", "--dry-run"]) == 2
-    assert "unknown claims 9" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exit_info:
+        study_main(["thesis", "--claims", "9", "--dry-run"])
+    assert exit_info.value.code == 2
+    assert capsys.readouterr().err.strip() == ("sacnav.study: error: unknown claims 9; valid: claim3, claim4, claim5, "
+                                               "claim1, claim2")
 
 
 # ---------------------------------------------------------------------- the report

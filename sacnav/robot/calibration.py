@@ -40,6 +40,7 @@ from typing import Any
 import numpy as np
 from numpy.polynomial import Polynomial
 
+from sacnav.errors import SacnavError
 from sacnav.robot.packet import PWM_MAX
 
 FORMAT = "sacnav-pwm-calibration"
@@ -54,7 +55,7 @@ _GRID = 4097  # samples of a branch for the monotonicity check
 _TABLE = 2049  # samples of the inverse lookup table
 
 
-class CalibrationError(ValueError):
+class CalibrationError(SacnavError, ValueError):
     """Bad measurements, or a fit that cannot be inverted safely."""
 
 
@@ -489,7 +490,7 @@ def _no_more(args: dict[str, Any]) -> None:
 def main(argv: Sequence[str] | None = None) -> int:
     import sys
 
-    from sacnav.cliargs import UsageError, run_cli
+    from sacnav.cliargs import run_cli
 
     argv = list(sys.argv[1:] if argv is None else argv)
     if not argv or argv[0] in ("-h", "--help", "help"):
@@ -497,13 +498,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 0 if argv else 2
     command, rest = argv[0], argv[1:]
 
-    def guarded(args: dict[str, Any]) -> int:
-        try:
-            return _main(args, command)
-        except CalibrationError as err:
-            raise UsageError(str(err)) from err
-
-    return run_cli(guarded, rest, USAGE)
+    return run_cli(lambda args: _main(args, command), rest, USAGE, prog="sacnav.robot.calibration")
 
 
 if __name__ == "__main__":

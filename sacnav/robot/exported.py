@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from sacnav.config import EnvConfig, env_config_from_dict
+from sacnav.errors import SacnavError
 
 FORMAT = "sacnav-policy"
 VERSION = 1
@@ -34,7 +35,7 @@ ONNX_METADATA_KEY = "sacnav"
 _NON_FINITE = {"inf": math.inf, "-inf": -math.inf, "nan": math.nan}
 
 
-class ExportError(ValueError):
+class ExportError(SacnavError, ValueError):
     """An exported policy file is missing, malformed, or does not match its metadata."""
 
 

@@ -49,7 +49,8 @@ from sacnav.robot.pose import PoseEstimator
 from sacnav.robot.steplog import StepLog
 from sacnav.sim.kinematics import action_to_wheels
 
-EXIT_CODES = {"goal_reached": 0, "max_steps": 0, "end_of_recording": 0, "interrupted": 130, "safety_abort": 3}
+# sacnav.errors: 0 done, 1 a failure while running (the loop stopped itself), 130 Ctrl-C.
+EXIT_CODES = {"goal_reached": 0, "max_steps": 0, "end_of_recording": 0, "interrupted": 130, "safety_abort": 1}
 
 
 class SafetyAbort(RuntimeError):

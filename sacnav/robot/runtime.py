@@ -24,6 +24,7 @@ import numpy as np
 
 from sacnav.config import ConfigError, from_dict
 from sacnav.envs.observation import ObservationBuilder
+from sacnav.errors import fail
 from sacnav.robot.calibration import CalibrationError, PwmCalibration
 from sacnav.robot.clock import Clock, FakeClock, RealClock
 from sacnav.robot.config import DEFAULT_CALIBRATION, DEFAULT_RECORDING, RuntimeConfig
@@ -144,8 +145,7 @@ def _main(args: dict[str, Any]) -> int:
     except (ExportError, CalibrationError, FileNotFoundError, ValueError) as err:
         if isinstance(err, ConfigError):
             raise
-        print(f"error: {err}", file=sys.stderr)  # a missing or malformed input file: nothing was driven
-        return 2
+        fail("sacnav.robot", err)  # a missing or malformed input file: nothing was driven
     bus = assembly.bus
     loop = assembly.loop
     mode = f"dry run on {config.recording}" if config.dry_run else "robot"

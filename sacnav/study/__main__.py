@@ -19,6 +19,7 @@ import sys
 from pathlib import Path
 
 from sacnav.config import ConfigError
+from sacnav.errors import fail
 from sacnav.study.spec import Claim, Study, load_study, parse_selection
 
 DEFAULT_RESULTS = Path("results")
@@ -117,8 +118,7 @@ def main(argv: list[str] | None = None) -> int:
         claims = parse_selection(args.claims, order, "claims")
         seeds = parse_selection(args.seeds, study.seeds, "seeds")
     except ConfigError as err:
-        print(f"error: {err}", file=sys.stderr)
-        return 2
+        fail("sacnav.study", err)
     if args.dry_run:
         print("\n".join(plan(args.results, study, claims, seeds, args.jobs)))
         return 0

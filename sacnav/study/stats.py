@@ -21,10 +21,12 @@ from pathlib import Path
 import numpy as np
 from scipy.special import stdtrit
 
+from sacnav.errors import SacnavError
+
 VERDICTS = ("holds", "contradicted", "inconclusive")
 
 
-class StudyError(ValueError):
+class StudyError(SacnavError, ValueError):
     """Results are missing or do not fit together (e.g. a seed absent from one arm)."""
 
 
