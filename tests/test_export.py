@@ -92,8 +92,9 @@ def test_export_cli(checkpoint, tmp_path, capsys):
     out = tmp_path / "p.npz"
     assert main([f"checkpoint={checkpoint}", "format=npz", f"out={out}"]) == 0
     assert "max |torch - npz|" in capsys.readouterr().out and out.is_file()
-    for argv, match in [([f"checkpoint={tmp_path / 'missing.pt'}", "format=onnx", f"out={tmp_path / 'p.onnx'}"],
-                         "sacnav.export: error: no checkpoint"),([f"checkpoint={checkpoint}", "format=tflite"], "format must be one of onnx, npz"),
+    missing = [f"checkpoint={tmp_path / 'missing.pt'}", "format=onnx", f"out={tmp_path / 'p.onnx'}"]
+    for argv, match in [(missing, "sacnav.export: error: no checkpoint"),
+                        ([f"checkpoint={checkpoint}", "format=tflite"], "format must be one of onnx, npz"),
                         (["format=onnx"], "checkpoint=PATH is required"),
                         ([f"checkpoint={checkpoint}", "format=npz", "output=x"], "unknown argument"),
                         ([str(checkpoint)], "not of the form key=value")]:
