@@ -254,12 +254,14 @@ def test_penalty_only_herded_pedestrian_never_pushes_the_robot_into_a_wall():
             assert not terminated
             depth.append(info["penetration"])
             touched += info["collision_with"] == "pedestrian"
-        return np.array(depth), touched, info
+        return np.array(depth), touched, {**info, "safety_distance": env.physics.safety_distance}
 
     alone, _, _ = run(0)
     guarded, touched, info = run(1)
     np.testing.assert_allclose(guarded, alone, atol=1e-6)
     assert guarded.max() <= COLLISION_SLOP + 2e-4 and not touched
-    assert 0.0 <= info["min_pedestrian_distance"] < 0.02  # the person stopped right behind the robot
+    # The person stopped right behind the robot: within one step (0.8 m/s / 60 Hz) of the safety distance.
+    safety = info["safety_distance"]
+    assert safety <= info["min_pedestrian_distance"] < safety + 0.8 / 60
     unguarded, touched, _ = run(1, hold_back=False)
     assert unguarded.max() > 0.05 and touched

@@ -111,9 +111,9 @@ def test_herded_pedestrians_cannot_squeeze_the_robot_into_a_wall(command):
         world.add_pedestrians(people, 0.2)
         depth[hold] = _herd(world, 1200, command)
         if hold:
-            # They walked up to the robot and stopped there, never overlapping it.
+            # They walked up to the robot and stopped there, never touching it.
             gaps = chassis_clearance(robot, world.pose, world.pedestrian_positions(), 0.2)
-            assert gaps.min() > -1e-9 and np.sort(gaps)[1] < 0.05
+            assert gaps.min() > 0.0 and np.sort(gaps)[1] < 0.05
     assert depth[True] <= COLLISION_SLOP + 5e-5
     assert depth[False] > 0.05
 
@@ -129,12 +129,15 @@ def test_hold_back_lets_people_walk_away_and_along():
         world.step(0.0, 0.0)
     np.testing.assert_allclose(world.pedestrian_positions(), [[0.383, 0.0], [0.05, 0.315]], atol=1e-9)
     assert not world.take_stopped().any()
-    # Walking into the robot from the side: stopped at once, where they stand.
+    # Walking into the robot from the side: stopped where the next step would end within the
+    # safety distance, i.e. less than one step (0.8 m/s / 60 Hz) beyond it.
+    safety = world.safety_distance
+    assert safety == pytest.approx((0.275 + 2 * 0.275 / (1.5 * 0.23) * robot.circumscribed_radius) / 60)
     world.set_pedestrians(np.array([[0.0, 0.4]]).repeat(2, 0), np.array([[0.0, -0.8], [0.0, -0.8]]), 0.1)
     for _ in range(12):
         world.step(0.0, 0.0)
     gaps = chassis_clearance(robot, world.pose, world.pedestrian_positions(), 0.2)
-    assert np.all(gaps >= 0.0) and np.all(gaps < 0.8 / 60)
+    assert np.all(gaps >= safety) and np.all(gaps < safety + 0.8 / 60)
     assert world.take_stopped().all() and not world.take_stopped().any()
 
 

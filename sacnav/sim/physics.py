@@ -8,12 +8,16 @@ limit is reached, so the robot pushes, slips and stalls instead of passing throu
 are kinematic discs moved by the crowd model; they push the robot but are not pushed.
 
 A kinematic body has infinite mass: a person walking on into a robot that is already against a
-wall would squeeze it into the wall without bound. Where contact does not end the episode
-(``hold_back_pedestrians``), a person whose next physics step would overlap the chassis and bring
-them closer to it than they are is stopped where they stand for the rest of that crowd update
-(:meth:`PhysicsWorld.take_stopped` tells the crowd model): people then never push the robot,
-contact only comes from the robot driving into someone, and its traction limit bounds that push
-like a push against a wall.
+wall would squeeze it into the wall without bound, and one still walking when the robot itself
+closes the last millimetres kicks it at their own speed. Where contact does not end the episode
+(``hold_back_pedestrians``), a person whose next physics step would end within a safety distance
+of the chassis and closer to it than they are is stopped where they stand for the rest of that
+crowd update (:meth:`PhysicsWorld.take_stopped` tells the crowd model). The safety distance is
+``(v_max + omega_max r) / physics_hz``, the robot's top speed plus its top yaw rate times its
+circumscribed radius, over one physics step: at least twice what any point of the chassis can
+travel in one step, so that a person never comes to touch the robot of their own motion, nor
+stands in its way still moving. Contact then only comes from the robot driving into someone at
+rest (or walking away or along), and its traction limit bounds that push like a push on a wall.
 """
 
 from __future__ import annotations
@@ -43,6 +47,8 @@ class PhysicsWorld:
         self.robot_config = robot
         self.dt = 1.0 / physics_hz
         self.hold_back = hold_back_pedestrians
+        yaw = 2.0 * robot.wheel_radius * robot.max_wheel_speed / (robot.slip_factor * robot.track_width)
+        self.safety_distance = (robot.max_speed + yaw * robot.circumscribed_radius) * self.dt  # m
         space = pymunk.Space()
         space.gravity = (0.0, 0.0)
         # Pymunk's defaults assume pixels: allow at most 1 mm of overlap, in metres.
@@ -136,8 +142,8 @@ class PhysicsWorld:
         return stopped
 
     def _hold_back_pedestrians(self) -> None:
-        """Stop every person whose coming physics step would overlap the chassis and bring them
-        closer to it than they are now (see the module docstring)."""
+        """Stop every person whose coming physics step would end within :attr:`safety_distance` of
+        the chassis and closer to it than they are now (see the module docstring)."""
         idx = np.flatnonzero(self._ped_check)
         pos = np.array([tuple(self.pedestrians[i].position) for i in idx.tolist()]).reshape(-1, 2)
         # Now and after the step, in one call.
@@ -145,8 +151,8 @@ class PhysicsWorld:
                                   np.concatenate([pos, pos + self._ped_velocity[idx] * self.dt]),
                                   self.pedestrian_radius)
         now, after = clear[: len(idx)], clear[len(idx):]
-        # 1 nm of tolerance lets people slide along the chassis without rounding stopping them.
-        stop = after < np.minimum(now, 0.0) - 1e-9
+        # 1 nm of tolerance lets people walk along the chassis without rounding stopping them.
+        stop = after < np.minimum(now, self.safety_distance) - 1e-9
         for i in idx[stop].tolist():
             _set(self.pedestrians[i], "velocity", (0.0, 0.0))
             self._ped_velocity[i] = 0.0
