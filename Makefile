@@ -33,10 +33,12 @@ hardware-tools:
 
 test: setup hardware-tools
 	$(BIN)/python -m ruff check .
+	$(BIN)/python -m mypy
 	$(BIN)/python -m pytest -n 2
 
 lint: setup
 	$(BIN)/python -m ruff check .
+	$(BIN)/python -m mypy
 
 bench-env: setup
 	$(BIN)/python benchmarks/env_throughput.py

@@ -435,6 +435,14 @@ def env_config_from_dict(values: Mapping[str, Any] | None = None, **overrides: A
     return _build(EnvConfig, merged, "").validate()
 
 
+def plain_dict(cfg: Any) -> dict[str, Any]:
+    """A composed Hydra / OmegaConf config (or any mapping) as a plain, resolved dict."""
+    value = _plain(cfg)
+    if not isinstance(value, Mapping):
+        raise ConfigError(f"expected a mapping of options, got {type(value).__name__}")
+    return dict(value)
+
+
 def _plain(value: Any) -> Any:
     """Turn OmegaConf containers into plain Python, leave everything else alone."""
     from omegaconf import DictConfig, ListConfig, OmegaConf

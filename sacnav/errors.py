@@ -25,7 +25,7 @@ class SacnavError(Exception):
     exit_code = 2
 
 
-def fail(prog: str, err: BaseException, code: int = 2) -> NoReturn:
+def fail(prog: str, err: BaseException | str, code: int = 2) -> NoReturn:
     """Print ``<prog>: error: <err>`` as one line and exit with ``code``."""
     text = " ".join(str(err).split()) or type(err).__name__
     print(f"{prog}: error: {text}", file=sys.stderr)

@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 
 from sacnav.checkpoint import CheckpointError
-from sacnav.config import ConfigError, EnvConfig, env_config_from_dict, from_dict
+from sacnav.config import ConfigError, EnvConfig, env_config_from_dict, from_dict, plain_dict
 from sacnav.metrics import (
     DISCOMFORT_DISTANCE,
     EpisodeRecord,
@@ -165,6 +165,7 @@ def evaluate(config: EvaluateConfig, env_raw: dict[str, Any], progress: bool = T
     if any(c in SAC_CONTROLLERS for c in config.controller):
         from sacnav.policy import load_policy
 
+        assert config.checkpoint is not None  # validate() asks for one with a SAC controller
         policy = load_policy(config.checkpoint)
         if policy.env_config is None:
             raise CheckpointError(f"checkpoint {config.checkpoint} was trained on a Gymnasium env "
@@ -175,6 +176,7 @@ def evaluate(config: EvaluateConfig, env_raw: dict[str, Any], progress: bool = T
     refs = []
     for spec in specs:
         env.reset(seed=spec.seed, options=spec.options or None)
+        assert env.layout is not None  # set by reset()
         refs.append(reference_length(env.layout, env_config.robot.circumscribed_radius)[0])
 
     out = Path(config.out)
@@ -205,6 +207,7 @@ def evaluate(config: EvaluateConfig, env_raw: dict[str, Any], progress: bool = T
         tag = f"{env_config.world}_{config.scenario}"
         for k in range(min(config.figure_episodes, len(specs))):
             env.reset(seed=specs[k].seed, options=specs[k].options or None)
+            assert env.layout is not None  # set by reset()
             plot_trajectories(env.layout, {n: {"trajectory": rs[k].trajectory, "via_points": rs[k].via_points,
                                                "outcome": rs[k].record.outcome} for n, rs in runs.items()},
                               fig_dir / f"trajectories_{tag}_ep{k}.png",
@@ -226,6 +229,7 @@ def _run_chunk(name: str, env_config: EnvConfig, config: EvaluateConfig, specs: 
     if name in SAC_CONTROLLERS:
         from sacnav.policy import load_policy
 
+        assert config.checkpoint is not None  # validated before the workers start
         policy = load_policy(config.checkpoint)
     env = SkidSteerNavEnv(config=env_config)
     controller = make_controller(name, env_config, policy, config.navigator, config.dwa, config.pure_pursuit)
@@ -327,9 +331,7 @@ def write_results(out: Path, records: list[EpisodeRecord], summary: dict[str, di
 
 # ---------------------------------------------------------------------- CLI
 def config_from_hydra(cfg) -> tuple[EvaluateConfig, dict[str, Any]]:
-    from omegaconf import OmegaConf
-
-    raw = OmegaConf.to_container(cfg, resolve=True)
+    raw = plain_dict(cfg)
     raw.pop("hydra", None)
     env_raw = raw.pop("env", {})
     return from_dict(EvaluateConfig, raw), env_raw

@@ -80,7 +80,8 @@ def actor_layers(policy: Policy) -> tuple[list[tuple[np.ndarray, np.ndarray]], t
         return (linear.weight.detach().cpu().numpy().astype(np.float32),
                 linear.bias.detach().cpu().numpy().astype(np.float32))
 
-    return [arrays(m) for m in modules[::2]], arrays(policy.actor.head)
+    linears = [m for m in modules[::2] if isinstance(m, nn.Linear)]  # all of them, checked above
+    return [arrays(m) for m in linears], arrays(policy.actor.head)
 
 
 def policy_metadata(policy: Policy, checkpoint: Path) -> PolicyMetadata:

@@ -40,14 +40,14 @@ class CSVLog:
         if not header:
             return
         self.fields = list(header)
-        kept = [r for r in rows if _complete(r) and _step(r) is not None and _step(r) <= step]
+        kept = [r for r in rows if _complete(r) and (n := _step(r)) is not None and n <= step]
         if len(kept) < len(rows):
             self._rewrite(kept)
 
     def _rewrite(self, rows: list[dict[str, Any]]) -> None:
         tmp = self.path.with_name(f".{self.path.name}.tmp")
         with tmp.open("w", newline="") as f:
-            writer = csv.DictWriter(f, fieldnames=self.fields)
+            writer = csv.DictWriter(f, fieldnames=self.fields or [])
             writer.writeheader()
             writer.writerows(rows)
         os.replace(tmp, self.path)

@@ -28,6 +28,7 @@ from __future__ import annotations
 import random
 import sys
 import time
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
@@ -45,7 +46,7 @@ from sacnav.checkpoint import (
     remove_stale_temporaries,
     save_checkpoint,
 )
-from sacnav.config import ConfigError, EnvConfig, env_config_from_dict, from_dict
+from sacnav.config import ConfigError, EnvConfig, env_config_from_dict, from_dict, plain_dict
 from sacnav.logger import Logger
 
 
@@ -135,9 +136,7 @@ ENV_GROUPS = ("observation", "action", "reward")
 
 def run_config_from_hydra(cfg: Any) -> RunConfig:
     """Typed, validated configs from the composed Hydra config (see ``conf/config.yaml``)."""
-    from omegaconf import OmegaConf
-
-    raw = OmegaConf.to_container(cfg, resolve=True) if OmegaConf.is_config(cfg) else dict(cfg)
+    raw = plain_dict(cfg)
     raw.pop("hydra", None)
     train = from_dict(TrainConfig, {k: raw[k] for k in TRAIN_KEYS if k in raw}).validate()
     agent = from_dict(SACConfig, raw.get("agent", {}), "agent.").validate()
@@ -190,6 +189,7 @@ class Workspace:
         self.env = make_env(config.env)
         self.eval_env = make_env(config.env)
         obs_space, act_space = self.env.observation_space, self.env.action_space
+        assert isinstance(act_space, gym.spaces.Box) and obs_space.shape is not None  # checked by make_env
         self.obs_dim = int(np.prod(obs_space.shape))
         self.act_dim = int(np.prod(act_space.shape))
         self.agent = SAC(self.obs_dim, self.act_dim, act_space.low, act_space.high, config.agent, tc.device)
@@ -207,7 +207,7 @@ class Workspace:
         # seeded first reset), so that a finished run's last episode can be replayed.
         self._obs: np.ndarray | None = None
         self._ep_return, self._ep_length = 0.0, 0
-        self._ep_start: dict[str, Any] | None = None
+        self._ep_start: Mapping[str, Any] | None = None
         self._recent: list[dict[str, Any]] = []
         self._metrics: dict[str, torch.Tensor] = {}
         self._last_eval: dict[str, float] = {}
@@ -543,7 +543,7 @@ def _set_cuda_rng(states: list[torch.Tensor] | None) -> None:
     torch.cuda.set_rng_state_all(states[:n])
 
 
-def _np_state(state: tuple) -> dict[str, Any]:
+def _np_state(state: Any) -> dict[str, Any]:
     """numpy's legacy global RNG state as plain values (weights_only checkpoints hold no arrays)."""
     name, keys, pos, has_gauss, gauss = state
     return {"name": name, "keys": torch.from_numpy(keys.astype(np.int64)), "pos": int(pos),
