@@ -49,27 +49,33 @@ def make_test_set(env, scenario: str, episodes: int, seed: int, min_distance: fl
         return [EpisodeSpec(k, seed + k) for k in range(episodes)]
     if scenario == "same_room":
         half = env.generator.size[0] / 2
-        same_room: list[EpisodeSpec] = []
-        s = seed
-        while len(same_room) < episodes:
-            if s - seed >= 10 * episodes + 100:
-                raise RuntimeError(f"found only {len(same_room)} of {episodes} two_rooms episodes with start and goal "
-                                   f"in the same room")
+
+        def same_room(s: int) -> dict | None:
             env.reset(seed=s)
-            if (env.layout.start[0] < half) == (env.layout.goal[0] < half):
-                same_room.append(EpisodeSpec(len(same_room), s))
-            s += 1
-        return same_room
+            return {} if (env.layout.start[0] < half) == (env.layout.goal[0] < half) else None
+
+        return _seeds_where(same_room, episodes, seed, "two_rooms episodes with start and goal in the same room")
+
+    def long_range(s: int) -> dict | None:
+        env.reset(seed=s)
+        pair = long_range_pair(env, env.layout, np.random.default_rng(s), min_distance)
+        return None if pair is None else {"start": pair[0], "goal": pair[1]}
+
+    return _seeds_where(long_range, episodes, seed,
+                        f"{env.config.world} layouts with a reachable start and goal {min_distance} m apart")
+
+
+def _seeds_where(accept, episodes: int, seed: int, what: str) -> list[EpisodeSpec]:
+    """Episode ``k`` is the ``k``-th seed from ``seed`` on for which ``accept(seed)`` gives reset
+    options (a dict, maybe empty) rather than ``None``."""
     specs: list[EpisodeSpec] = []
     s = seed
     while len(specs) < episodes:
         if s - seed >= 10 * episodes + 100:
-            raise RuntimeError(f"found only {len(specs)} of {episodes} {env.config.world} layouts with a "
-                               f"reachable start and goal {min_distance} m apart")
-        env.reset(seed=s)
-        pair = long_range_pair(env, env.layout, np.random.default_rng(s), min_distance)
-        if pair is not None:
-            specs.append(EpisodeSpec(len(specs), s, {"start": pair[0], "goal": pair[1]}))
+            raise RuntimeError(f"found only {len(specs)} of {episodes} {what}")
+        options = accept(s)
+        if options is not None:
+            specs.append(EpisodeSpec(len(specs), s, options))
         s += 1
     return specs
 
