@@ -1,0 +1,7 @@
+- controller=[dwa_astar,pure_pursuit_astar]
+- env=two_rooms
+- episodes=100
+- scenario=long_range
+- out=/work/main/results/thesis/claim5/references
+- figures=false
+- workers=1
