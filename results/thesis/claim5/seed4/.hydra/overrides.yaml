@@ -1,0 +1,8 @@
+- controller=[sac,sac_astar]
+- env=two_rooms
+- episodes=100
+- scenario=long_range
+- out=/work/main/results/thesis/claim5/seed4
+- figures=false
+- workers=1
+- checkpoint=/work/main/results/thesis/claim3/action_freq_5hz/seed4/actor.npz
