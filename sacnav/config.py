@@ -264,14 +264,14 @@ class EnvConfig:
             raise ConfigError(f"reward.discount must be in (0, 1), got {self.reward.discount!r}")
         _choice("pedestrians.model", self.pedestrians.model, PEDESTRIAN_MODELS)
         for key in ("control_hz", "physics_hz"):
-            _positive(key, getattr(self, key))
+            check_positive(key, getattr(self, key))
         _multiple("physics_hz", self.physics_hz, "control_hz", self.control_hz)
-        _positive("pedestrians.update_hz", self.pedestrians.update_hz)
+        check_positive("pedestrians.update_hz", self.pedestrians.update_hz)
         _multiple("physics_hz", self.physics_hz, "pedestrians.update_hz", self.pedestrians.update_hz)
         r = self.robot
         for key in ("length", "width", "wheel_radius", "track_width", "max_wheel_speed", "mass",
                     "max_traction_force", "max_traction_torque"):
-            _positive(f"robot.{key}", getattr(r, key))
+            check_positive(f"robot.{key}", getattr(r, key))
         step = r.max_speed / self.physics_hz
         if step > MAX_PHYSICS_STEP:
             raise ConfigError(
@@ -299,18 +299,18 @@ class EnvConfig:
         p = self.pedestrians
         if p.count is not None and p.count < 0:
             raise ConfigError(f"pedestrians.count must be >= 0 or null, got {p.count!r}")
-        _positive("pedestrians.radius", p.radius)
+        check_positive("pedestrians.radius", p.radius)
         lo, hi = p.speed_range
         if not 0.0 <= lo <= hi:
             raise ConfigError(f"pedestrians.speed_range must be (min, max) with 0 <= min <= max, got {p.speed_range!r}")
         t = self.task
-        _positive("task.goal_tolerance", t.goal_tolerance)
+        check_positive("task.goal_tolerance", t.goal_tolerance)
         if t.max_episode_steps < 1:
             raise ConfigError(f"task.max_episode_steps must be >= 1, got {t.max_episode_steps!r}")
         if not (isinstance(t.via_point_spacing, (int, float)) and t.via_point_spacing >= 0):
             raise ConfigError(f"task.via_point_spacing must be >= 0 (0: off), got {t.via_point_spacing!r}")
         if t.via_point_spacing:
-            _positive("task.via_point_reach", t.via_point_reach)
+            check_positive("task.via_point_reach", t.via_point_reach)
         gmin, gmax = t.goal_distance
         if not 0 <= gmin <= gmax:
             raise ConfigError(f"task.goal_distance must be (min, max) with 0 <= min <= max, got {t.goal_distance!r}")
@@ -319,8 +319,8 @@ class EnvConfig:
             size = getattr(m, key)
             if len(size) != 2 or min(size) <= 1.0:
                 raise ConfigError(f"map.{key} must be two sizes above 1 m, got {size!r}")
-        _positive("map.door_width", m.door_width)
-        _positive("map.wall_thickness", m.wall_thickness)
+        check_positive("map.door_width", m.door_width)
+        check_positive("map.wall_thickness", m.wall_thickness)
         if m.n_obstacles < 0:
             raise ConfigError(f"map.n_obstacles must be >= 0, got {m.n_obstacles!r}")
         return self
@@ -331,9 +331,16 @@ def _choice(key: str, value: Any, valid: tuple[str, ...]) -> None:
         raise ConfigError(f"unknown {key} {value!r}; valid choices: {', '.join(valid)}")
 
 
-def _positive(key: str, value: float) -> None:
+def check_positive(key: str, value: float) -> None:
+    """:class:`ConfigError` naming ``key`` unless ``value`` is a finite number > 0."""
     if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
         raise ConfigError(f"{key} must be a positive number, got {value!r}")
+
+
+def check_non_negative(key: str, value: float) -> None:
+    """:class:`ConfigError` naming ``key`` unless ``value`` is a finite number >= 0."""
+    if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
+        raise ConfigError(f"{key} must be a number >= 0, got {value!r}")
 
 
 def _multiple(key: str, value: float, of_key: str, of: float) -> None:

@@ -55,7 +55,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from sacnav.config import ConfigError, RobotConfig
+from sacnav.config import ConfigError, RobotConfig, check_non_negative, check_positive
 from sacnav.planning.path import cumulative_length, point_at, project
 from sacnav.sim.geometry import wrap_angle
 
@@ -94,13 +94,13 @@ class DWAConfig:
             raise ConfigError(f"unknown dwa.footprint {self.footprint!r}; valid choices: {', '.join(FOOTPRINTS)}")
         for key in ("accel", "yaw_accel", "horizon", "sim_dt", "lookahead", "goal_tolerance", "clearance_scale",
                     "local_resolution", "local_size"):
-            _check(key, getattr(self, key), positive=True)
+            check_positive(f"dwa.{key}", getattr(self, key))
         for key in ("safety_margin", "goal_weight", "heading_weight", "path_weight", "clearance_weight",
                     "speed_weight"):
-            _check(key, getattr(self, key), positive=False)
+            check_non_negative(f"dwa.{key}", getattr(self, key))
         for key in ("max_speed", "max_yaw_rate"):
             if getattr(self, key) is not None:
-                _check(key, getattr(self, key), positive=True)
+                check_positive(f"dwa.{key}", getattr(self, key))
         if not isinstance(self.min_speed, (int, float)) or not math.isfinite(self.min_speed):
             raise ConfigError(f"dwa.min_speed must be a finite number (m/s), got {self.min_speed!r}")
         if self.max_speed is not None and self.min_speed >= self.max_speed:
@@ -115,12 +115,6 @@ class DWAConfig:
         if self.sim_dt > self.horizon:
             raise ConfigError(f"dwa.sim_dt ({self.sim_dt}) must not exceed dwa.horizon ({self.horizon})")
         return self
-
-
-def _check(key: str, value, positive: bool) -> None:
-    ok = isinstance(value, (int, float)) and math.isfinite(value) and (value > 0 if positive else value >= 0)
-    if not ok:
-        raise ConfigError(f"dwa.{key} must be a {'positive number' if positive else 'number >= 0'}, got {value!r}")
 
 
 @dataclass

@@ -41,7 +41,7 @@ from typing import Protocol, runtime_checkable
 import numba
 import numpy as np
 
-from sacnav.config import ConfigError
+from sacnav.config import ConfigError, check_positive
 from sacnav.sim.geometry import Shapes, rasterize
 
 
@@ -75,7 +75,7 @@ class GridConfig:
 
     def validate(self) -> GridConfig:
         """Check every value; raise :class:`~sacnav.config.ConfigError` naming the first bad one."""
-        _positive("grid.resolution", self.resolution)
+        check_positive("grid.resolution", self.resolution)
         if len(self.size) != 2 or not all(math.isfinite(s) and s >= self.resolution for s in self.size):
             raise ConfigError(f"grid.size must be two extents (m) of at least one cell, got {self.size!r}")
         if len(self.origin) != 2 or not all(math.isfinite(o) for o in self.origin):
@@ -94,11 +94,6 @@ class GridConfig:
         nx = math.ceil(self.size[0] / self.resolution - 1e-9)
         ny = math.ceil(self.size[1] / self.resolution - 1e-9)
         return ny, nx
-
-
-def _positive(key: str, value: float) -> None:
-    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-        raise ConfigError(f"{key} must be a positive number, got {value!r}")
 
 
 def _probability(key: str, value: float, lo: float, hi: float) -> None:

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sacnav.config import ConfigError, RobotConfig
+from sacnav.config import ConfigError, RobotConfig, check_positive
 from sacnav.planning.path import cumulative_length, point_at, project
 
 
@@ -42,20 +42,15 @@ class PurePursuitConfig:
 
     def validate(self) -> PurePursuitConfig:
         for key in ("lookahead", "rotate_gain", "slow_radius", "goal_tolerance"):
-            _positive(key, getattr(self, key))
+            check_positive(f"pure_pursuit.{key}", getattr(self, key))
         for key in ("max_speed", "max_yaw_rate"):
             if getattr(self, key) is not None:
-                _positive(key, getattr(self, key))
+                check_positive(f"pure_pursuit.{key}", getattr(self, key))
         if not (isinstance(self.min_speed, (int, float)) and 0 <= self.min_speed):
             raise ConfigError(f"pure_pursuit.min_speed must be a number >= 0, got {self.min_speed!r}")
         if not (isinstance(self.rotate_threshold, (int, float)) and 0 < self.rotate_threshold <= math.pi):
             raise ConfigError(f"pure_pursuit.rotate_threshold must be in (0, pi] rad, got {self.rotate_threshold!r}")
         return self
-
-
-def _positive(key: str, value) -> None:
-    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-        raise ConfigError(f"pure_pursuit.{key} must be a positive number, got {value!r}")
 
 
 class PurePursuit:
