@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 from omegaconf import OmegaConf
 
-from sacnav.study.runs import run_dir, run_status
+from sacnav.study.runs import run_status
 from sacnav.study.spec import Claim, Contrast, Study
 from sacnav.study.stats import (
     Difference,
@@ -323,9 +323,3 @@ def write_report(results: Path, study: Study, report: Path) -> Path:
     report.parent.mkdir(parents=True, exist_ok=True)
     report.write_text(text)
     return report
-
-
-def run_paths(results: Path, study: Study) -> list[Path]:
-    """Every training run folder of the study, complete or not (for scripts and notebooks)."""
-    return [run_dir(results, study, arm, seed) for c in study.claims.values() for arm in c.own_arms
-            for seed in study.seeds]

@@ -10,7 +10,9 @@ swept over arms and seeds) with whatever Hydra launcher is asked for: ``joblib``
 side on this machine, ``submitit_local`` / ``submitit_slurm`` / ``ray`` hand them to those engines.
 :class:`RecordRun`, a Hydra callback, writes ``actor.npz`` (and ``weights.pt`` where another claim
 starts from the run) in the job's own process as soon as that job ends, so each finished run can
-be committed while the rest go on.
+be committed while the rest go on. What is committed of a run (config, CSVs, ``run_info.json``,
+``actor.npz``, ``weights.pt``) and what is not (checkpoints with replay buffers, TensorBoard
+events, logs) is set in ``.gitignore``.
 """
 
 from __future__ import annotations
@@ -30,10 +32,6 @@ from hydra.experimental.callback import Callback
 from sacnav.study.spec import Claim, Study, split_arm
 
 ROOT = Path(__file__).resolve().parents[2]
-# Files of a run that are committed; the rest (checkpoints with replay buffers, TensorBoard
-# events, logs) stay out of git.
-KEPT_FILES = (".hydra/config.yaml", ".hydra/overrides.yaml", "train.csv", "eval.csv", "run_info.json",
-              "actor.npz", "weights.pt")
 # Measured here (AMD EPYC, 2 jobs of 1 torch thread side by side): ~63 env steps/s per job for
 # 5 Hz two_rooms training; evaluations add about a fifth. Used only until a study has runs of
 # its own to time.
