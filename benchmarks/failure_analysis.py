@@ -84,8 +84,8 @@ def main() -> None:
     args = parser.parse_args()
 
     from sacnav.envs.nav_env import SkidSteerNavEnv
-    from sacnav.evaluate import evaluation_env_config, run_episode
     from sacnav.navigation.controllers import make_controller
+    from sacnav.navigation.evaluation import evaluation_env_config, run_episode
     from sacnav.navigation.figures import plot_trajectories
     from sacnav.navigation.scenarios import make_test_set, reference_length
     from sacnav.policy import load_policy

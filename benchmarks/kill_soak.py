@@ -66,7 +66,7 @@ def _install_kill(spec: str) -> None:
         SAC.update = counted_update
     elif kind == "eval":
         from sacnav.envs.nav_env import SkidSteerNavEnv
-        from sacnav.workspace import Workspace
+        from sacnav.training import Workspace
 
         evaluate, step = Workspace.evaluate, SkidSteerNavEnv.step
         in_eval = [False]
@@ -91,7 +91,7 @@ def _install_kill(spec: str) -> None:
 
         import torch
 
-        import sacnav.checkpoint as ckpt
+        import sacnav.training.checkpoint as ckpt
 
         share = float(args[1])
         save = torch.save
@@ -110,7 +110,7 @@ def _install_kill(spec: str) -> None:
 
         ckpt.torch.save = partial_save
     elif kind == "finish":
-        from sacnav.logger import Logger
+        from sacnav.training.logger import Logger
 
         def dead_hparams(self, params, metrics):
             die()
@@ -204,7 +204,7 @@ def soak(workdir: Path, kills: list[str], kill_at_finish: bool = True, total_ste
 
 
 def _checkpoint_step(run_dir: Path) -> int | None:
-    from sacnav.checkpoint import CheckpointError, load_checkpoint
+    from sacnav.training.checkpoint import CheckpointError, load_checkpoint
 
     try:
         return int(load_checkpoint(run_dir / "checkpoints" / "last.pt")["counters"]["step"])
@@ -250,7 +250,7 @@ def _scalars(run_dir: Path) -> dict[str, list[tuple[int, float]]]:
 
 def compare(straight: Path, killed: Path) -> list[str]:
     """Every difference between the two run directories (empty: identical)."""
-    from sacnav.checkpoint import load_checkpoint
+    from sacnav.training.checkpoint import load_checkpoint
 
     out: list[str] = []
     for name in ("last.pt", "best.pt"):

@@ -22,8 +22,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from sacnav.evaluate import comparison_table, summary_table  # noqa: E402
-from sacnav.metrics import EpisodeRecord, paired_success, summarize, summary_json  # noqa: E402
+from sacnav.navigation.evaluation import comparison_table, summary_table  # noqa: E402
+from sacnav.navigation.metrics import EpisodeRecord, paired_success, summarize, summary_json  # noqa: E402
 
 SCENARIOS = ("standard", "long_range")
 

@@ -23,7 +23,7 @@ import torch
 import sacnav  # noqa: F401  (registers the envs)
 from sacnav.agents.sac import SACConfig
 from sacnav.config import env_config_from_dict
-from sacnav.workspace import EvalConfig, LoggingConfig, RunConfig, TrainConfig, Workspace
+from sacnav.training import EvalConfig, LoggingConfig, RunConfig, TrainConfig, Workspace
 
 THESIS = {"hidden": [512, 256, 128], "lr": 1e-4, "buffer_size": 50_000, "batch_size": 128, "gamma": 0.995}
 

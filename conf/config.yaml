@@ -1,5 +1,5 @@
 # Training: python -m sacnav.train [+experiment=NAME] [key=value ...]
-# Every key and its default: TrainConfig (sacnav/workspace.py), SACConfig (sacnav/agents/sac.py),
+# Every key and its default: TrainConfig (sacnav/training/config.py), SACConfig (sacnav/agents/sac.py),
 # EnvConfig and its groups (sacnav/config.py); registered as schemas by sacnav/conf_store.py, so
 # this file holds only the groups and Hydra's settings.
 defaults:

@@ -2,7 +2,7 @@
 
 Each Hydra config under ``conf/`` starts from one of these nodes (``defaults: [schema]`` in a
 group, ``train_schema`` / ``evaluate_schema`` / ``demo_schema`` for the apps), the dataclasses of
-:mod:`sacnav.config`, :mod:`sacnav.agents.sac`, :mod:`sacnav.workspace`, :mod:`sacnav.evaluate`
+:mod:`sacnav.config`, :mod:`sacnav.agents.sac`, :mod:`sacnav.training.config`, :mod:`sacnav.evaluate`
 and :mod:`sacnav.demo`. So every default lives in its dataclass, the YAML files hold only what
 differs, and Hydra rejects unknown keys and wrong types (``total_steps=abc``) before a run starts;
 the dataclasses' ``validate()`` then checks ranges and choices.
@@ -18,7 +18,7 @@ from hydra.core.config_store import ConfigStore
 
 from sacnav.agents.sac import SACConfig
 from sacnav.config import ActionConfig, EnvConfig, ObservationConfig, RewardConfig
-from sacnav.workspace import GymEnvConfig, TrainConfig
+from sacnav.training.config import GymEnvConfig, TrainConfig
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
 

@@ -77,11 +77,11 @@ class GoalSeeker:
 
 
 def record(env, controller, spec, scenario: str, path: Path) -> tuple:
-    """Run one episode through :func:`sacnav.evaluate.run_episode`, drawing a frame per step with
+    """Run one episode through :func:`sacnav.navigation.evaluation.run_episode`, drawing a frame per step with
     the navigator's plan; returns the episode's run and the video path."""
-    from sacnav.evaluate import run_episode
+    from sacnav.envs.render import Renderer, write_video
+    from sacnav.navigation.evaluation import run_episode
     from sacnav.navigation.scenarios import reference_length
-    from sacnav.render import Renderer, write_video
 
     renderer, frames = Renderer(), []
 
@@ -101,8 +101,8 @@ def record(env, controller, spec, scenario: str, path: Path) -> tuple:
 
 def demo(cfg: DictConfig) -> None:
     from sacnav.envs.nav_env import SkidSteerNavEnv
-    from sacnav.evaluate import evaluation_env_config
     from sacnav.navigation.controllers import SAC_CONTROLLERS, make_controller
+    from sacnav.navigation.evaluation import evaluation_env_config
     from sacnav.navigation.scenarios import make_test_set
 
     env_raw: dict[str, Any] = OmegaConf.to_container(cfg.env, resolve=True)  # type: ignore[assignment]

@@ -24,8 +24,8 @@ import numpy as np
 import torch
 
 from sacnav.agents.networks import SquashedGaussianActor
-from sacnav.checkpoint import CheckpointError, load_checkpoint
 from sacnav.config import EnvConfig, env_config_from_dict
+from sacnav.training.checkpoint import CheckpointError, load_checkpoint
 
 
 @runtime_checkable

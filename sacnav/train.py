@@ -2,7 +2,7 @@
 
 Hydra app over ``conf/config.yaml``; any option can be overridden on the command line
 (``env=restaurant agent.batch_size=256 seed=3``), swept with ``-m`` (``-m seed=0,1,2``), and a run
-continued after a crash with ``hydra.run.dir=<run dir> resume=true``. See ``sacnav.workspace`` for
+continued after a crash with ``hydra.run.dir=<run dir> resume=true``. See ``sacnav.training.workspace`` for
 what the run directory holds.
 """
 
@@ -13,7 +13,7 @@ from pathlib import Path
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
-from sacnav.workspace import Workspace, run_config_from_hydra
+from sacnav.training import Workspace, run_config_from_hydra
 
 
 def train(cfg: DictConfig) -> float:

@@ -83,7 +83,7 @@ def test_documented_training_commands_compose(command):
     from hydra import compose, initialize_config_dir
 
     from sacnav.conf_store import CONF, register_configs
-    from sacnav.workspace import run_config_from_hydra
+    from sacnav.training import run_config_from_hydra
 
     register_configs()
     overrides = [o for o in (_override(t) for t in command.split()) if o]
@@ -99,7 +99,7 @@ def test_documented_run_keys_are_overridable():
     from hydra import compose, initialize_config_dir
 
     from sacnav.conf_store import CONF, register_configs
-    from sacnav.workspace import run_config_from_hydra
+    from sacnav.training import run_config_from_hydra
 
     register_configs()
     for key in ("matmul_precision=medium", "threads=1", "deterministic=true", "resume=auto", "device=cpu",

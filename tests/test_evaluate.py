@@ -10,16 +10,16 @@ import numpy as np
 import pytest
 from hydra import compose, initialize_config_dir
 
-from sacnav.checkpoint import CheckpointError
 from sacnav.conf_store import register_configs
 from sacnav.config import ConfigError, env_config_from_dict
 from sacnav.envs.nav_env import SkidSteerNavEnv
-from sacnav.evaluate import EvaluateConfig, evaluate, run_episode
 from sacnav.navigation.controllers import CONTROLLERS, SACController, make_controller
+from sacnav.navigation.evaluation import EvaluateConfig, evaluate, run_episode
 from sacnav.navigation.scenarios import EpisodeSpec, long_range_pair, make_test_set, reference_length
 from sacnav.navigation.state import NavState
 from sacnav.policy import load_policy
-from sacnav.workspace import Workspace, run_config_from_hydra
+from sacnav.training import Workspace, run_config_from_hydra
+from sacnav.training.checkpoint import CheckpointError
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -160,6 +160,7 @@ def test_cli_end_to_end_every_controller(checkpoint, tmp_path):
         total = sum(m[k]["value"] for k in ("success_rate", "collision_static_rate", "collision_pedestrian_rate",
                                             "timeout_rate"))
         assert total == pytest.approx(1.0)
+        assert e["code"]["commit"] and e["machine"]["cpu"]  # which code on which machine
     assert (out / "figures" / "trajectories_two_rooms_standard_ep0.png").stat().st_size > 1000
     assert (out / "figures" / "summary_two_rooms_standard.png").stat().st_size > 1000
     assert "| sac_astar |" in proc.stdout
@@ -210,7 +211,7 @@ def test_parallel_workers_give_the_same_episodes(checkpoint, tmp_path):
 
 
 def test_evaluation_env_uses_wheel_speed_actions():
-    from sacnav.evaluate import evaluation_env_config
+    from sacnav.navigation.evaluation import evaluation_env_config
 
     assert evaluation_env_config({"world": "empty"}).action.mode == "decoupled"
     assert env_config_from_dict({"world": "empty"}).action.mode == "coupled"

@@ -14,7 +14,7 @@ from sacnav.config import env_config_from_dict
 from sacnav.export import export, main, sample_observations
 from sacnav.policy import load_policy
 from sacnav.robot.exported import ExportError, NumpyPolicy, OnnxPolicy, load_exported
-from sacnav.workspace import LoggingConfig, RunConfig, TrainConfig, Workspace
+from sacnav.training import LoggingConfig, RunConfig, TrainConfig, Workspace
 
 ROOT = Path(__file__).resolve().parents[1]
 

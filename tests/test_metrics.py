@@ -5,10 +5,10 @@ import math
 import numpy as np
 import pytest
 
-from sacnav.metrics import (
+from sacnav.envs.rollout import outcome_of
+from sacnav.navigation.metrics import (
     EpisodeRecord,
     mean_interval,
-    outcome_of,
     paired_success,
     summarize,
     wilson_interval,

@@ -6,13 +6,13 @@ import pytest
 import torch
 
 from sacnav.agents.sac import SACConfig
-from sacnav.checkpoint import CheckpointError
 from sacnav.config import env_config_from_dict
-from sacnav.evaluate import EvaluateConfig, evaluate
 from sacnav.export import export, sample_observations
+from sacnav.navigation.evaluation import EvaluateConfig, evaluate
 from sacnav.policy import Policy, TorchPolicy, load_policy
 from sacnav.robot.exported import NumpyPolicy, OnnxPolicy
-from sacnav.workspace import LoggingConfig, RunConfig, TrainConfig, Workspace
+from sacnav.training import LoggingConfig, RunConfig, TrainConfig, Workspace
+from sacnav.training.checkpoint import CheckpointError
 
 
 @pytest.fixture(scope="module")

@@ -14,9 +14,10 @@ import pytest
 import torch
 from hydra import compose, initialize_config_dir
 
-from sacnav.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 from sacnav.conf_store import register_configs
-from sacnav.workspace import EVAL_COLUMNS, TRAIN_COLUMNS, Workspace, run_config_from_hydra
+from sacnav.training import Workspace, run_config_from_hydra
+from sacnav.training.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
+from sacnav.training.workspace import EVAL_COLUMNS, TRAIN_COLUMNS
 
 ROOT = Path(__file__).resolve().parents[1]
 # A tiny, fast SAC on Pendulum (200-step episodes), as in test_train.py.
@@ -51,7 +52,7 @@ def test_logs_exist_with_their_headers_before_the_first_episode_ends(tmp_path):
 
 
 def test_a_kill_during_log_truncation_or_a_cut_row_loses_nothing(tmp_path):
-    from sacnav.logger import CSVLog
+    from sacnav.training.logger import CSVLog
 
     path = tmp_path / "train.csv"
     path.write_text("step,return\n100,1.5\n200,2.5\n300,3.5\n40")  # the last row cut short by a kill

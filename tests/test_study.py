@@ -103,7 +103,7 @@ def test_every_thesis_arm_composes_into_a_valid_config(arm):
     from omegaconf import OmegaConf
 
     from sacnav.conf_store import register_configs
-    from sacnav.workspace import run_config_from_hydra
+    from sacnav.training import run_config_from_hydra
 
     register_configs()
     with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):

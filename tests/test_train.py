@@ -11,10 +11,10 @@ import pytest
 import torch
 from hydra import compose, initialize_config_dir
 
-from sacnav.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 from sacnav.conf_store import register_configs
 from sacnav.config import ConfigError
-from sacnav.workspace import Workspace, run_config_from_hydra
+from sacnav.training import Workspace, run_config_from_hydra
+from sacnav.training.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 
 ROOT = Path(__file__).resolve().parents[1]
 CONF = ROOT / "conf"
@@ -186,7 +186,7 @@ def test_learns_pendulum_with_the_real_agent_config(tmp_path):
 def test_analysis_reads_run_directories(tmp_path):
     import numpy as np
 
-    from sacnav.analysis import find_runs, load_run, rolling_mean
+    from sacnav.training.analysis import find_runs, load_run, rolling_mean
 
     assert run_train(tmp_path / "a", "total_steps=400", "eval.every=200").returncode == 0
     run = load_run(tmp_path / "a")

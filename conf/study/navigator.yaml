@@ -10,9 +10,9 @@ seeds: [0, 1, 2]
 eval:
   episodes: 100
   seed: 1000000
-order: [collision_discounted, goal_4m, planner_in_loop, frame_stack1, obs_scaled,
-        bench_thesis, bench_collision_discounted, bench_goal_4m, bench_planner_in_loop, bench_frame_stack1,
-        bench_obs_scaled]
+order: [collision_discounted, goal_4m, planner_in_loop, curriculum, frame_stack1, obs_scaled,
+        bench_thesis, bench_collision_discounted, bench_goal_4m, bench_planner_in_loop, bench_curriculum,
+        bench_frame_stack1, bench_obs_scaled]
 claims:
   collision_discounted:
     title: a crash costs at least hovering for ever
@@ -41,6 +41,15 @@ claims:
     arms: [thesis:claim3/action_freq_5hz, nav_planner_in_loop]
     contrasts:
       - {better: nav_planner_in_loop, worse: thesis:claim3/action_freq_5hz, label: via-points - goals}
+  curriculum:
+    title: staged training, easy goals and few obstacles first
+    thesis: ours (arena-rosnav's staged training; the evaluation measures the full task)
+    world: two_rooms, 5 Hz
+    budget: 80000
+    milestones: 4
+    arms: [thesis:claim3/action_freq_5hz, nav_curriculum]
+    contrasts:
+      - {better: nav_curriculum, worse: thesis:claim3/action_freq_5hz, label: stages - full task}
   frame_stack1:
     title: one frame instead of four
     thesis: ours (a Jackal benchmark found stacking hurt a static-world MLP)
@@ -101,6 +110,18 @@ claims:
     world: two_rooms
     kind: evaluate
     policies: planner_in_loop/nav_planner_in_loop
+    controllers: [sac, sac_astar]
+    references_from: bench_thesis
+    scenarios: [long_range, standard, same_room]
+    overrides: [env=two_rooms, episodes=100]
+    contrasts:
+      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar}
+  bench_curriculum:
+    title: the curriculum policy on the navigation benchmark
+    thesis: sac_astar at or above dwa_astar (the target)
+    world: two_rooms
+    kind: evaluate
+    policies: curriculum/nav_curriculum
     controllers: [sac, sac_astar]
     references_from: bench_thesis
     scenarios: [long_range, standard, same_room]

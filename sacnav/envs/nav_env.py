@@ -35,7 +35,7 @@ from sacnav.sim.pedestrians import Crowd, make_crowd
 from sacnav.sim.physics import PhysicsWorld
 
 if TYPE_CHECKING:
-    from sacnav.render import Renderer
+    from sacnav.envs.render import Renderer
 
 
 class SkidSteerNavEnv(gym.Env):
@@ -309,7 +309,7 @@ class SkidSteerNavEnv(gym.Env):
             return None
         if self.layout is None:
             raise RuntimeError("call reset() before render()")
-        from sacnav.render import Renderer
+        from sacnav.envs.render import Renderer
 
         if self._renderer is None:
             self._renderer = Renderer()

@@ -1,10 +1,12 @@
 """Recordings of simulated scans in the RPLIDAR's convention, for the dry run and the tests.
 
-:func:`record_episode` drives one episode of a sacnav env with a controller and keeps, at every
-control step, the scan as the device would report it (:func:`~sacnav.robot.lidar.ranges_to_scan`:
-clockwise degrees from the device's 0 mark, mm, quality; no return where nothing was hit), the
-pose, and the wheel command that followed. Replayed through :mod:`sacnav.robot.runtime` with the
-same policy, the recording gives back the env's observations (up to the device's 1/4 mm
+:func:`record_episode` drives one episode of a sacnav env with a controller (through
+:func:`sacnav.envs.rollout.rollout`) and keeps, at every control step, the scan as the device
+would report it (:func:`~sacnav.robot.lidar.ranges_to_scan`: clockwise degrees from the device's 0
+mark, mm, quality; no return where nothing was hit), the pose, and the wheel command that
+followed. The metadata's ``outcome`` is one of :data:`~sacnav.envs.rollout.OUTCOMES`, or
+``max_steps`` where the recording stopped first. Replayed through :mod:`sacnav.robot.runtime` with
+the same policy, the recording gives back the env's observations (up to the device's 1/4 mm
 quantisation), which is how the tests check that the robot builds observations like the simulator.
 """
 
@@ -16,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from sacnav.envs.rollout import rollout
 from sacnav.robot.lidar import LidarMount, Recording, ranges_to_scan
 
 
@@ -28,18 +31,21 @@ def record_episode(env: Any, controller: Callable[[np.ndarray], np.ndarray], see
     mount = mount or LidarMount()
     cfg = env.config
     rng = np.random.default_rng(seed)
-    obs, info = env.reset(seed=seed)
     scans, poses, wheels, observations = [], [], [], []
-    outcome = "max_steps"
-    for _ in range(max_steps):
+
+    def keep(obs, info: dict, action, _reward: float) -> None:
+        # The scan, pose and observation a step acts on, and the wheel command that followed.
+        if action is not None:
+            wheels.append(np.asarray(env.wheels, dtype=np.float64).copy())
         scans.append(ranges_to_scan(env.ranges, cfg.lidar, mount, rng=rng, jitter_deg=jitter_deg))
         poses.append(np.asarray(info["robot_pose"], dtype=np.float64))
         observations.append(obs)
-        obs, _, terminated, truncated, info = env.step(controller(obs))
-        wheels.append(np.asarray(env.wheels, dtype=np.float64).copy())
-        if terminated or truncated:
-            outcome = "success" if info["is_success"] else ("collision" if info["collision"] else "truncated")
-            break
+
+    episode = rollout(env, lambda obs, _info: controller(obs), seed=seed, max_steps=max_steps, on_step=keep)
+    # The state after the last step was acted on by nobody.
+    del scans[-1], poses[-1], observations[-1]
+    info = episode.info
+    outcome = episode.outcome if episode.ended else "max_steps"
     meta = {"world": cfg.world, "seed": seed, "control_hz": cfg.control_hz, "outcome": outcome,
             "lidar": asdict(cfg.lidar), "mount": asdict(mount), "jitter_deg": jitter_deg,
             "note": "simulated scans in the RPLIDAR convention: quality, angle (deg, clockwise from the device's 0 "

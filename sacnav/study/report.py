@@ -112,7 +112,7 @@ def _episodes(path: Path) -> dict[tuple[str, str], dict[int, bool]]:
 
 def mcnemar(a: dict[int, bool], b: dict[int, bool]) -> dict:
     """Paired success of two controllers on the episodes both ran (exact two-sided McNemar)."""
-    from sacnav.metrics import mcnemar_exact_p
+    from sacnav.navigation.metrics import mcnemar_exact_p
 
     keys = sorted(set(a) & set(b))
     only_a = sum(a[k] and not b[k] for k in keys)

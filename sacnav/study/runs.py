@@ -139,7 +139,7 @@ def write_weights(checkpoint: Path, out: Path) -> Path:
     ``init_from`` and :func:`sacnav.policy.load_policy` read, small enough for git."""
     import torch
 
-    from sacnav.checkpoint import load_checkpoint, save_checkpoint
+    from sacnav.training.checkpoint import load_checkpoint, save_checkpoint
 
     state = load_checkpoint(checkpoint)
     model = {k: v.to(torch.float32) if v.is_floating_point() else v for k, v in state["agent"]["model"].items()}

@@ -89,7 +89,7 @@ def sac_losses(updates: int = SAC_UPDATES) -> dict[str, np.ndarray]:
     SAC with 512-256-128 networks), one torch thread, learning from step 200."""
     import torch
 
-    from sacnav.workspace import Workspace, run_config_from_hydra
+    from sacnav.training import Workspace, run_config_from_hydra
 
     cfg = _compose(["+experiment=action_freq_5hz", "seed=3", "threads=1", "agent.learning_starts=200",
                     "logging.tensorboard=false", "logging.progress=false", "eval.episodes=0", "eval.every=0"])
@@ -132,8 +132,8 @@ def evaluation_rows(checkpoint_dir: Path | None = None) -> dict[str, np.ndarray]
     exercises the navigator's replanning)."""
     import csv
 
-    from sacnav.evaluate import EvaluateConfig, evaluate
-    from sacnav.workspace import Workspace, run_config_from_hydra
+    from sacnav.navigation.evaluation import EvaluateConfig, evaluate
+    from sacnav.training import Workspace, run_config_from_hydra
 
     with tempfile.TemporaryDirectory() as tmp:
         tmp_path = Path(tmp)

@@ -25,11 +25,12 @@ environment's; the replay buffer keeps its own sampling generator.
 
 from __future__ import annotations
 
+import dataclasses
 import random
 import sys
 import time
 from collections.abc import Mapping
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
@@ -38,118 +39,25 @@ import numpy as np
 import torch
 
 from sacnav.agents.replay import ReplayBuffer
-from sacnav.agents.sac import SAC, SACConfig
-from sacnav.checkpoint import (
+from sacnav.agents.sac import SAC
+from sacnav.config import ConfigError, EnvConfig
+from sacnav.envs.rollout import rollout, touched
+from sacnav.training.checkpoint import (
     CheckpointError,
     check_compatible,
     load_checkpoint,
     remove_stale_temporaries,
     save_checkpoint,
 )
-from sacnav.config import ConfigError, EnvConfig, env_config_from_dict, from_dict, plain_dict
-from sacnav.logger import Logger
+from sacnav.training.config import GymEnvConfig, RunConfig
+from sacnav.training.curriculum import CURRICULUM_COLUMNS, Curriculum
+from sacnav.training.logger import CSVLog, Logger
 
-
-@dataclass
-class EvalConfig:
-    every: int = 5000  # env steps between evaluations (0: only at the end)
-    episodes: int = 20  # held-out episodes, seeds seed .. seed + episodes - 1
-    seed: int = 1_000_000
-
-
-@dataclass
-class LoggingConfig:
-    tensorboard: bool = True
-    progress: bool = True  # tqdm bar in the terminal
-    log_every: int = 1000  # env steps between loss scalars
-
-
-@dataclass
-class GymEnvConfig:
-    """Any Gymnasium env with a continuous (Box) action space."""
-
-    id: str = "Pendulum-v1"
-    kwargs: dict = field(default_factory=dict)
-    # Filled by the observation, action and reward config groups, which shape the sacnav worlds
-    # only; unused here.
-    observation: Any = None
-    action: Any = None
-    reward: Any = None
-
-
-@dataclass
-class TrainConfig:
-    seed: int = 0
-    total_steps: int = 100_000
-    device: str = "cpu"
-    threads: int | None = 2  # torch intra-op threads; None leaves torch's default
-    # true: continue from checkpoints/last.pt of the run directory (an error if there is none);
-    # "auto": continue if it exists, else start afresh (dropping logs of an interrupted start),
-    # the mode for preemptible jobs and studies that re-launch whatever is unfinished.
-    resume: bool | str = False
-    init_from: str | None = None  # load network weights from another run's checkpoint
-    deterministic: bool = False  # torch.use_deterministic_algorithms
-    # torch.set_float32_matmul_precision: "highest" (fp32), or "medium": fp32 tensors whose
-    # matrix products take bfloat16 inputs with fp32 accumulation, several times faster on CPUs
-    # with AMX or AVX512-BF16 (the CPU analogue of TF32).
-    matmul_precision: str = "highest"
-    checkpoint_every: int = 5000  # env steps; written at the next episode end
-    eval: EvalConfig = field(default_factory=EvalConfig)
-    logging: LoggingConfig = field(default_factory=LoggingConfig)
-
-    def validate(self) -> TrainConfig:
-        if self.total_steps < 1:
-            raise ConfigError(f"total_steps must be >= 1, got {self.total_steps!r}")
-        if self.checkpoint_every < 1:
-            raise ConfigError(f"checkpoint_every must be >= 1, got {self.checkpoint_every!r}")
-        if self.eval.every < 0 or self.eval.episodes < 0:
-            raise ConfigError(f"eval.every and eval.episodes must be >= 0, got {self.eval.every}, {self.eval.episodes}")
-        if self.resume not in (True, False, "auto"):
-            raise ConfigError(f"resume must be true, false or auto, got {self.resume!r}")
-        if self.matmul_precision not in ("highest", "high", "medium"):
-            raise ConfigError(f"unknown matmul_precision {self.matmul_precision!r}; valid choices: highest, high, "
-                              f"medium")
-        if self.threads is not None and self.threads < 1:
-            raise ConfigError(f"threads must be >= 1 or null, got {self.threads!r}")
-        if self.device != "cpu" and not self.device.startswith("cuda"):
-            raise ConfigError(f"device must be 'cpu' or 'cuda[:N]', got {self.device!r}")
-        if self.device.startswith("cuda") and not torch.cuda.is_available():
-            raise ConfigError(f"device {self.device!r} asked for but CUDA is not available")
-        return self
-
-
-@dataclass
-class RunConfig:
-    train: TrainConfig
-    env: EnvConfig | GymEnvConfig
-    agent: SACConfig
-
-
-TRAIN_KEYS = {f for f in TrainConfig.__dataclass_fields__}
 # The CSV columns, in order (train.csv and eval.csv exist with these headers from the start).
 TRAIN_COLUMNS = ("step", "episode", "return", "length", "success", "collision", "collision_with", "terminated",
                  "truncated", "distance_to_goal", "wall_time")
 EVAL_COLUMNS = ("step", "episodes", "return", "return_std", "length", "success_rate", "collision_rate",
                 "timeout_rate")
-ENV_GROUPS = ("observation", "action", "reward")
-
-
-def run_config_from_hydra(cfg: Any) -> RunConfig:
-    """Typed, validated configs from the composed Hydra config (see ``conf/config.yaml``)."""
-    raw = plain_dict(cfg)
-    raw.pop("hydra", None)
-    train = from_dict(TrainConfig, {k: raw[k] for k in TRAIN_KEYS if k in raw}).validate()
-    agent = from_dict(SACConfig, raw.get("agent", {}), "agent.").validate()
-    env_raw = dict(raw.get("env", {}))
-    if "id" in env_raw:
-        env_raw = {k: v for k, v in env_raw.items() if k not in ENV_GROUPS}
-        env: EnvConfig | GymEnvConfig = from_dict(GymEnvConfig, env_raw, "env.")
-    else:
-        env = env_config_from_dict(env_raw)
-    unknown = set(raw) - TRAIN_KEYS - {"agent", "env"}
-    if unknown:
-        raise ConfigError(f"unknown top-level config keys {sorted(unknown)}")
-    return RunConfig(train, env, agent)
 
 
 def make_env(config: EnvConfig | GymEnvConfig) -> gym.Env:
@@ -166,6 +74,15 @@ def make_env(config: EnvConfig | GymEnvConfig) -> gym.Env:
     if not np.all(np.isfinite(env.action_space.low)) or not np.all(np.isfinite(env.action_space.high)):
         raise ConfigError(f"SAC needs a bounded action space, got {env.action_space}")
     return env
+
+
+def evaluation_env_config(config: EnvConfig | GymEnvConfig) -> EnvConfig | GymEnvConfig:
+    """The held-out evaluation's env: the run's own, with the planner taken out of the loop
+    (``task.via_point_spacing`` 0), so that eval.csv measures the policy alone on the same goals
+    whatever the training env hands it; a curriculum changes only the training env."""
+    if isinstance(config, EnvConfig) and config.task.via_point_spacing:
+        return dataclasses.replace(config, task=dataclasses.replace(config.task, via_point_spacing=0.0))
+    return config
 
 
 class Workspace:
@@ -187,7 +104,7 @@ class Workspace:
         torch.manual_seed(tc.seed)
 
         self.env = make_env(config.env)
-        self.eval_env = make_env(config.env)
+        self.eval_env = make_env(evaluation_env_config(config.env))
         obs_space, act_space = self.env.observation_space, self.env.action_space
         assert isinstance(act_space, gym.spaces.Box) and obs_space.shape is not None  # checked by make_env
         self.obs_dim = int(np.prod(obs_space.shape))
@@ -211,18 +128,25 @@ class Workspace:
         self._recent: list[dict[str, Any]] = []
         self._metrics: dict[str, torch.Tensor] = {}
         self._last_eval: dict[str, float] = {}
+        # Staged training changes the training env only; the held-out evaluation keeps the run's task.
+        self.curriculum = Curriculum(tc.curriculum, config.env) if (
+            tc.curriculum.enabled and isinstance(config.env, EnvConfig)) else None
 
         resume_step = None
         remove_stale_temporaries(self.ckpt_dir)  # left by a kill during a checkpoint write
         resuming = tc.resume is True or (tc.resume == "auto" and (self.ckpt_dir / "last.pt").exists())
         if resuming:
             resume_step = self._resume()
-        elif tc.init_from:
-            self._init_from(tc.init_from)
+        else:
+            if tc.init_from:
+                self._init_from(tc.init_from)
+            self._apply_stage()
         # A fresh start under resume=auto may follow a start killed before its first checkpoint:
         # truncating its logs at step 0 keeps them free of the dead attempt's rows.
         log_from = 0 if (tc.resume == "auto" and not resuming) else resume_step
         self.logger = Logger(self.run_dir, tc.logging.tensorboard, log_from, TRAIN_COLUMNS, EVAL_COLUMNS)
+        self.curriculum_log = CSVLog(self.run_dir / "curriculum.csv", log_from, CURRICULUM_COLUMNS) \
+            if self.curriculum else None
         if resume_step is None:
             self.logger.text("config", "```\n" + _yaml(config) + "\n```")
 
@@ -240,6 +164,7 @@ class Workspace:
                          "last_checkpoint_step": self.last_checkpoint_step, "next_eval": self.next_eval,
                          "env_seeded": self._env_seeded, "last_eval": dict(self._last_eval),
                          "episode_return": self._ep_return, "episode_length": self._ep_length},
+            "curriculum": self.curriculum.state_dict() if self.curriculum else None,
             "rng": {
                 "torch": torch.get_rng_state(),
                 "cuda": torch.cuda.get_rng_state_all() if torch.cuda.is_available() else None,
@@ -272,6 +197,9 @@ class Workspace:
         self.step, self.episode, self.best_score = c["step"], c["episode"], c["best_score"]
         self.last_checkpoint_step, self.next_eval = c["last_checkpoint_step"], c["next_eval"]
         self._last_eval = dict(c.get("last_eval", {}))
+        if self.curriculum is not None and state.get("curriculum") is not None:
+            self.curriculum.load_state_dict(state["curriculum"])
+        self._apply_stage()  # before the last episode is replayed: it ran at this stage
         tc = self.config.train
         if not tc.eval.every:
             self.next_eval = tc.total_steps  # "only at the end", of a run that may have grown
@@ -312,6 +240,14 @@ class Workspace:
         print(f"sacnav: warning: could not rebuild the last episode ({length} steps) of the finished run; the "
               f"continued run starts a new one", file=sys.stderr)
         env.unwrapped.np_random.bit_generator.state = end
+
+    def _apply_stage(self) -> None:
+        if self.curriculum is not None:
+            from sacnav.envs.nav_env import SkidSteerNavEnv
+
+            env = self.env.unwrapped
+            assert isinstance(env, SkidSteerNavEnv)  # the curriculum is built for sacnav worlds only
+            env.set_task(**self.curriculum.changes())
 
     def _init_from(self, path: str) -> None:
         """Network weights (actor, critics, targets, temperature) from another run; fresh
@@ -421,6 +357,14 @@ class Workspace:
         self.logger.scalars({"episode/return": row["return"], "episode/length": row["length"],
                              "episode/success": row["success"], "episode/collision": row["collision"]}, self.step)
         self._recent = ([*self._recent, row])[-20:]
+        if self.curriculum is not None:
+            rate = self.curriculum.record(bool(row["success"]))
+            if rate is not None:
+                self._apply_stage()
+                assert self.curriculum_log is not None
+                self.curriculum_log.write({"step": self.step, "episode": self.episode,
+                                           "stage": self.curriculum.stage, "window_success": rate})
+            self.logger.scalars({"curriculum/stage": self.curriculum.stage}, self.step)
         if bar is not None:
             bar.set_postfix(ret=f"{np.mean([r['return'] for r in self._recent]):.1f}",
                             success=f"{np.mean([r['success'] for r in self._recent]):.2f}", sps=f"{sps:.0f}")
@@ -456,7 +400,7 @@ class Workspace:
         return {
             "step": self.step, "episode": self.episode, "return": ret, "length": length,
             "success": float(bool(info.get("is_success", False))),
-            "collision": float(_touched(info)),
+            "collision": float(touched(info)),
             "collision_with": info.get("collision_with", "none"),
             "terminated": int(terminated), "truncated": int(truncated),
             "distance_to_goal": float(info.get("distance_to_goal", np.nan)),
@@ -466,21 +410,15 @@ class Workspace:
     def evaluate(self) -> dict[str, float]:
         """Deterministic policy on the fixed held-out seeds; writes eval.csv and best.pt."""
         ec = self.config.train.eval
-        returns, lengths, success, collision, timeout = [], [], [], [], []
-        for i in range(ec.episodes):
-            obs, _ = self.eval_env.reset(seed=ec.seed + i)
-            total, n, done = 0.0, 0, False
-            while not done:
-                _, env_action = self.agent.act(obs, deterministic=True)
-                obs, reward, terminated, truncated, info = self.eval_env.step(env_action)
-                total += float(reward)
-                n += 1
-                done = terminated or truncated
-            returns.append(total)
-            lengths.append(n)
-            success.append(float(bool(info.get("is_success", False))))
-            collision.append(float(_touched(info)))
-            timeout.append(float(truncated and not terminated))
+        def act(obs, _info):
+            return self.agent.act(obs, deterministic=True)[1]
+
+        episodes = [rollout(self.eval_env, act, seed=ec.seed + i) for i in range(ec.episodes)]
+        returns = [e.total_reward for e in episodes]
+        lengths = [e.steps for e in episodes]
+        success = [float(bool(e.info.get("is_success", False))) for e in episodes]
+        collision = [float(e.touched) for e in episodes]
+        timeout = [float(e.truncated and not e.terminated) for e in episodes]
         row = {"step": self.step, "episodes": ec.episodes, "return": float(np.mean(returns)),
                "return_std": float(np.std(returns)), "length": float(np.mean(lengths)),
                "success_rate": float(np.mean(success)), "collision_rate": float(np.mean(collision)),
@@ -496,12 +434,6 @@ class Workspace:
 
 
 # ---------------------------------------------------------------------- helpers
-def _touched(info: dict[str, Any]) -> bool:
-    """Whether the episode ending with ``info`` had contact: its last step where contact ends
-    episodes, any step (``contact_steps``) where it is only penalised."""
-    return bool(info.get("collision", False)) or info.get("contact_steps", 0) > 0
-
-
 def _plain_config(config: RunConfig) -> dict[str, Any]:
     env = asdict(config.env)
     env["kind"] = "gym" if isinstance(config.env, GymEnvConfig) else "sacnav"

@@ -1,12 +1,12 @@
 """Navigation metrics: per-episode records and their summary with 95 % confidence intervals.
 
 Each evaluated episode becomes one :class:`EpisodeRecord` with exactly one outcome, decided in
-this order of precedence:
+the order of :func:`sacnav.envs.rollout.outcome_of`:
 
-1. ``collision_static`` / ``collision_pedestrian``: a contact with a wall or furniture, or a
-   person, ended the episode (the env reports which; a step that both touches and reaches the
-   goal is a collision when contact ends episodes);
-2. ``success``: the robot's centre came within the goal tolerance;
+1. ``success``: the robot's centre came within the goal tolerance (where contact ends episodes
+   the env reports no success on a step that also touches, so that step is a collision);
+2. ``collision_static`` / ``collision_pedestrian``: a contact with a wall or furniture, or a
+   person, ended the episode (the env reports which);
 3. ``timeout``: neither before the episode's step limit (time-limit truncation).
 
 Where contact does not end episodes (``task.terminate_on_collision=false``) an episode is a
@@ -40,7 +40,8 @@ from typing import Any
 import numpy as np
 from scipy.special import stdtrit
 
-OUTCOMES = ("success", "collision_static", "collision_pedestrian", "timeout")
+from sacnav.envs.rollout import OUTCOMES
+
 LATER_FIELDS = ("contact_steps", "plan_failures", "plan_retries")
 DISCOMFORT_DISTANCE = 0.25  # m
 Z95 = 1.959963984540054
@@ -111,19 +112,6 @@ class EpisodeRecord:
                 raise ValueError(f"episode row has no {name!r} column (columns: {', '.join(map(str, row))})")
             values[name] = int(v) if kind == "int" else float(v) if kind == "float" else str(v)
         return cls(**values)
-
-
-def outcome_of(info: dict, terminated: bool, truncated: bool) -> str:
-    """The episode's outcome from the env's last ``info`` (see the module docstring)."""
-    # Success first: where contact ends episodes the env never reports both, and where it does not
-    # a goal reached while touching something is still reached.
-    if info.get("is_success", False):
-        return "success"
-    if info.get("collision", False) and terminated:
-        return "collision_pedestrian" if info.get("collision_with") == "pedestrian" else "collision_static"
-    if truncated or not terminated:
-        return "timeout"
-    raise ValueError(f"an episode terminated without success or collision: info={info}")
 
 
 @dataclass
