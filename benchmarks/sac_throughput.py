@@ -23,7 +23,7 @@ import torch
 import sacnav  # noqa: F401  (registers the envs)
 from sacnav.agents.sac import SACConfig
 from sacnav.config import env_config_from_dict
-from sacnav.training import EvalConfig, LoggingConfig, RunConfig, TrainConfig, Workspace
+from sacnav.training import HeldOutEvalConfig, LoggingConfig, RunConfig, TrainConfig, Workspace
 
 THESIS = {"hidden": [512, 256, 128], "lr": 1e-4, "buffer_size": 50_000, "batch_size": 128, "gamma": 0.995}
 
@@ -33,7 +33,8 @@ def make_ours(world: str, hz: float, learning_starts: int, threads: int, run_dir
                       buffer_size=THESIS["buffer_size"], batch_size=THESIS["batch_size"], gamma=THESIS["gamma"],
                       learning_starts=learning_starts)
     train = TrainConfig(total_steps=10**9, threads=threads, checkpoint_every=10**9,
-                        eval=EvalConfig(every=0, episodes=0), logging=LoggingConfig(tensorboard=False, progress=False))
+                        eval=HeldOutEvalConfig(every=0, episodes=0),
+                        logging=LoggingConfig(tensorboard=False, progress=False))
     return Workspace(RunConfig(train, env_config_from_dict(world=world, control_hz=hz), agent), run_dir)
 
 

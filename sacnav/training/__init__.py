@@ -5,8 +5,8 @@ notebooks (:mod:`.analysis`). The command line is ``python -m sacnav.train``; se
 ``docs/training.md``."""
 
 from sacnav.training.config import (
-           EvalConfig,
            GymEnvConfig,
+           HeldOutEvalConfig,
            LoggingConfig,
            RunConfig,
            TrainConfig,
@@ -14,5 +14,13 @@ from sacnav.training.config import (
 )
 from sacnav.training.workspace import Workspace, make_env
 
-__all__ = ["EvalConfig", "GymEnvConfig", "LoggingConfig", "RunConfig", "TrainConfig", "Workspace", "make_env",
-           "run_config_from_hydra"]
+__all__ = [
+           "GymEnvConfig",
+           "HeldOutEvalConfig",
+           "LoggingConfig",
+           "RunConfig",
+           "TrainConfig",
+           "Workspace",
+           "make_env",
+           "run_config_from_hydra",
+]

@@ -16,7 +16,11 @@ from sacnav.training.curriculum import CurriculumConfig
 
 
 @dataclass
-class EvalConfig:
+class HeldOutEvalConfig:
+    """The run's own evaluation (``eval.*``): the deterministic policy on fixed held-out seeds,
+    written to eval.csv. The navigation benchmark's options are
+    :class:`~sacnav.navigation.evaluation.EvaluateConfig`."""
+
     every: int = 5000  # env steps between evaluations (0: only at the end)
     episodes: int = 20  # held-out episodes, seeds seed .. seed + episodes - 1
     seed: int = 1_000_000
@@ -59,7 +63,7 @@ class TrainConfig:
     # with AMX or AVX512-BF16 (the CPU analogue of TF32).
     matmul_precision: str = "highest"
     checkpoint_every: int = 5000  # env steps; written at the next episode end
-    eval: EvalConfig = field(default_factory=EvalConfig)
+    eval: HeldOutEvalConfig = field(default_factory=HeldOutEvalConfig)
     logging: LoggingConfig = field(default_factory=LoggingConfig)
     curriculum: CurriculumConfig = field(default_factory=CurriculumConfig)  # off unless stages are given
 
