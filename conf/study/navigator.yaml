@@ -10,8 +10,11 @@ seeds: [0, 1, 2]
 eval:
   episodes: 100
   seed: 1000000
-order: [collision_discounted, goal_4m, planner_in_loop, curriculum, frame_stack1, obs_scaled,
-        bench_thesis, bench_collision_discounted, bench_goal_4m, bench_planner_in_loop, bench_curriculum,
+# Levers in the order the failure analysis ranks them (docs/benchmarks.md: sac_astar's long-range
+# failures are collisions at short range and hovering), so a study run over several sittings
+# answers the likeliest first.
+order: [planner_in_loop, goal_4m, collision_discounted, curriculum, frame_stack1, obs_scaled,
+        bench_thesis, bench_planner_in_loop, bench_goal_4m, bench_collision_discounted, bench_curriculum,
         bench_frame_stack1, bench_obs_scaled]
 claims:
   collision_discounted:
