@@ -16,13 +16,22 @@ from __future__ import annotations
 import sys
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
-from typing import Any, NoReturn
+from typing import Any, NoReturn, TypeVar
+
+T = TypeVar("T")
 
 
 class SacnavError(Exception):
     """Base of sacnav's own errors; ``exit_code`` is the status a command exits with."""
 
     exit_code = 2
+
+
+def reset_first(value: T | None) -> T:
+    """``value``, set by an object's ``reset()``; a RuntimeError saying so when it was used before."""
+    if value is None:
+        raise RuntimeError("call reset() first")
+    return value
 
 
 def fail(prog: str, err: BaseException | str, code: int = 2) -> NoReturn:

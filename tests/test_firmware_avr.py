@@ -15,12 +15,12 @@ a missing tool fails instead.
 import errno
 import itertools
 import math
-import os
 import subprocess
 from pathlib import Path
 
 import numpy as np
 import pytest
+from avr_tools import require
 
 from sacnav.config import ConfigError, env_config_from_dict
 from sacnav.envs.observation import ObservationBuilder
@@ -46,13 +46,8 @@ WATCHDOG_SLACK = 1.2e-3
 
 @pytest.fixture(scope="session")
 def toolchain():
-    missing = firmware.missing_tools() + emulator.missing_tools()
-    if missing:
-        message = (f"AVR toolchain or simavr missing ({', '.join(missing)}): `make hardware-tools` installs "
-                   f"{' '.join(firmware.AVR_PACKAGES + emulator.SIMAVR_PACKAGES)} with apt as root")
-        if os.environ.get("SACNAV_REQUIRE_AVR") == "1":
-            pytest.fail(message)
-        pytest.skip(message)
+    require(firmware.missing_tools() + emulator.missing_tools(), firmware.AVR_PACKAGES + emulator.SIMAVR_PACKAGES,
+            "AVR toolchain or simavr")
 
 
 @pytest.fixture(scope="session")

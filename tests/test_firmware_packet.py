@@ -6,7 +6,6 @@ AVR toolchain and the Arduino core are installed.
 """
 
 import ctypes
-import os
 import re
 import shutil
 import subprocess
@@ -14,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from avr_tools import require
 
 from sacnav.robot import firmware, packet
 from sacnav.robot.motors import MotorConfig, MotorDriver
@@ -227,13 +227,7 @@ def test_driver_packets_are_accepted_by_the_firmware_logic(lib):
 def test_sketch_compiles_for_atmega328p(options):
     """The sketch (warnings as errors) with the Arduino core for the Nano; tests/test_firmware_avr.py
     runs the result on an emulated ATmega328P."""
-    missing = firmware.missing_tools()
-    if missing:
-        message = (f"AVR toolchain or Arduino core missing ({', '.join(missing)}): `make hardware-tools` installs "
-                   f"{' '.join(firmware.AVR_PACKAGES)} with apt as root")
-        if os.environ.get("SACNAV_REQUIRE_AVR") == "1":
-            pytest.fail(message)
-        pytest.skip(message)
+    require(firmware.missing_tools(), firmware.AVR_PACKAGES, "AVR toolchain or Arduino core")
     build = firmware.build_sketch(firmware.SketchOptions(**options))
     assert build.hex.is_file() and build.elf.is_file()
     assert build.flash <= firmware.FLASH_MAX  # the Nano's flash, less the bootloader

@@ -27,6 +27,7 @@ from sacnav.config import EnvConfig, env_config_from_dict
 from sacnav.envs.observation import ObservationBuilder
 from sacnav.envs.reward import Reward
 from sacnav.envs.scene import Scene
+from sacnav.errors import reset_first
 from sacnav.sim.distance_field import DistanceField
 from sacnav.sim.kinematics import action_to_wheels, body_velocity, wheel_speeds
 from sacnav.sim.layouts import Layout, WorldGenerator
@@ -241,19 +242,13 @@ class SkidSteerNavEnv(gym.Env):
 
     # ------------------------------------------------------------------ pieces
     def _layout(self) -> Layout:
-        if self.layout is None:
-            raise RuntimeError("call reset() first")
-        return self.layout
+        return reset_first(self.layout)
 
     def _physics(self) -> PhysicsWorld:
-        if self.physics is None:
-            raise RuntimeError("call reset() first")
-        return self.physics
+        return reset_first(self.physics)
 
     def _crowd(self) -> Crowd:
-        if self.crowd is None:
-            raise RuntimeError("call reset() first")
-        return self.crowd
+        return reset_first(self.crowd)
 
     def _scan(self, pose: np.ndarray) -> np.ndarray:
         circles = None

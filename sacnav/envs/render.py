@@ -10,19 +10,11 @@ from PIL import Image, ImageDraw
 from sacnav.envs.scene import Scene
 from sacnav.sim.geometry import Shapes
 
+# RGB of each thing drawn.
 COLOURS = {
-    "background": (250, 250, 247),
-    "wall": (60, 60, 60),
-    "footprint": (222, 214, 196),
-    "solid": (110, 90, 70),
-    "pedestrian": (235, 130, 40),
-    "ray": (245, 175, 175),
-    "robot": (40, 90, 200),
-    "heading": (255, 255, 255),
-    "goal": (40, 170, 80),
-    "trail": (120, 150, 230),
-    "path": (150, 200, 150),
-    "via_point": (200, 60, 160),
+    "background": (250, 250, 247), "wall": (60, 60, 60), "footprint": (222, 214, 196), "solid": (110, 90, 70),
+    "pedestrian": (235, 130, 40), "ray": (245, 175, 175), "robot": (40, 90, 200), "heading": (255, 255, 255),
+    "goal": (40, 170, 80), "trail": (120, 150, 230), "path": (150, 200, 150), "via_point": (200, 60, 160),
 }
 
 

@@ -36,6 +36,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from sacnav.config import ConfigError, RobotConfig
+from sacnav.errors import reset_first
 from sacnav.navigation.state import ScanGeometry
 from sacnav.planning import Costmap, CostmapConfig, GridConfig, OccupancyGrid, PlannerConfig, plan_path, via_points
 
@@ -155,9 +156,7 @@ class ViaPointNavigator:
 
     # ------------------------------------------------------------------ planning
     def _grid(self) -> OccupancyGrid:
-        if self.grid is None:
-            raise RuntimeError("call reset() first")
-        return self.grid
+        return reset_first(self.grid)
 
     def _costmap(self) -> Costmap:
         return Costmap.from_grid(self._grid(), self.costmap_config)

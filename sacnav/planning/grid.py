@@ -396,6 +396,16 @@ class ScanMapper:
 
 # ---------------------------------------------------------------------- numba kernel
 @numba.njit(cache=True, nogil=True)
+def _axis_crossing(d, g0, cell):  # pragma: no cover - compiled
+    """Along one axis of a ray from ``g0`` (cells) in direction component ``d``: the ray length
+    between two cell boundaries, and the length to the first boundary out of ``cell``."""
+    if d == 0.0:
+        return np.inf, np.inf
+    t_d = abs(1.0 / d)
+    return t_d, ((cell + 1 - g0) if d > 0 else (g0 - cell)) * t_d
+
+
+@numba.njit(cache=True, nogil=True)
 def _update_scan(logodds, seen, stamp, scan_id, px, py, heading, ranges, angles, range_max,
                  ox, oy, res, l_hit, l_miss, l_min, l_max, clear_max):  # pragma: no cover - compiled
     ny, nx = logodds.shape
@@ -435,18 +445,8 @@ def _update_scan(logodds, seen, stamp, scan_id, px, py, heading, ranges, angles,
         ei = math.floor(gy0 + length * dy)
         step_j = 1 if dx > 0 else -1
         step_i = 1 if dy > 0 else -1
-        if dx != 0.0:
-            t_dx = abs(1.0 / dx)
-            t_mx = ((j + 1 - gx0) if dx > 0 else (gx0 - j)) * t_dx
-        else:
-            t_dx = np.inf
-            t_mx = np.inf
-        if dy != 0.0:
-            t_dy = abs(1.0 / dy)
-            t_my = ((i + 1 - gy0) if dy > 0 else (gy0 - i)) * t_dy
-        else:
-            t_dy = np.inf
-            t_my = np.inf
+        t_dx, t_mx = _axis_crossing(dx, gx0, j)
+        t_dy, t_my = _axis_crossing(dy, gy0, i)
         # At most |ej - j| + |ei - i| steps; cells with t < length are crossed.
         max_steps = abs(ej - j) + abs(ei - i)
         for _ in range(max_steps + 1):
