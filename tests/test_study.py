@@ -64,6 +64,19 @@ def test_paired_difference_is_one_sample_t():
     assert verdict(d) == "holds"
 
 
+def test_spread_counts_every_change_and_drop_only_the_falls():
+    from sacnav.study.stats import RunCurve
+
+    steps = np.arange(1, 5) * 100
+    curve = RunCurve(steps, np.array([0.1, 0.5, 0.3, 0.6]), np.zeros(4), np.zeros(4), steps, steps, steps)
+    assert curve.spread == pytest.approx((0.4 + 0.2 + 0.3) / 3)
+    assert curve.drop == pytest.approx(0.2 / 3)
+    flat = RunCurve(steps, np.full(4, 0.05), np.zeros(4), np.zeros(4), steps, steps, steps)
+    rising = RunCurve(steps, np.array([0.1, 0.3, 0.5, 0.7]), np.zeros(4), np.zeros(4), steps, steps, steps)
+    assert flat.spread == 0.0 and rising.spread == pytest.approx(0.2)
+    assert flat.drop == rising.drop == 0.0
+
+
 def test_missing_seed_is_refused_with_a_clear_message():
     with pytest.raises(StudyError, match=r"arm claim1/a: seed\(s\) 3 missing \(have 0, 1, 2, 4\)"):
         seeded_values("claim1/a", {0: 0.1, 1: 0.2, 2: 0.3, 4: 0.5}, [0, 1, 2, 3, 4])

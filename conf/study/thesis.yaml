@@ -23,7 +23,7 @@ claims:
     milestones: 4
     arms: [setup1_angle_decoupled, setup2_sincos_decoupled]
     contrasts:
-      - {better: setup2_sincos_decoupled, worse: setup1_angle_decoupled, label: sin/cos - angle, metrics: [final, mean, spread]}
+      - {better: setup2_sincos_decoupled, worse: setup1_angle_decoupled, label: sin/cos - angle, metrics: [final, mean, spread, drop]}
   claim2:
     title: coupled actions learn better than decoupled
     thesis: >-
@@ -46,9 +46,11 @@ claims:
     budget: 80000
     milestones: 4
     arms: [action_freq_5hz, action_freq_20hz, action_freq_20hz_matched_horizon]
+    # "drop" was added on 2026-12-17, after the 20 Hz arm's results: "spread" (the issue's measure,
+    # kept) counts a rising curve as unsteady and a flat one as steady; "drop" counts only falls.
     contrasts:
-      - {better: action_freq_5hz, worse: action_freq_20hz, label: 5 Hz - 20 Hz (the thesis's contrast), metrics: [final, mean, spread]}
-      - {better: action_freq_5hz, worse: action_freq_20hz_matched_horizon, label: 5 Hz - 20 Hz at the same horizon (control rate), metrics: [final, mean, spread]}
+      - {better: action_freq_5hz, worse: action_freq_20hz, label: 5 Hz - 20 Hz (the thesis's contrast), metrics: [final, mean, spread, drop]}
+      - {better: action_freq_5hz, worse: action_freq_20hz_matched_horizon, label: 5 Hz - 20 Hz at the same horizon (control rate), metrics: [final, mean, spread, drop]}
       - {better: action_freq_20hz_matched_horizon, worse: action_freq_20hz, label: 20 Hz long horizon - 20 Hz (horizon), direction: none}
   claim4:
     title: transfer static -> dynamic learns in ~70 episodes, from scratch learns nothing

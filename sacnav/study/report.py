@@ -32,7 +32,8 @@ from sacnav.study.stats import (
 
 # Metric name -> (how it reads, +1 if higher is the thesis's "better", -1 if lower is).
 TRAIN_METRICS = {"final": ("final success", 1), "mean": ("success averaged over milestones", 1),
-                 "spread": ("spread between milestones (steadiness)", -1)}
+                 "spread": ("spread between milestones (steadiness)", -1),
+                 "drop": ("fall between milestones (steadiness, rises not counted)", -1)}
 
 
 @dataclass
@@ -215,11 +216,11 @@ def _fmt_diff(d: Difference | None) -> str:
 
 
 def _arm_table(result: ClaimResult) -> list[str]:
-    lines = ["| arm | seeds | final success | collision | timeout | averaged over milestones | spread | "
-             "episodes at budget | simulated time at budget |", "|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| arm | seeds | final success | collision | timeout | averaged over milestones | spread | fall | "
+             "episodes at budget | simulated time at budget |", "|---|---|---|---|---|---|---|---|---|---|"]
     for arm, curves in result.curves.items():
         if not curves:
-            lines.append(f"| {arm} | 0 | - | - | - | - | - | - | - |")
+            lines.append(f"| {arm} | 0 | - | - | - | - | - | - | - | - |")
             continue
         runs = list(curves.values())
 
@@ -231,6 +232,7 @@ def _arm_table(result: ClaimResult) -> list[str]:
         lines.append(f"| {arm} | {len(runs)} | {band([r.final for r in runs])} | "
                      f"{band([r.collision[-1] for r in runs])} | {band([r.timeout[-1] for r in runs])} | "
                      f"{band([r.mean for r in runs])} | {band([r.spread for r in runs])} | "
+                     f"{band([r.drop for r in runs])} | "
                      f"{np.mean([r.episodes[-1] for r in runs]):.0f} | "
                      f"{np.mean([r.seconds[-1] for r in runs]):.0f} s |")
     return lines
@@ -271,8 +273,9 @@ def render(results: Path, study: Study, figures: Path, report: Path) -> str:
              "policy); the verdict is read from the interval: **holds** if it excludes 0 in the thesis's "
              "direction, **contradicted** if it excludes 0 the other way, **inconclusive** otherwise.", "",
              "## Summary", "",
-             "| claim | contrast | budget | final success | success averaged over milestones | spread (steadiness) |",
-             "|---|---|---|---|---|---|"]
+             "| claim | contrast | budget | final success | success averaged over milestones | spread (steadiness) | "
+             "fall (steadiness) |",
+             "|---|---|---|---|---|---|---|"]
     for key in study.order:
         r = collected[key]
         budget = "evaluation" if r.claim.kind == "evaluate" else f"{r.claim.budget:,} steps"
@@ -286,10 +289,10 @@ def render(results: Path, study: Study, figures: Path, report: Path) -> str:
             if r.claim.kind == "evaluate":
                 for scenario in r.claim.scenarios:
                     lines.append(f"| {key}: {r.claim.title} | {contrast.label}, {scenario} | {budget} | "
-                                 f"{cell(scenario)} | - | - |")
+                                 f"{cell(scenario)} | - | - | - |")
                 continue
             lines.append(f"| {key}: {r.claim.title} | {contrast.label} | {budget} | {cell('final')} | {cell('mean')} | "
-                         f"{cell('spread')} |")
+                         f"{cell('spread')} | {cell('drop')} |")
     for key in study.order:
         r = collected[key]
         c = r.claim

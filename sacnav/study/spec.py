@@ -15,7 +15,7 @@ from sacnav.config import ConfigError
 
 CONF = Path(__file__).resolve().parents[2] / "conf"
 DIRECTIONS = ("positive", "none")
-METRICS = ("final", "mean", "spread")
+METRICS = ("final", "mean", "spread", "drop")
 
 
 @dataclass(frozen=True)
@@ -28,7 +28,8 @@ class Contrast:
     label: str
     direction: str = "positive"
     # Training claims: "final" (success at the budget), "mean" (averaged over the milestones),
-    # "spread" (mean change between consecutive milestones, lower is steadier).
+    # "spread" (mean change between consecutive milestones, lower is steadier), "drop" (mean fall
+    # between consecutive milestones, rises counted as 0, lower is steadier).
     metrics: tuple[str, ...] = ("final", "mean")
 
 

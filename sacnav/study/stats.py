@@ -119,6 +119,13 @@ class RunCurve:
         """Mean absolute change of success between consecutive milestones (lower is steadier)."""
         return float(np.abs(np.diff(self.success)).mean()) if len(self.success) > 1 else 0.0
 
+    @property
+    def drop(self) -> float:
+        """Mean fall of success between consecutive milestones, rises counted as 0 (lower is
+        steadier): unlike :attr:`spread` it does not count learning as unsteadiness, so a curve
+        that climbs and one that stays flat both score 0."""
+        return float(np.maximum(-np.diff(self.success), 0.0).mean()) if len(self.success) > 1 else 0.0
+
 
 def _rows(path: Path) -> list[dict[str, str]]:
     with path.open(newline="") as f:
