@@ -11,7 +11,6 @@ TensorBoard (``curriculum/stage``); the stage and its window are part of the che
 
 from __future__ import annotations
 
-import math
 from collections import deque
 from dataclasses import dataclass, field
 from typing import Any
@@ -87,7 +86,7 @@ class Curriculum:
         changes: dict[str, dict[str, Any]] = {}
         if c.goal_distance_max:
             high = c.goal_distance_max[self.stage]
-            changes["task"] = {"goal_distance": (self.low, math.inf if high == math.inf else float(high))}
+            changes["task"] = {"goal_distance": (self.low, float(high))}
         if c.n_obstacles:
             changes["map"] = {"n_obstacles": int(c.n_obstacles[self.stage])}
         return changes
