@@ -98,6 +98,19 @@ def test_thesis_study_loads_with_every_claim():
     assert study.kept_weights == {"claim3/action_freq_5hz"}
 
 
+def test_each_study_writes_its_own_report(tmp_path, monkeypatch):
+    """Without --report a study writes the report its config names, so running the navigator study
+    never overwrites the thesis's docs/reproduction.md."""
+    assert load_study("thesis").report == "docs/reproduction.md"
+    assert load_study("navigator").report == "docs/navigator.md"
+    assert load_study("smoke").report == "docs/smoke.md"  # the default: docs/<name>.md
+    monkeypatch.chdir(tmp_path)
+    assert study_main(["navigator", "--report-only", "--results", str(tmp_path / "results")]) == 0
+    assert [p.name for p in (tmp_path / "docs").iterdir()] == ["navigator.md"]
+    text = (tmp_path / "docs" / "navigator.md").read_text()
+    assert text.startswith(f"# {load_study('navigator').title}\n") and "**pending**" in text
+
+
 def test_unknown_study_and_bad_selection():
     with pytest.raises(ConfigError, match=r"unknown study 'nope'; known studies: .*thesis"):
         load_study("nope")

@@ -6,6 +6,8 @@
 # The baseline arm is the thesis study's (results/thesis/claim3/action_freq_5hz, seeds 0-2): it is
 # read, never trained here. Budgets: the thesis's 80,000 steps, fixed before any result.
 name: navigator
+report: docs/navigator.md   # written by every run of the study and by --report-only
+title: "The learned navigator: each lever against the thesis policy"
 seeds: [0, 1, 2]
 eval:
   episodes: 100

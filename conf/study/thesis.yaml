@@ -5,6 +5,7 @@
 # Each training arm is a Hydra config, conf/arm/thesis/<claim>/<arm>.yaml; a run of arm A with
 # seed k lives in results/thesis/<claim>/<arm>/seed<k>/. Budgets were fixed before any result.
 name: thesis
+report: docs/reproduction.md   # written by every run of the study and by --report-only
 seeds: [0, 1, 2, 3, 4]
 eval:
   episodes: 100      # the held-out set of benchmarks/learning.py

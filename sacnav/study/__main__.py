@@ -102,7 +102,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--claims", help="claims to run, e.g. 3,4 (default: all, in the study's order)")
     parser.add_argument("--seeds", help="seeds, e.g. 0-2 or 0,3 (default: the study's)")
     parser.add_argument("--results", type=Path, default=DEFAULT_RESULTS, help="results root (default: results)")
-    parser.add_argument("--report", type=Path, default=Path("docs/reproduction.md"), help="report to write")
+    parser.add_argument("--report", type=Path, help="report to write (default: the study's report, e.g. "
+                        "docs/reproduction.md for thesis)")
     parser.add_argument("--launcher", default="joblib", help="Hydra launcher (joblib, basic, submitit_local, "
                         "submitit_slurm, ray)")
     parser.add_argument("--jobs", type=int, default=2, help="runs side by side (joblib; default 2)")
@@ -127,7 +128,7 @@ def main(argv: list[str] | None = None) -> int:
         code = run(args.results, study, claims, seeds, args.launcher, args.jobs, args.threads, extra)
     from sacnav.study.report import write_report
 
-    path = write_report(args.results, study, args.report)
+    path = write_report(args.results, study, args.report or Path(study.report))
     print(f"report: {path}")
     return code
 

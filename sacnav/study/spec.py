@@ -72,6 +72,8 @@ class Study:
     eval_seed: int
     order: list[str]
     claims: dict[str, Claim]
+    report: str = ""  # the report's path from the repository root (conf's ``report``; docs/<name>.md)
+    title: str = ""  # the report's heading (conf's ``title``)
 
     @property
     def kept_weights(self) -> set[str]:
@@ -125,7 +127,8 @@ def load_study(name: str, conf: Path = CONF) -> Study:
         except TypeError as err:
             raise ConfigError(f"{path}: claims.{key}: {err}") from err
     study = Study(raw["name"], [int(s) for s in raw["seeds"]], int(raw["eval"]["episodes"]), int(raw["eval"]["seed"]),
-                  list(raw.get("order", claims)), claims)
+                  list(raw.get("order", claims)), claims, str(raw.get("report", f"docs/{raw['name']}.md")),
+                  str(raw.get("title", f"Reproduction: the study `{raw['name']}`")))
     _check(study, conf, path)
     return study
 
