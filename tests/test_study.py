@@ -283,6 +283,44 @@ def test_report_from_fixture_results(tmp_path):
 # ---------------------------------------------------------------------- end to end
 
 
+def _summary(controller: str, scenario: str, **rates: float) -> dict:
+    return {"controller": controller, "world": "restaurant", "scenario": scenario,
+            "metrics": {k: {"value": v, "low": max(v - 0.05, 0.0), "high": min(v + 0.05, 1.0), "n": 100}
+                        for k, v in rates.items()}}
+
+
+def test_evaluation_contrasts_read_collisions_as_lower_is_better(tmp_path):
+    """A controller with fewer pedestrian collisions than the reference 'holds' on that metric while
+    its success is inconclusive; the table shows every controller with the pedestrian columns."""
+    study = load_study("navigator")
+    claim = study.claims["bench_restaurant_thesis"]
+    base = tmp_path / "navigator" / claim.key
+    (base / "references").mkdir(parents=True)
+    (base / "references" / "summary.json").write_text(json.dumps([
+        _summary("dwa_astar", "standard", success_rate=0.70, collision_rate=0.25, collision_pedestrian_rate=0.20,
+                 min_pedestrian_distance=0.4),
+        _summary("pure_pursuit_astar", "standard", success_rate=0.6, collision_rate=0.3, collision_pedestrian_rate=0.3,
+                 min_pedestrian_distance=0.3)]))
+    for seed, (success, ped) in enumerate([(0.75, 0.10), (0.62, 0.08), (0.71, 0.12)]):
+        (base / f"seed{seed}").mkdir()
+        (base / f"seed{seed}" / "summary.json").write_text(json.dumps([
+            _summary("sac", "standard", success_rate=0.5, collision_rate=0.4, collision_pedestrian_rate=0.3,
+                     min_pedestrian_distance=0.2),
+            _summary("sac_astar", "standard", success_rate=success, collision_rate=ped + 0.05,
+                     collision_pedestrian_rate=ped, min_pedestrian_distance=0.5)]))
+    result = collect(tmp_path, study)[claim.key]
+    rows = {r.metric: r for r in result.rows}
+    assert set(rows) == {"success_rate", "collision_pedestrian_rate", "collision_rate"}
+    assert rows["success_rate"].verdict == "inconclusive"
+    assert rows["collision_pedestrian_rate"].diff.value == pytest.approx(0.10 - 0.20)  # shown as measured
+    assert rows["collision_pedestrian_rate"].verdict == rows["collision_rate"].verdict == "holds"
+    text = write_report(tmp_path, study, tmp_path / "navigator.md").read_text()
+    assert "| policy | scenario | controller | success | collision | timeout | SPL | pedestrian collision |" in text
+    assert "| thesis:claim4/transfer_from_5hz seed 1 | standard | sac_astar | 0.62 [0.57, 0.67] |" in text
+    assert "| reference | standard | dwa_astar | 0.70 [0.65, 0.75] |" in text
+    assert "sac_astar - dwa_astar, standard (pedestrian collisions) | evaluation | -0.10" in text
+
+
 def test_miniature_study_end_to_end(tmp_path):
     """The smoke study through the joblib launcher: train 2 arms x 2 seeds, continue from another
     arm's weights, evaluate each seed's policy, write the report; a second call runs nothing."""

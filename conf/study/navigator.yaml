@@ -17,7 +17,7 @@ eval:
 # answers the likeliest first.
 order: [planner_in_loop, goal_4m, collision_discounted, curriculum, frame_stack1, obs_scaled,
         bench_thesis, bench_planner_in_loop, bench_goal_4m, bench_collision_discounted, bench_curriculum,
-        bench_frame_stack1, bench_obs_scaled]
+        bench_frame_stack1, bench_obs_scaled, bench_restaurant_thesis, bench_restaurant_social_thesis]
 claims:
   collision_discounted:
     title: a crash costs at least hovering for ever
@@ -84,7 +84,7 @@ claims:
     scenarios: [long_range, standard, same_room]
     overrides: [env=two_rooms, episodes=100]
     contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar}
+      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar, metrics: [success_rate, collision_rate]}
   bench_collision_discounted:
     title: the collision_discounted policy on the navigation benchmark
     thesis: sac_astar at or above dwa_astar (the target)
@@ -96,7 +96,7 @@ claims:
     scenarios: [long_range, standard, same_room]
     overrides: [env=two_rooms, episodes=100]
     contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar}
+      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar, metrics: [success_rate, collision_rate]}
   bench_goal_4m:
     title: the goal_4m policy on the navigation benchmark
     thesis: sac_astar at or above dwa_astar (the target)
@@ -108,7 +108,7 @@ claims:
     scenarios: [long_range, standard, same_room]
     overrides: [env=two_rooms, episodes=100]
     contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar}
+      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar, metrics: [success_rate, collision_rate]}
   bench_planner_in_loop:
     title: the planner_in_loop policy on the navigation benchmark
     thesis: sac_astar at or above dwa_astar (the target)
@@ -120,7 +120,7 @@ claims:
     scenarios: [long_range, standard, same_room]
     overrides: [env=two_rooms, episodes=100]
     contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar}
+      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar, metrics: [success_rate, collision_rate]}
   bench_curriculum:
     title: the curriculum policy on the navigation benchmark
     thesis: sac_astar at or above dwa_astar (the target)
@@ -132,7 +132,7 @@ claims:
     scenarios: [long_range, standard, same_room]
     overrides: [env=two_rooms, episodes=100]
     contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar}
+      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar, metrics: [success_rate, collision_rate]}
   bench_frame_stack1:
     title: the frame_stack1 policy on the navigation benchmark
     thesis: sac_astar at or above dwa_astar (the target)
@@ -144,7 +144,7 @@ claims:
     scenarios: [long_range, standard, same_room]
     overrides: [env=two_rooms, episodes=100]
     contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar}
+      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar, metrics: [success_rate, collision_rate]}
   bench_obs_scaled:
     title: the obs_scaled policy on the navigation benchmark
     thesis: sac_astar at or above dwa_astar (the target)
@@ -156,4 +156,32 @@ claims:
     scenarios: [long_range, standard, same_room]
     overrides: [env=two_rooms, episodes=100]
     contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar}
+      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar, metrics: [success_rate, collision_rate]}
+  # The restaurant target: the thesis's restaurant policies (claim 4, transferred from 5 Hz) among
+  # random-walk and social-force people, against the classic controllers on the same episodes.
+  bench_restaurant_thesis:
+    title: the thesis's restaurant policy among random-walk people
+    thesis: sac_astar ahead of dwa_astar in success and in pedestrian collisions (the target)
+    world: restaurant, random-walk people
+    kind: evaluate
+    policies: thesis:claim4/transfer_from_5hz
+    controllers: [sac, sac_astar]
+    references: [dwa_astar, pure_pursuit_astar]
+    scenarios: [standard]
+    overrides: [env=restaurant, episodes=100]
+    contrasts:
+      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar,
+         metrics: [success_rate, collision_pedestrian_rate, collision_rate]}
+  bench_restaurant_social_thesis:
+    title: the thesis's restaurant policy among social-force people
+    thesis: sac_astar ahead of dwa_astar in success and in pedestrian collisions (the target)
+    world: restaurant, social-force people
+    kind: evaluate
+    policies: thesis:claim4/transfer_from_5hz
+    controllers: [sac, sac_astar]
+    references: [dwa_astar, pure_pursuit_astar]
+    scenarios: [standard]
+    overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100]
+    contrasts:
+      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar,
+         metrics: [success_rate, collision_pedestrian_rate, collision_rate]}

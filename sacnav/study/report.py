@@ -17,7 +17,7 @@ import numpy as np
 from omegaconf import OmegaConf
 
 from sacnav.study.runs import run_status
-from sacnav.study.spec import Claim, Contrast, Study
+from sacnav.study.spec import EVAL_METRICS, Claim, Contrast, Study
 from sacnav.study.stats import (
     Difference,
     RunCurve,
@@ -42,10 +42,11 @@ class Row:
 
     claim: str
     contrast: Contrast
-    metric: str
+    metric: str  # a key of TRAIN_METRICS, or of EVAL_METRICS for evaluation claims
     diff: Difference | None
     verdict: str
     note: str = ""
+    scenario: str = ""  # evaluation claims: the test set
 
 
 @dataclass
@@ -146,25 +147,29 @@ def collect_evaluation(results: Path, study: Study, claim: Claim) -> ClaimResult
     for c in claim.contrasts:
         a, b = c.better.split("/", 1)[1], c.worse.split("/", 1)[1]
         for scenario in claim.scenarios:
-            values, pairs = {}, {}
-            for seed, e in out.evaluations.items():
-                sa = e["summary"].get((a, scenario), refs.get((a, scenario)))
-                sb = e["summary"].get((b, scenario), refs.get((b, scenario)))
-                if sa is None or sb is None:
+            for metric in c.metrics:
+                values, pairs = {}, {}
+                for seed, e in out.evaluations.items():
+                    sa = e["summary"].get((a, scenario), refs.get((a, scenario)))
+                    sb = e["summary"].get((b, scenario), refs.get((b, scenario)))
+                    if sa is None or sb is None or not sa.get(metric, {}).get("n") or not sb.get(metric, {}).get("n"):
+                        continue
+                    values[seed] = sa[metric]["value"] - sb[metric]["value"]
+                    if metric == "success_rate":
+                        ea = e["episodes"].get((a, scenario), ref_eps.get((a, scenario), {}))
+                        eb = e["episodes"].get((b, scenario), ref_eps.get((b, scenario), {}))
+                        pairs[seed] = mcnemar(ea, eb)
+                try:
+                    diffs = seeded_values(f"{claim.key} ({a} - {b}, {scenario}, {metric})", values, study.seeds)
+                except StudyError as err:
+                    out.rows.append(Row(claim.key, c, metric, None, "pending", str(err), scenario))
                     continue
-                values[seed] = sa["success_rate"]["value"] - sb["success_rate"]["value"]
-                ea = e["episodes"].get((a, scenario), ref_eps.get((a, scenario), {}))
-                eb = e["episodes"].get((b, scenario), ref_eps.get((b, scenario), {}))
-                pairs[seed] = mcnemar(ea, eb)
-            try:
-                diffs = seeded_values(f"{claim.key} ({a} - {b}, {scenario})", values, study.seeds)
-            except StudyError as err:
-                out.rows.append(Row(claim.key, c, scenario, None, "pending", str(err)))
-                continue
-            d = paired_difference(diffs)
-            note = "; ".join(f"seed {s}: {m['only_a']}:{m['only_b']} discordant, p = {m['p_value']:.2g}"
-                             for s, m in sorted(pairs.items()))
-            out.rows.append(Row(claim.key, c, scenario, d, verdict(d, c.direction), note))
+                d = paired_difference(diffs)
+                note = "; ".join(f"seed {s}: {m['only_a']}:{m['only_b']} discordant, p = {m['p_value']:.2g}"
+                                 for s, m in sorted(pairs.items()))
+                judged = d if EVAL_METRICS[metric] > 0 else Difference(-d.value, -d.high, -d.low, d.n_better,
+                                                                       d.n_worse, d.method)
+                out.rows.append(Row(claim.key, c, metric, d, verdict(judged, c.direction), note, scenario))
     return out
 
 
@@ -238,16 +243,33 @@ def _arm_table(result: ClaimResult) -> list[str]:
     return lines
 
 
+# Columns of an evaluation table: summary.json metric -> heading. The pedestrian ones only where
+# the world has people.
+EVAL_COLUMNS = {"success_rate": "success", "collision_rate": "collision", "timeout_rate": "timeout", "spl": "SPL"}
+PEDESTRIAN_COLUMNS = {"collision_pedestrian_rate": "pedestrian collision", "discomfort_frequency": "discomfort",
+                      "min_pedestrian_distance": "min. distance to people (m)"}
+EVAL_NAMES = {"success_rate": "success", "collision_rate": "collisions", "collision_static_rate": "static collisions",
+              "collision_pedestrian_rate": "pedestrian collisions", "timeout_rate": "timeouts", "spl": "SPL",
+              "discomfort_frequency": "discomfort"}
+
+
 def _evaluation_table(result: ClaimResult) -> list[str]:
+    """One row per policy, test set and controller (then the references, which need no policy),
+    each metric with its 95 % interval over the episodes."""
     c = result.claim
-    names = c.controllers + sorted({k for k, _ in result.references})
-    lines = ["| policy | scenario | " + " | ".join(f"{k} success" for k in names) + " |",
-             "|---" * (len(names) + 2) + "|"]
-    for seed, e in sorted(result.evaluations.items()):
-        for scenario in c.scenarios:
-            cells = [_estimate((e["summary"].get((k, scenario)) or result.references.get((k, scenario)) or {})
-                               .get("success_rate")) for k in names]
-            lines.append(f"| {c.policies} seed {seed} | {scenario} | " + " | ".join(cells) + " |")
+    entries = [(f"{c.policies} seed {seed}", scenario, k, e["summary"].get((k, scenario)))
+               for seed, e in sorted(result.evaluations.items()) for scenario in c.scenarios for k in c.controllers]
+    entries += [("reference", scenario, k, m) for (k, scenario), m in sorted(result.references.items(),
+                                                                            key=lambda x: (x[0][1], x[0][0]))
+                if scenario in c.scenarios]
+    columns = dict(EVAL_COLUMNS)
+    if any((m or {}).get("min_pedestrian_distance", {}).get("n") for *_, m in entries):
+        columns |= PEDESTRIAN_COLUMNS
+    lines = ["| policy | scenario | controller | " + " | ".join(columns.values()) + " |",
+             "|---" * (len(columns) + 3) + "|"]
+    for policy, scenario, k, m in entries:
+        lines.append(f"| {policy} | {scenario} | {k} | "
+                     + " | ".join(_estimate((m or {}).get(name)) for name in columns) + " |")
     return lines
 
 
@@ -280,16 +302,18 @@ def render(results: Path, study: Study, figures: Path, report: Path) -> str:
         r = collected[key]
         budget = "evaluation" if r.claim.kind == "evaluate" else f"{r.claim.budget:,} steps"
         for contrast in r.claim.contrasts:
-            cells = {row.metric: row for row in r.rows if row.contrast == contrast}
+            cells = {(row.scenario, row.metric): row for row in r.rows if row.contrast == contrast}
 
-            def cell(metric: str, cells: dict[str, Row] = cells) -> str:
-                row = cells.get(metric)
+            def cell(metric: str, scenario: str = "", cells: dict[tuple[str, str], Row] = cells) -> str:
+                row = cells.get((scenario, metric))
                 return "-" if row is None else f"{_fmt_diff(row.diff)} **{row.verdict}**"
 
             if r.claim.kind == "evaluate":
                 for scenario in r.claim.scenarios:
-                    lines.append(f"| {key}: {r.claim.title} | {contrast.label}, {scenario} | {budget} | "
-                                 f"{cell(scenario)} | - | - | - |")
+                    for metric in contrast.metrics:
+                        what = "" if metric == "success_rate" else f" ({EVAL_NAMES[metric]})"
+                        lines.append(f"| {key}: {r.claim.title} | {contrast.label}, {scenario}{what} | {budget} | "
+                                     f"{cell(metric, scenario)} | - | - | - |")
                 continue
             lines.append(f"| {key}: {r.claim.title} | {contrast.label} | {budget} | {cell('final')} | {cell('mean')} | "
                          f"{cell('spread')} | {cell('drop')} |")
@@ -313,7 +337,8 @@ def render(results: Path, study: Study, figures: Path, report: Path) -> str:
         lines += ["", "| contrast | metric | difference [95 % CI] | interval | verdict | note |",
                   "|---|---|---|---|---|---|"]
         for row in r.rows:
-            name = TRAIN_METRICS.get(row.metric, (f"success, {row.metric}",))[0]
+            name = (TRAIN_METRICS[row.metric][0] if row.metric in TRAIN_METRICS
+                    else f"{EVAL_NAMES[row.metric]}, {row.scenario}")
             method = "-" if row.diff is None else row.diff.method
             lines.append(f"| {row.contrast.label} | {name} | {_fmt_diff(row.diff)} | {method} | **{row.verdict}** | "
                          f"{row.note} |")

@@ -16,6 +16,10 @@ from sacnav.config import ConfigError
 CONF = Path(__file__).resolve().parents[2] / "conf"
 DIRECTIONS = ("positive", "none")
 METRICS = ("final", "mean", "spread", "drop")
+# Evaluation claims compare controllers on the benchmark's metrics (summary.json); +1 if higher is
+# better, -1 if lower is.
+EVAL_METRICS = {"success_rate": 1, "collision_rate": -1, "collision_static_rate": -1,
+                "collision_pedestrian_rate": -1, "timeout_rate": -1, "spl": 1, "discomfort_frequency": -1}
 
 
 @dataclass(frozen=True)
@@ -29,7 +33,8 @@ class Contrast:
     direction: str = "positive"
     # Training claims: "final" (success at the budget), "mean" (averaged over the milestones),
     # "spread" (mean change between consecutive milestones, lower is steadier), "drop" (mean fall
-    # between consecutive milestones, rises counted as 0, lower is steadier).
+    # between consecutive milestones, rises counted as 0, lower is steadier). Evaluation claims:
+    # keys of EVAL_METRICS (default success_rate).
     metrics: tuple[str, ...] = ("final", "mean")
 
 
@@ -108,16 +113,17 @@ def load_study(name: str, conf: Path = CONF) -> Study:
     claims: dict[str, Claim] = {}
     for key, c in raw["claims"].items():
         c = dict(c)
+        valid = tuple(EVAL_METRICS) if c.get("kind", "train") == "evaluate" else METRICS
         contrasts = []
         for x in c.pop("contrasts", []):
             direction = x.get("direction", "positive")
             if direction not in DIRECTIONS:
                 raise ConfigError(f"{path}: claims.{key} contrast direction {direction!r}; expected one of "
                                   f"{DIRECTIONS}")
-            metrics = tuple(x.get("metrics", ("final", "mean")))
-            bad = [m for m in metrics if m not in METRICS]
+            metrics = tuple(x.get("metrics", valid[:1] if valid is not METRICS else ("final", "mean")))
+            bad = [m for m in metrics if m not in valid]
             if bad:
-                raise ConfigError(f"{path}: claims.{key} contrast metrics {bad}; expected some of {METRICS}")
+                raise ConfigError(f"{path}: claims.{key} contrast metrics {bad}; expected some of {valid}")
             contrasts.append(Contrast(_arm_key(key, x["better"]), _arm_key(key, x["worse"]), x["label"], direction,
                                       metrics))
         arms = [_arm_key(key, a) for a in c.pop("arms", [])]
