@@ -44,7 +44,9 @@ def test_bad_curriculum_names_the_key(overrides, message):
 
 def test_wrong_type_names_the_key():
     # The schema is registered, so Hydra refuses it while composing, naming the key.
-    with pytest.raises(Exception, match=r"curriculum\.window") as error:
+    from hydra.errors import ConfigCompositionException
+
+    with pytest.raises(ConfigCompositionException, match=r"curriculum\.window") as error:
         run_config_from_hydra(compose_run(["curriculum.window=abc"]))
     assert "abc" in str(error.value)
 
