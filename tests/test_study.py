@@ -151,6 +151,33 @@ def test_every_thesis_arm_composes_into_a_valid_config(arm):
         assert config.env.observation.encoders == "wheel_speed" and config.env.reward.mode == "eq4_7"
 
 
+NAVIGATOR_ARMS = [a for c in load_study("navigator").claims.values() for a in c.own_arms]
+
+
+@pytest.mark.parametrize("arm", NAVIGATOR_ARMS)
+def test_every_navigator_arm_composes_into_its_preset(arm):
+    from hydra import compose, initialize_config_dir
+    from omegaconf import OmegaConf
+
+    from sacnav.conf_store import register_configs
+    from sacnav.training import run_config_from_hydra
+
+    register_configs()
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        cfg = compose("config", overrides=[f"+arm=navigator/{arm}", "seed=2"])
+        preset = compose("config", overrides=[f"+experiment={arm.split('/')[1]}", "seed=2"])
+    if arm == "restaurant_social/nav_restaurant_social":
+        assert OmegaConf.to_container(cfg, resolve=False)["init_from"] == (
+            "${hydra:sweep.dir}/thesis/claim3/action_freq_5hz/seed${seed}/weights.pt")
+        cfg.init_from = preset.init_from = None  # resolved by Hydra at run time
+    config = run_config_from_hydra(cfg)
+    # The study's arm is the documented preset, nothing added.
+    assert config == run_config_from_hydra(preset)
+    assert config.env.world == ("restaurant" if arm.startswith("restaurant") else "two_rooms")
+    if arm.startswith("restaurant"):
+        assert config.env.pedestrians.model == "social_force"
+
+
 # ---------------------------------------------------------------------- skip-completed logic
 
 

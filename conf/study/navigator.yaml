@@ -17,7 +17,8 @@ eval:
 # answers the likeliest first.
 order: [planner_in_loop, goal_4m, collision_discounted, curriculum, frame_stack1, obs_scaled,
         bench_thesis, bench_planner_in_loop, bench_goal_4m, bench_collision_discounted, bench_curriculum,
-        bench_frame_stack1, bench_obs_scaled, bench_restaurant_thesis, bench_restaurant_social_thesis]
+        bench_frame_stack1, bench_obs_scaled, restaurant_social,
+        bench_restaurant_thesis, bench_restaurant_thesis_sf, bench_restaurant_social, bench_restaurant_social_sf]
 claims:
   collision_discounted:
     title: a crash costs at least hovering for ever
@@ -157,6 +158,17 @@ claims:
     overrides: [env=two_rooms, episodes=100]
     contrasts:
       - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar, metrics: [success_rate, collision_rate]}
+  restaurant_social:
+    title: the restaurant trained among social-force people
+    thesis: ours (the thesis trained among random walkers only; both policies are judged on both kinds of people by the benches below)
+    world: restaurant, 5 Hz
+    budget: 56000
+    milestones: 4
+    arms: [thesis:claim4/transfer_from_5hz, nav_restaurant_social]
+    starts_from: {nav_restaurant_social: thesis:claim3/action_freq_5hz}
+    contrasts:
+      # Each arm's held-out episodes have its own kind of people: no verdict from this one.
+      - {better: nav_restaurant_social, worse: thesis:claim4/transfer_from_5hz, label: social-force - random-walk people, direction: none}
   # The restaurant target: the thesis's restaurant policies (claim 4, transferred from 5 Hz) among
   # random-walk and social-force people, against the classic controllers on the same episodes.
   bench_restaurant_thesis:
@@ -172,7 +184,7 @@ claims:
     contrasts:
       - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar,
          metrics: [success_rate, collision_pedestrian_rate, collision_rate]}
-  bench_restaurant_social_thesis:
+  bench_restaurant_thesis_sf:
     title: the thesis's restaurant policy among social-force people
     thesis: sac_astar ahead of dwa_astar in success and in pedestrian collisions (the target)
     world: restaurant, social-force people
@@ -180,6 +192,32 @@ claims:
     policies: thesis:claim4/transfer_from_5hz
     controllers: [sac, sac_astar]
     references: [dwa_astar, pure_pursuit_astar]
+    scenarios: [standard]
+    overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100]
+    contrasts:
+      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar,
+         metrics: [success_rate, collision_pedestrian_rate, collision_rate]}
+  bench_restaurant_social:
+    title: the social-force-trained restaurant policy among random-walk people
+    thesis: sac_astar ahead of dwa_astar in success and in pedestrian collisions (the target)
+    world: restaurant, random-walk people
+    kind: evaluate
+    policies: restaurant_social/nav_restaurant_social
+    controllers: [sac, sac_astar]
+    references_from: bench_restaurant_thesis
+    scenarios: [standard]
+    overrides: [env=restaurant, episodes=100]
+    contrasts:
+      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar,
+         metrics: [success_rate, collision_pedestrian_rate, collision_rate]}
+  bench_restaurant_social_sf:
+    title: the social-force-trained restaurant policy among social-force people
+    thesis: sac_astar ahead of dwa_astar in success and in pedestrian collisions (the target)
+    world: restaurant, social-force people
+    kind: evaluate
+    policies: restaurant_social/nav_restaurant_social
+    controllers: [sac, sac_astar]
+    references_from: bench_restaurant_thesis_sf
     scenarios: [standard]
     overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100]
     contrasts:
