@@ -127,3 +127,32 @@ def test_same_room_scenario_keeps_start_and_goal_on_one_side():
     # The same seeds as the standard set, less those across the wall, in order.
     assert [s.seed for s in specs] == kept[:12]
     assert [s.index for s in specs] == list(range(12))
+
+
+def test_goal_4m_trains_on_short_goals_and_evaluates_on_the_task(tmp_path):
+    """nav_goal_4m's held-out curve measures goals anywhere (eval.goal_distance), as every other
+    arm's does, while its training env draws goals 1 to 4 m away."""
+    from test_train import compose_run
+
+    from sacnav.training import Workspace, run_config_from_hydra
+
+    small = ["agent.hidden=[16,16]", "agent.buffer_size=1000", "eval.episodes=1", "logging.progress=false",
+             "logging.tensorboard=false", "threads=1"]
+    ws = Workspace(run_config_from_hydra(compose_run(["+experiment=nav_goal_4m", *small])), tmp_path)
+    assert ws.env.unwrapped.config.task.goal_distance == (1.0, 4.0)
+    assert ws.eval_env.unwrapped.config.task.goal_distance == (1.0, np.inf)
+    distances = []
+    for seed in range(1_000_000, 1_000_020):
+        _, info = ws.eval_env.reset(seed=seed)
+        distances.append(info["distance_to_goal"])
+    assert max(distances) > 4.0  # goals beyond the training range are part of the held-out set
+
+
+@pytest.mark.parametrize("value", ["[5.0,1.0]", "[1.0]", "[-1.0,2.0]"])
+def test_bad_eval_goal_distance_names_the_key(value):
+    from test_train import compose_run
+
+    from sacnav.training import run_config_from_hydra
+
+    with pytest.raises(ConfigError, match=r"eval.goal_distance must be \[min, max\]"):
+        run_config_from_hydra(compose_run([f"eval.goal_distance={value}"]))

@@ -8,3 +8,8 @@ defaults:
 env:
   task:
     goal_distance: [1.0, 4.0]
+
+# The held-out learning curve measures the thesis's task (goals anywhere), like every other arm of
+# the navigator study, not the training goals.
+eval:
+  goal_distance: [1.0, .inf]

@@ -24,6 +24,10 @@ class HeldOutEvalConfig:
     every: int = 5000  # env steps between evaluations (0: only at the end)
     episodes: int = 20  # held-out episodes, seeds seed .. seed + episodes - 1
     seed: int = 1_000_000
+    # m, (min, max) distance of the held-out goals from the start (inf: anywhere); None: the
+    # training env's task.goal_distance. Set it when training goals differ from the task that the
+    # learning curve should measure (e.g. nav_goal_4m trains on 1-4 m, evaluates anywhere).
+    goal_distance: list[float] | None = None
 
 
 @dataclass
@@ -74,6 +78,10 @@ class TrainConfig:
             raise ConfigError(f"checkpoint_every must be >= 1, got {self.checkpoint_every!r}")
         if self.eval.every < 0 or self.eval.episodes < 0:
             raise ConfigError(f"eval.every and eval.episodes must be >= 0, got {self.eval.every}, {self.eval.episodes}")
+        gd = self.eval.goal_distance
+        if gd is not None and not (len(gd) == 2 and 0 <= gd[0] <= gd[1]):
+            raise ConfigError(f"eval.goal_distance must be [min, max] in m with 0 <= min <= max (or null: the "
+                              f"training env's), got {gd!r}")
         if self.resume not in (True, False, "auto"):
             raise ConfigError(f"resume must be true, false or auto, got {self.resume!r}")
         if self.matmul_precision not in ("highest", "high", "medium"):
@@ -112,6 +120,8 @@ def run_config_from_hydra(cfg: Any) -> RunConfig:
     else:
         env = env_config_from_dict(env_raw)
     train.curriculum.validate(env)
+    if train.eval.goal_distance is not None and not isinstance(env, EnvConfig):
+        raise ConfigError("eval.goal_distance applies to the sacnav worlds only; leave it null for a Gymnasium env")
     unknown = set(raw) - TRAIN_KEYS - {"agent", "env"}
     if unknown:
         raise ConfigError(f"unknown top-level config keys {sorted(unknown)}")

@@ -29,7 +29,7 @@ import dataclasses
 import random
 import sys
 import time
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import asdict
 from pathlib import Path
 from typing import Any
@@ -76,13 +76,20 @@ def make_env(config: EnvConfig | GymEnvConfig) -> gym.Env:
     return env
 
 
-def evaluation_env_config(config: EnvConfig | GymEnvConfig) -> EnvConfig | GymEnvConfig:
+def evaluation_env_config(config: EnvConfig | GymEnvConfig,
+                          goal_distance: Sequence[float] | None = None) -> EnvConfig | GymEnvConfig:
     """The held-out evaluation's env: the run's own, with the planner taken out of the loop
     (``task.via_point_spacing`` 0), so that eval.csv measures the policy alone on the same goals
-    whatever the training env hands it; a curriculum changes only the training env."""
-    if isinstance(config, EnvConfig) and config.task.via_point_spacing:
-        return dataclasses.replace(config, task=dataclasses.replace(config.task, via_point_spacing=0.0))
-    return config
+    whatever the training env hands it, and with the goals ``goal_distance`` (m, min and max;
+    ``eval.goal_distance``) away where given; a curriculum changes only the training env."""
+    if not isinstance(config, EnvConfig):
+        return config
+    task = config.task
+    if task.via_point_spacing:
+        task = dataclasses.replace(task, via_point_spacing=0.0)
+    if goal_distance is not None:
+        task = dataclasses.replace(task, goal_distance=(float(goal_distance[0]), float(goal_distance[1])))
+    return config if task is config.task else dataclasses.replace(config, task=task)
 
 
 class Workspace:
@@ -104,7 +111,7 @@ class Workspace:
         torch.manual_seed(tc.seed)
 
         self.env = make_env(config.env)
-        self.eval_env = make_env(evaluation_env_config(config.env))
+        self.eval_env = make_env(evaluation_env_config(config.env, tc.eval.goal_distance))
         obs_space, act_space = self.env.observation_space, self.env.action_space
         assert isinstance(act_space, gym.spaces.Box) and obs_space.shape is not None  # checked by make_env
         self.obs_dim = int(np.prod(obs_space.shape))
