@@ -209,6 +209,12 @@ class TaskConfig:
     # via_point_reach. Only the last one ends the episode.
     via_point_spacing: float = 0.0
     via_point_reach: float = 0.5  # m, as navigator.reach_radius
+    # The distance that the reward charges with the planner in the loop. "target": to the current
+    # via-point, which jumps up by about the spacing at every switch (reward.via_point_reward pays
+    # for the jump). "path": to the current via-point plus the plan's remaining straight segments
+    # beyond it, the distance left along the plan, which changes by at most via_point_reach at a
+    # switch, so no via-point reward is needed (docs/training.md).
+    via_point_distance: str = "target"
 
 
 @dataclass
@@ -311,6 +317,8 @@ class EnvConfig:
             raise ConfigError(f"task.via_point_spacing must be >= 0 (0: off), got {t.via_point_spacing!r}")
         if t.via_point_spacing:
             check_positive("task.via_point_reach", t.via_point_reach)
+        if t.via_point_distance not in ("target", "path"):
+            raise ConfigError(f"unknown task.via_point_distance {t.via_point_distance!r}; valid choices: target, path")
         gmin, gmax = t.goal_distance
         if not 0 <= gmin <= gmax:
             raise ConfigError(f"task.goal_distance must be (min, max) with 0 <= min <= max, got {t.goal_distance!r}")

@@ -56,6 +56,39 @@ def test_reaching_a_via_point_pays_and_goes_on():
     assert np.hypot(*obs[:2]) == pytest.approx(np.hypot(*(second - pose[:2])), abs=1e-4)
 
 
+def test_path_distance_is_the_plan_left_and_barely_moves_at_a_switch():
+    """task.via_point_distance=path charges the distance to the current via-point plus the plan's
+    straight segments beyond it: at reset the whole polyline, and across a via-point switch it
+    changes by no more than the distance moved, with nothing paid for the via-point."""
+    _, options = _long_range_env()  # the long-range start and goal of seed 5
+    env = SkidSteerNavEnv(world="two_rooms", task={"via_point_spacing": 4.0, "via_point_distance": "path"},
+                          reward={"via_point_reward": 0.0})
+    env.reset(seed=5, options=options)
+    vias = env.via_points.copy()
+    start = options["start"][:2]
+    polyline = np.hypot(*np.diff(np.vstack([start, vias]), axis=0).T).sum()
+    env.physics.set_pose(*options["start"])
+    _, _, _, _, info = env.step(np.zeros(2, np.float32))
+    moved = np.hypot(*(info["robot_pose"][:2] - start))
+    assert -info["reward_terms"]["distance"] == pytest.approx(polyline, abs=moved + 1e-6)
+    env.physics.set_pose(vias[0][0] - 0.2, vias[0][1], 0.0)  # within via_point_reach of the first
+    _, _, _, _, info = env.step(np.zeros(2, np.float32))
+    assert info["via_points_reached"] == 1 and info["reward_terms"]["via_point"] == 0.0
+    at_switch = -info["reward_terms"]["distance"]
+    beyond_first = np.hypot(*np.diff(vias, axis=0).T).sum()
+    assert at_switch == pytest.approx(np.hypot(*(vias[0] - info["robot_pose"][:2])) + beyond_first)
+    _, _, _, _, info = env.step(np.zeros(2, np.float32))  # now measured to the second via-point
+    after = -info["reward_terms"]["distance"]
+    assert abs(after - at_switch) <= 2 * env.config.task.via_point_reach
+    # The distance to the via-point alone ("target") jumps by about the spacing instead.
+    env2, _ = _long_range_env()
+    env2.reset(seed=5, options=options)
+    env2.physics.set_pose(vias[0][0] - 0.2, vias[0][1], 0.0)
+    _, _, _, _, i1 = env2.step(np.zeros(2, np.float32))
+    _, _, _, _, i2 = env2.step(np.zeros(2, np.float32))
+    assert i1["reward_terms"]["distance"] - i2["reward_terms"]["distance"] > 2.0
+
+
 def test_via_point_env_passes_check_env():
     env, _ = _long_range_env()
     check_env(env, skip_render_check=True)
@@ -107,6 +140,8 @@ def test_set_task_applies_from_the_next_reset_and_keeps_the_spaces():
     ("reward", {"discount": 1.0}, r"reward.discount must be in \(0, 1\)"),
     ("task", {"via_point_spacing": -1.0}, "task.via_point_spacing must be >= 0"),
     ("task", {"via_point_spacing": 2.0, "via_point_reach": 0.0}, "task.via_point_reach must be a positive"),
+    ("task", {"via_point_distance": "geodesic"}, "unknown task.via_point_distance 'geodesic'; valid choices: target, "
+                                                 "path"),
 ])
 def test_bad_values_name_the_key(key, value, message):
     with pytest.raises(ConfigError, match=message):

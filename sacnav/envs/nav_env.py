@@ -120,6 +120,10 @@ class SkidSteerNavEnv(gym.Env):
         self.wheels = np.zeros(2)
         self.trajectory = [layout.start.copy()]
         self.via_points = self._plan_via_points(layout)
+        # m, the plan's length beyond each via-point (straight segments): what "path" adds to the
+        # distance to the current one.
+        segments = np.hypot(*np.diff(self.via_points, axis=0).T)
+        self._beyond = np.append(np.cumsum(segments[::-1])[::-1], 0.0)
         self._via_index = 0
         pose = self.physics.pose
         self.ranges = self._scan(pose)
@@ -160,7 +164,8 @@ class SkidSteerNavEnv(gym.Env):
         self.trajectory.append(pose)
         self.ranges = self._scan(pose)
         # The reward measures the distance to what the policy steers for: the goal, or with the
-        # planner in the loop the current via-point.
+        # planner in the loop the current via-point (task.via_point_distance "path": plus the plan
+        # beyond it).
         distance = float(np.hypot(*(self.target - pose[:2])))
         collided = "pedestrian" if physics.contact_pedestrian else ("static" if physics.contact_static else None)
         self.contact_steps += collided is not None
@@ -174,11 +179,12 @@ class SkidSteerNavEnv(gym.Env):
             arrived, ends_in_collision = distance <= tolerance, False
         reached = arrived and final
         via_reached = arrived and not final
+        charged = distance + self._beyond[self._via_index] if cfg.task.via_point_distance == "path" else distance
         if via_reached:
             self._via_index += 1  # the observation of this step already shows the next via-point
         obs = self.observations.push(self._frame(pose))
         bins = self.observations.pool(self.ranges) if not cfg.observation.lidar else self.observations.last_bins
-        reward, terms = self.reward_fn(distance, action, self.prev_action, bins, reached, ends_in_collision,
+        reward, terms = self.reward_fn(charged, action, self.prev_action, bins, reached, ends_in_collision,
                                        contact=collided is not None, via_point=via_reached)
         terminated = bool(reached or ends_in_collision)
         truncated = bool(not terminated and self.steps >= cfg.task.max_episode_steps)
