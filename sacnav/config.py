@@ -27,7 +27,7 @@ ORIENTATIONS = ("angle", "sincos")
 ENCODER_SOURCES = ("previous_action", "wheel_speed")
 GOAL_FRAMES = ("robot", "world")
 ACTION_MODES = ("decoupled", "coupled")
-REWARD_MODES = ("eq4_6", "eq4_7", "eq4_8")
+REWARD_MODES = ("eq4_6", "eq4_7", "eq4_8", "eq4_8_smooth")
 COLLISION_MODES = ("fixed", "discounted")
 PEDESTRIAN_MODELS = ("random_walk", "social_force")
 
@@ -131,6 +131,8 @@ class RewardConfig:
     sigmoid collision penalty ``r_c = -sum_i a_i / (1 + exp(b_i X_i))`` over the lidar bins (eq.
     4.10), ``a > b`` for the front and back bins and ``a < b`` for the side bins, so that obstacles
     ahead and behind cost more, and from further away, than obstacles beside the robot.
+    ``eq4_8_smooth`` (ours): eq. 4.8 with eq. 4.7's action and smoothness penalties added, the
+    reward of the mission statement (``conf/reward/eq4_8_smooth.yaml`` sets their weights).
     ``collision_reward`` is added once when contact ends an episode; where it does not
     (``task.terminate_on_collision=false``), ``contact_reward`` is added on every step with contact.
     """

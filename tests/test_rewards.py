@@ -1,6 +1,7 @@
 """Reward equations 4.6 to 4.10 on hand-computed states."""
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -59,7 +60,27 @@ def test_eq4_8_combines_distance_collision_and_terminal():
     assert terms["collision"] == -1000.0
 
 
-@pytest.mark.parametrize("mode", ["eq4_6", "eq4_7", "eq4_8"])
+def test_eq4_8_smooth_is_eq4_8_plus_the_smoothness_penalty():
+    cfg = RewardConfig(mode="eq4_8_smooth", action_weight=0.0, smoothness_weight=0.02)
+    bins = FAR.copy()
+    bins[0] = 0.4
+    eq4_8 = Reward(RewardConfig(mode="eq4_8"), 18)
+    smooth = Reward(cfg, 18)
+    flip, before = np.array([5.0, -5.0]), np.array([-5.0, 5.0])
+    value, terms = smooth(2.0, flip, before, bins, False, False)
+    # A full flip of both actions: 0.02 (10^2 + 10^2) = 4, on top of eq. 4.8.
+    assert terms["smoothness"] == pytest.approx(-4.0) and terms["action"] == 0.0
+    assert value == pytest.approx(eq4_8(2.0, flip, before, bins, False, False)[0] - 4.0)
+    steady, _ = smooth(2.0, flip, flip, bins, False, False)
+    assert steady == pytest.approx(eq4_8(2.0, flip, flip, bins, False, False)[0])
+    # The preset's weights are these.
+    from omegaconf import OmegaConf
+
+    preset = OmegaConf.load(Path(__file__).resolve().parents[1] / "conf" / "reward" / "eq4_8_smooth.yaml")
+    assert (preset.mode, preset.action_weight, preset.smoothness_weight) == ("eq4_8_smooth", 0.0, 0.02)
+
+
+@pytest.mark.parametrize("mode", ["eq4_6", "eq4_7", "eq4_8", "eq4_8_smooth"])
 def test_per_step_contact_term_in_every_mode(mode):
     cfg = RewardConfig(mode=mode, contact_reward=-7.0)
     plain, counted = Reward(cfg, 18), Reward(cfg, 18, per_step_contact=True)

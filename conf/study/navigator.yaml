@@ -15,8 +15,8 @@ eval:
 # Levers in the order the failure analysis ranks them (docs/benchmarks.md: sac_astar's long-range
 # failures are collisions at short range and hovering), so a study run over several sittings
 # answers the likeliest first.
-order: [planner_in_loop, goal_4m, planner_in_loop_path, collision_discounted, curriculum, frame_stack1, obs_scaled,
-        bench_thesis, bench_planner_in_loop, bench_planner_in_loop_path, bench_goal_4m, bench_collision_discounted, bench_curriculum,
+order: [planner_in_loop, goal_4m, planner_in_loop_path, smooth, collision_discounted, curriculum, frame_stack1, obs_scaled,
+        bench_thesis, bench_planner_in_loop, bench_planner_in_loop_path, bench_smooth, bench_goal_4m, bench_collision_discounted, bench_curriculum,
         bench_frame_stack1, bench_obs_scaled, restaurant_social,
         bench_restaurant_thesis, bench_restaurant_thesis_sf, bench_restaurant_social, bench_restaurant_social_sf]
 claims:
@@ -58,6 +58,15 @@ claims:
     arms: [thesis:claim3/action_freq_5hz, nav_planner_in_loop_path]
     contrasts:
       - {better: nav_planner_in_loop_path, worse: thesis:claim3/action_freq_5hz, label: path distance - goals}
+  smooth:
+    title: a smoothness penalty against bang-bang wheel commands
+    thesis: ours (eq. 4.8 leaves flipping the wheel speeds free; conf/reward/eq4_8_smooth.yaml)
+    world: two_rooms, 5 Hz
+    budget: 80000
+    milestones: 4
+    arms: [thesis:claim3/action_freq_5hz, nav_smooth]
+    contrasts:
+      - {better: nav_smooth, worse: thesis:claim3/action_freq_5hz, label: smoothness penalty - none}
   curriculum:
     title: staged training, easy goals and few obstacles first
     thesis: ours (arena-rosnav's staged training; the evaluation measures the full task)
@@ -115,6 +124,18 @@ claims:
     world: two_rooms
     kind: evaluate
     policies: planner_in_loop_path/nav_planner_in_loop_path
+    controllers: [sac, sac_astar]
+    references_from: bench_thesis
+    scenarios: [long_range, standard, same_room]
+    overrides: [env=two_rooms, episodes=100]
+    contrasts:
+      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar, metrics: [success_rate, collision_rate]}
+  bench_smooth:
+    title: the smooth policy on the navigation benchmark
+    thesis: sac_astar at or above dwa_astar (the target)
+    world: two_rooms
+    kind: evaluate
+    policies: smooth/nav_smooth
     controllers: [sac, sac_astar]
     references_from: bench_thesis
     scenarios: [long_range, standard, same_room]

@@ -50,10 +50,10 @@ class Reward:
         it ended the episode in a collision) and whether the robot touched anything (``contact``)."""
         c = self.config
         terms = {"distance": -c.distance_weight * distance}
-        if c.mode == "eq4_7":
+        if c.mode in ("eq4_7", "eq4_8_smooth"):
             terms["action"] = -c.action_weight * float(np.abs(action).sum())
             terms["smoothness"] = -c.smoothness_weight * float(np.square(action - previous_action).sum())
-        elif c.mode == "eq4_8":
+        if c.mode in ("eq4_8", "eq4_8_smooth"):
             terms["collision_penalty"] = c.collision_weight * collision_penalty(bins, self.a, self.b)
         terms["terminal"] = c.terminal_reward if reached else 0.0
         if via_point:  # an intermediate via-point of the planner in the loop (task.via_point_spacing)
