@@ -1,0 +1,7 @@
+- controller=[dwa_astar,pure_pursuit_astar]
+- env=two_rooms
+- episodes=100
+- scenario=same_room
+- out=/work/main/results/navigator/bench_thesis/references
+- figures=false
+- workers=1
