@@ -214,8 +214,8 @@ class TaskConfig:
     # The distance that the reward charges with the planner in the loop. "target": to the current
     # via-point, which jumps up by about the spacing at every switch (reward.via_point_reward pays
     # for the jump). "path": to the current via-point plus the plan's remaining straight segments
-    # beyond it, the distance left along the plan, which changes by at most via_point_reach at a
-    # switch, so no via-point reward is needed (docs/training.md).
+    # beyond it, the distance left along the plan, which changes by at most twice via_point_reach
+    # at a switch, so no via-point reward is needed (docs/training.md).
     via_point_distance: str = "target"
 
 

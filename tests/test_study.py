@@ -121,23 +121,32 @@ def test_unknown_study_and_bad_selection():
 
 
 THESIS_ARMS = [a for c in load_study("thesis").claims.values() for a in c.own_arms]
+NAVIGATOR_ARMS = [a for c in load_study("navigator").claims.values() for a in c.own_arms]
+SWEEP_WEIGHTS = "${hydra:sweep.dir}/thesis/claim3/action_freq_5hz/seed${seed}/weights.pt"
 
 
-@pytest.mark.parametrize("arm", THESIS_ARMS)
-def test_every_thesis_arm_composes_into_a_valid_config(arm):
+def _compose(*overrides: str):
+    """The composed Hydra config and its unresolved ``init_from`` (set to None: Hydra resolves
+    ``hydra:sweep.dir`` only at run time)."""
     from hydra import compose, initialize_config_dir
     from omegaconf import OmegaConf
 
     from sacnav.conf_store import register_configs
-    from sacnav.training import run_config_from_hydra
 
     register_configs()
     with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
-        cfg = compose("config", overrides=[f"+arm=thesis/{arm}", "seed=3"])
+        cfg = compose("config", overrides=list(overrides))
     init = OmegaConf.to_container(cfg, resolve=False)["init_from"]
-    if arm == "claim4/transfer_from_5hz":
-        assert init == "${hydra:sweep.dir}/thesis/claim3/action_freq_5hz/seed${seed}/weights.pt"
-        cfg.init_from = None  # resolved by Hydra at run time
+    cfg.init_from = None
+    return cfg, init
+
+
+@pytest.mark.parametrize("arm", THESIS_ARMS)
+def test_every_thesis_arm_composes_into_a_valid_config(arm):
+    from sacnav.training import run_config_from_hydra
+
+    cfg, init = _compose(f"+arm=thesis/{arm}", "seed=3")
+    assert init == (SWEEP_WEIGHTS if arm == "claim4/transfer_from_5hz" else None)
     config = run_config_from_hydra(cfg)
     assert config.train.seed == 3
     expected = {"claim1": "empty", "claim2": "empty", "claim3": "two_rooms", "claim4": "restaurant"}
@@ -151,25 +160,13 @@ def test_every_thesis_arm_composes_into_a_valid_config(arm):
         assert config.env.observation.encoders == "wheel_speed" and config.env.reward.mode == "eq4_7"
 
 
-NAVIGATOR_ARMS = [a for c in load_study("navigator").claims.values() for a in c.own_arms]
-
-
 @pytest.mark.parametrize("arm", NAVIGATOR_ARMS)
 def test_every_navigator_arm_composes_into_its_preset(arm):
-    from hydra import compose, initialize_config_dir
-    from omegaconf import OmegaConf
-
-    from sacnav.conf_store import register_configs
     from sacnav.training import run_config_from_hydra
 
-    register_configs()
-    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
-        cfg = compose("config", overrides=[f"+arm=navigator/{arm}", "seed=2"])
-        preset = compose("config", overrides=[f"+experiment={arm.split('/')[1]}", "seed=2"])
-    if arm == "restaurant_social/nav_restaurant_social":
-        assert OmegaConf.to_container(cfg, resolve=False)["init_from"] == (
-            "${hydra:sweep.dir}/thesis/claim3/action_freq_5hz/seed${seed}/weights.pt")
-        cfg.init_from = preset.init_from = None  # resolved by Hydra at run time
+    cfg, init = _compose(f"+arm=navigator/{arm}", "seed=2")
+    preset, _ = _compose(f"+experiment={arm.split('/')[1]}", "seed=2")
+    assert init == (SWEEP_WEIGHTS if arm == "restaurant_social/nav_restaurant_social" else None)
     config = run_config_from_hydra(cfg)
     # The study's arm is the documented preset, nothing added.
     assert config == run_config_from_hydra(preset)

@@ -120,9 +120,11 @@ class SkidSteerNavEnv(gym.Env):
         self.wheels = np.zeros(2)
         self.trajectory = [layout.start.copy()]
         self.via_points = self._plan_via_points(layout)
-        # m, the plan's length beyond each via-point (straight segments): what "path" adds to the
-        # distance to the current one.
+        # m, added to the distance to each via-point by the reward: with task.via_point_distance
+        # "path" the plan's length beyond it (straight segments), else nothing.
         segments = np.hypot(*np.diff(self.via_points, axis=0).T)
+        if cfg.task.via_point_distance != "path":
+            segments[:] = 0.0
         self._beyond = np.append(np.cumsum(segments[::-1])[::-1], 0.0)
         self._via_index = 0
         pose = self.physics.pose
@@ -179,7 +181,7 @@ class SkidSteerNavEnv(gym.Env):
             arrived, ends_in_collision = distance <= tolerance, False
         reached = arrived and final
         via_reached = arrived and not final
-        charged = distance + self._beyond[self._via_index] if cfg.task.via_point_distance == "path" else distance
+        charged = distance + self._beyond[self._via_index]
         if via_reached:
             self._via_index += 1  # the observation of this step already shows the next via-point
         obs = self.observations.push(self._frame(pose))

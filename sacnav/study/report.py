@@ -91,12 +91,8 @@ def collect_training(results: Path, study: Study, claim: Claim) -> ClaimResult:
                 out.rows.append(Row(claim.key, c, metric, None, "pending", str(err)))
                 continue
             d = welch_difference(better, worse)
-            if sign < 0:  # lower is better: the verdict reads the negated difference
-                shown = d
-                d = Difference(-d.value, -d.high, -d.low, d.n_better, d.n_worse, d.method)
-                out.rows.append(Row(claim.key, c, metric, shown, verdict(d, c.direction)))
-            else:
-                out.rows.append(Row(claim.key, c, metric, d, verdict(d, c.direction)))
+            # Lower is better: shown as measured, judged negated.
+            out.rows.append(Row(claim.key, c, metric, d, verdict(d if sign > 0 else d.negated(), c.direction)))
     return out
 
 
@@ -167,8 +163,7 @@ def collect_evaluation(results: Path, study: Study, claim: Claim) -> ClaimResult
                 d = paired_difference(diffs)
                 note = "; ".join(f"seed {s}: {m['only_a']}:{m['only_b']} discordant, p = {m['p_value']:.2g}"
                                  for s, m in sorted(pairs.items()))
-                judged = d if EVAL_METRICS[metric] > 0 else Difference(-d.value, -d.high, -d.low, d.n_better,
-                                                                       d.n_worse, d.method)
+                judged = d if EVAL_METRICS[metric] > 0 else d.negated()
                 out.rows.append(Row(claim.key, c, metric, d, verdict(judged, c.direction), note, scenario))
     return out
 

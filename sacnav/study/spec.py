@@ -113,14 +113,15 @@ def load_study(name: str, conf: Path = CONF) -> Study:
     claims: dict[str, Claim] = {}
     for key, c in raw["claims"].items():
         c = dict(c)
-        valid = tuple(EVAL_METRICS) if c.get("kind", "train") == "evaluate" else METRICS
+        evaluation = c.get("kind", "train") == "evaluate"
+        valid, default = (tuple(EVAL_METRICS), ("success_rate",)) if evaluation else (METRICS, ("final", "mean"))
         contrasts = []
         for x in c.pop("contrasts", []):
             direction = x.get("direction", "positive")
             if direction not in DIRECTIONS:
                 raise ConfigError(f"{path}: claims.{key} contrast direction {direction!r}; expected one of "
                                   f"{DIRECTIONS}")
-            metrics = tuple(x.get("metrics", valid[:1] if valid is not METRICS else ("final", "mean")))
+            metrics = tuple(x.get("metrics", default))
             bad = [m for m in metrics if m not in valid]
             if bad:
                 raise ConfigError(f"{path}: claims.{key} contrast metrics {bad}; expected some of {valid}")

@@ -44,6 +44,10 @@ class Difference:
     def __str__(self) -> str:
         return f"{self.value:+.2f} [{self.low:+.2f}, {self.high:+.2f}]"
 
+    def negated(self) -> Difference:
+        """``worse - better``: how a lower-is-better metric is read for a verdict."""
+        return Difference(-self.value, -self.high, -self.low, self.n_better, self.n_worse, self.method)
+
 
 def welch_difference(better: Sequence[float], worse: Sequence[float]) -> Difference:
     """Difference of means with Welch's 95 % interval; zero spread in both gives a point."""
