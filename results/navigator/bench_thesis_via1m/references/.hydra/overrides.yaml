@@ -1,0 +1,8 @@
+- controller=[dwa_astar,pure_pursuit_astar]
+- env=two_rooms
+- episodes=100
+- navigator.via_spacing=1.0
+- scenario=same_room
+- out=/work/main/results/navigator/bench_thesis_via1m/references
+- figures=false
+- workers=1
