@@ -78,6 +78,7 @@ def main() -> None:
     parser.add_argument("--scenario", default="long_range")
     parser.add_argument("--episodes", type=int, default=100)
     parser.add_argument("--seed", type=int, default=2_000_000, help="the evaluation CLI's default test set")
+    parser.add_argument("--via-spacing", type=float, default=4.0, help="m, navigator.via_spacing (thesis: 4)")
     parser.add_argument("--switch-window", type=float, default=2.0, help="s after a via-point switch")
     parser.add_argument("--figures", type=int, default=6)
     parser.add_argument("--out", type=Path, default=Path("benchmarks/results/failures"))
@@ -87,6 +88,7 @@ def main() -> None:
     from sacnav.navigation.controllers import make_controller
     from sacnav.navigation.evaluation import evaluation_env_config, run_episode
     from sacnav.navigation.figures import plot_trajectories
+    from sacnav.navigation.navigator import NavigatorConfig
     from sacnav.navigation.scenarios import make_test_set, reference_length
     from sacnav.policy import load_policy
 
@@ -94,7 +96,7 @@ def main() -> None:
     env_config = evaluation_env_config({"world": args.world}, policy)
     env = SkidSteerNavEnv(config=env_config)
     robot = env_config.robot
-    controller = make_controller(args.controller, env_config, policy)
+    controller = make_controller(args.controller, env_config, policy, NavigatorConfig(via_spacing=args.via_spacing))
     specs = make_test_set(env, args.scenario, args.episodes, args.seed)
     rows, outcomes = [], Counter()
     args.out.mkdir(parents=True, exist_ok=True)
@@ -134,7 +136,8 @@ def main() -> None:
             writer.writerows(rows)
     n = len(specs)
     collisions = [r for r in rows if r["outcome"].startswith("collision")]
-    lines = [f"# Failures of {args.controller} on {args.world} {args.scenario} ({n} episodes, {args.checkpoint})", "",
+    lines = [f"# Failures of {args.controller} on {args.world} {args.scenario} ({n} episodes, {args.checkpoint}, "
+             f"via-points {args.via_spacing:g} m apart)", "",
              "| outcome | episodes | share |", "|---|---|---|"]
     lines += [f"| {k} | {v} | {v / n:.2f} |" for k, v in sorted(outcomes.items())]
     lines += ["", "Collisions by what the chassis was nearest to:", "", "| obstacle | collisions | within "

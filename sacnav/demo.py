@@ -4,6 +4,7 @@
     python -m sacnav.demo controller=dwa_astar         # a classic baseline, no policy needed
     python -m sacnav.demo policy=<run>/checkpoints/best.pt episode=3 scenario=standard
     python -m sacnav.demo env=restaurant policy=policies/<restaurant policy>.npz
+    python -m sacnav.demo navigator.via_spacing=1.0  # via-points 1 m apart instead of the thesis's 4 m
 
 The episode is episode ``episode`` of the evaluation's seeded test set (``sacnav.evaluate``'s
 ``seed`` and ``scenario``), driven through the evaluation's own rollout, so what the GIF shows is
@@ -15,7 +16,7 @@ the Hydra run directory (``outputs/demo/<time>/demo.gif``).
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -23,7 +24,8 @@ import numpy as np
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
-from sacnav.config import ConfigError, EnvConfig
+from sacnav.config import ConfigError, EnvConfig, from_dict, plain_dict
+from sacnav.navigation.navigator import NavigatorConfig
 from sacnav.sim.kinematics import command_to_wheels
 from sacnav.sim.lidar import bin_center_angles
 
@@ -39,6 +41,8 @@ class DemoConfig:
     episode: int = 5  # long_range episode 5: one the shipped policy reaches (docs: README, policies/README.md)
     max_steps: int | None = None  # cut the episode short (env.task.max_episode_steps)
     video: str = "demo.gif"
+    # map, A* and via-points of the *_astar controllers (navigator.via_spacing=1.0: docs/training.md)
+    navigator: NavigatorConfig = field(default_factory=NavigatorConfig)
     env: Any = None  # the world's group
 
 
@@ -117,7 +121,8 @@ def demo(cfg: DictConfig) -> None:
         policy = load_policy(cfg.policy)
     env_config = evaluation_env_config(env_raw, policy)
     env = SkidSteerNavEnv(config=env_config, render_mode="rgb_array")
-    controller = make_controller(cfg.controller, env_config, policy)
+    navigator = from_dict(NavigatorConfig, plain_dict(cfg.navigator))
+    controller = make_controller(cfg.controller, env_config, policy, navigator)
     if cfg.episode < 0:
         raise ConfigError(f"episode must be >= 0, got {cfg.episode}")
     spec = make_test_set(env, cfg.scenario, cfg.episode + 1, cfg.seed)[cfg.episode]

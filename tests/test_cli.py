@@ -34,6 +34,7 @@ BAD_INPUT = [
      "sacnav.robot.calibration: error: no measurement file at nope.csv"),
     (["sacnav.demo", "episode=abc"], "sacnav.demo: error: episode: Value 'abc'"),
     (["sacnav.demo", "policy=nope.npz"], "sacnav.demo: error: no exported policy at nope.npz"),
+    (["sacnav.demo", "navigator.via_spacing=-1"], "sacnav.demo: error: navigator.via_spacing must be > 0, got -1.0"),
     (["sacnav.study", "thesis", "--claims", "9", "--dry-run"], "sacnav.study: error: unknown claims 9"),
 ]
 

@@ -120,6 +120,29 @@ def test_unknown_study_and_bad_selection():
         parse_selection("7", [0, 1, 2], "seeds")
 
 
+def test_references_from_a_claim_with_other_overrides_is_refused(tmp_path):
+    """A bench that reads another's references must share its overrides: dwa_astar with 4 m
+    via-points is not the reference of a bench run with navigator.via_spacing=1.0."""
+    import shutil
+
+    conf = tmp_path / "conf"
+    shutil.copytree(CONF / "arm", conf / "arm")
+    (conf / "study").mkdir()
+    text = (CONF / "study" / "navigator.yaml").read_text()
+    assert load_study("navigator").claims["bench_goal_4m_via1m"].references_from == "bench_thesis_via1m"
+    (conf / "study" / "navigator.yaml").write_text(text)
+    load_study("navigator", conf=conf)  # the shipped study passes
+    edited = text.replace("policies: goal_4m/nav_goal_4m\n    controllers: [sac, sac_astar]\n"
+                          "    references_from: bench_thesis_via1m",
+                          "policies: goal_4m/nav_goal_4m\n    controllers: [sac, sac_astar]\n"
+                          "    references_from: bench_thesis")
+    assert edited != text
+    (conf / "study" / "navigator.yaml").write_text(edited)
+    with pytest.raises(ConfigError, match=r"claims.bench_goal_4m_via1m.overrides .*via_spacing=1.0.* differ from "
+                                          r"those of references_from 'bench_thesis'"):
+        load_study("navigator", conf=conf)
+
+
 THESIS_ARMS = [a for c in load_study("thesis").claims.values() for a in c.own_arms]
 NAVIGATOR_ARMS = [a for c in load_study("navigator").claims.values() for a in c.own_arms]
 SWEEP_WEIGHTS = "${hydra:sweep.dir}/thesis/claim3/action_freq_5hz/seed${seed}/weights.pt"

@@ -169,6 +169,12 @@ def _check(study: Study, conf: Path, path: Path) -> None:
                 if other is None or other.kind != "evaluate" or other.scenarios != c.scenarios:
                     raise ConfigError(f"{path}: claims.{c.key}.references_from {c.references_from!r} must be an "
                                       f"evaluation claim with the same scenarios")
+                if other.overrides != c.overrides:
+                    # The references ran under the other claim's overrides (world, people, navigator):
+                    # read beside different ones they would not be the same episodes or controllers.
+                    raise ConfigError(f"{path}: claims.{c.key}.overrides {c.overrides} differ from those of "
+                                      f"references_from {c.references_from!r} ({other.overrides}); the references "
+                                      f"must have run under the same overrides")
                 refs += other.references
             if not names <= set(c.controllers) | set(refs):
                 raise ConfigError(f"{path}: claims.{c.key} contrasts name controllers outside "

@@ -1,0 +1,74 @@
+"""sac_astar's success against the spacing of its A* via-points (the thesis: 4 m).
+
+Runs ``sacnav.evaluate`` with ``sac_astar`` (and, once per spacing, the reference controllers,
+which follow the path itself and use the spacing only to decide when to replan) on the seeded
+test set for each policy and each ``navigator.via_spacing``, and prints one markdown row per
+(controller, policy, spacing) with success, collision and timeout rates and their Wilson 95 %
+intervals; ``--csv`` also writes them.
+
+    python benchmarks/via_spacing.py results/thesis/claim3/action_freq_5hz/seed{0,1,2}/actor.npz \\
+        --spacings 0.75,1,1.5,2,4 --scenario long_range --episodes 100 --workers 2 --csv via_spacing.csv
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import csv
+import io
+import tempfile
+from pathlib import Path
+
+
+def _rate(summary: dict, key: str) -> str:
+    m = summary[key]
+    return f"{m['value']:.2f} [{m['low']:.2f}, {m['high']:.2f}]"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("checkpoints", nargs="+", help="policies (.pt, .npz or .onnx)")
+    parser.add_argument("--spacings", default="1,2,4", help="comma-separated via-point spacings (m)")
+    parser.add_argument("--scenario", default="long_range")
+    parser.add_argument("--world", default="two_rooms")
+    parser.add_argument("--episodes", type=int, default=100)
+    parser.add_argument("--references", default="", help="comma-separated reference controllers, e.g. dwa_astar")
+    parser.add_argument("--workers", type=int, default=1)
+    parser.add_argument("--csv", type=Path, default=None)
+    args = parser.parse_args()
+    try:
+        spacings = [float(s) for s in args.spacings.split(",")]
+    except ValueError:
+        parser.error(f"--spacings must be comma-separated numbers (m), got {args.spacings!r}")
+
+    from sacnav.navigation.evaluation import EvaluateConfig, evaluate
+    from sacnav.navigation.navigator import NavigatorConfig
+
+    jobs = [(r, None) for r in args.references.split(",") if r] + [("sac_astar", c) for c in args.checkpoints]
+    rows = []
+    print("| controller | policy | via spacing (m) | success | collision | timeout |")
+    print("|---|---|---|---|---|---|")
+    with tempfile.TemporaryDirectory() as tmp:
+        for spacing in spacings:
+            for controller, checkpoint in jobs:
+                config = EvaluateConfig(controller=controller, episodes=args.episodes, scenario=args.scenario,
+                                        checkpoint=checkpoint, out=tmp, figures=False, workers=args.workers,
+                                        navigator=NavigatorConfig(via_spacing=spacing))
+                with contextlib.redirect_stdout(io.StringIO()):  # evaluate() prints its own tables
+                    summary = evaluate(config, {"world": args.world}, progress=False)["summary"][controller]
+                row = {"controller": controller, "policy": checkpoint or "-", "via_spacing": spacing,
+                       "scenario": args.scenario, "episodes": args.episodes,
+                       **{k: summary[k]["value"] for k in ("success_rate", "collision_rate",
+                                                                      "timeout_rate")}}
+                rows.append(row)
+                print(f"| {controller} | {row['policy']} | {spacing:g} | {_rate(summary, 'success_rate')} | "
+                      f"{_rate(summary, 'collision_rate')} | {_rate(summary, 'timeout_rate')} |", flush=True)
+    if args.csv:
+        with args.csv.open("w", newline="") as f:
+            writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+            writer.writeheader()
+            writer.writerows(rows)
+
+
+if __name__ == "__main__":
+    main()
