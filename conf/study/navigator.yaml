@@ -15,9 +15,9 @@ eval:
 # Levers in the order the failure analysis ranks them (docs/benchmarks.md: sac_astar's long-range
 # failures are collisions at short range and hovering), so a study run over several sittings
 # answers the likeliest first.
-order: [planner_in_loop, goal_4m, planner_in_loop_path, planner_in_loop_path_1m, smooth, collision_discounted, curriculum, frame_stack1, obs_scaled,
+order: [planner_in_loop, goal_4m, planner_in_loop_path, planner_in_loop_path_1m, planner_in_loop_1m, smooth, collision_discounted, curriculum, frame_stack1, obs_scaled,
         bench_thesis, bench_planner_in_loop, bench_planner_in_loop_path, bench_thesis_via1m, bench_goal_4m_via1m,
-        bench_planner_in_loop_path_via1m, bench_planner_in_loop_path_1m, bench_smooth, bench_goal_4m, bench_collision_discounted, bench_curriculum,
+        bench_planner_in_loop_path_via1m, bench_planner_in_loop_path_1m, bench_planner_in_loop_1m, bench_smooth, bench_goal_4m, bench_collision_discounted, bench_curriculum,
         bench_frame_stack1, bench_obs_scaled, restaurant_social,
         bench_restaurant_thesis, bench_restaurant_thesis_sf, bench_restaurant_social, bench_restaurant_social_sf]
 claims:
@@ -70,6 +70,17 @@ claims:
     arms: [thesis:claim3/action_freq_5hz, nav_planner_in_loop_path_1m]
     contrasts:
       - {better: nav_planner_in_loop_path_1m, worse: thesis:claim3/action_freq_5hz, label: 1 m via-points - goals}
+  planner_in_loop_1m:
+    title: the planner in the loop with via-points 1 m apart, each paying the value its distance jump costs
+    thesis: >-
+      ours (charged on the distance to the current via-point, which the policy observes; a switch
+      pays distance_weight * spacing / (1 - gamma) = 200, neither the terminal reward nor nothing)
+    world: two_rooms, 5 Hz
+    budget: 80000
+    milestones: 4
+    arms: [thesis:claim3/action_freq_5hz, nav_planner_in_loop_1m]
+    contrasts:
+      - {better: nav_planner_in_loop_1m, worse: thesis:claim3/action_freq_5hz, label: 1 m via-points paid - goals}
   smooth:
     title: a smoothness penalty against bang-bang wheel commands
     thesis: ours (eq. 4.8 leaves flipping the wheel speeds free; conf/reward/eq4_8_smooth.yaml)
@@ -220,6 +231,18 @@ claims:
     world: two_rooms, via-points 1 m apart
     kind: evaluate
     policies: planner_in_loop_path_1m/nav_planner_in_loop_path_1m
+    controllers: [sac, sac_astar]
+    references_from: bench_thesis_via1m
+    scenarios: [long_range, standard, same_room]
+    overrides: [env=two_rooms, episodes=100, navigator.via_spacing=1.0]
+    contrasts:
+      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar, metrics: [success_rate, collision_rate]}
+  bench_planner_in_loop_1m:
+    title: the planner_in_loop_1m policy with via-points 1 m apart, as trained
+    thesis: sac_astar at or above dwa_astar (the target)
+    world: two_rooms, via-points 1 m apart
+    kind: evaluate
+    policies: planner_in_loop_1m/nav_planner_in_loop_1m
     controllers: [sac, sac_astar]
     references_from: bench_thesis_via1m
     scenarios: [long_range, standard, same_room]
