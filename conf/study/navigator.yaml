@@ -16,7 +16,7 @@ eval:
 # failures are collisions at short range and hovering), so a study run over several sittings
 # answers the likeliest first.
 order: [planner_in_loop, goal_4m, planner_in_loop_path, planner_in_loop_path_1m, planner_in_loop_1m, smooth, collision_discounted, curriculum, frame_stack1, obs_scaled,
-        bench_thesis, bench_planner_in_loop, bench_planner_in_loop_path, bench_thesis_via1m, bench_goal_4m_via1m,
+        bench_thesis, bench_planner_in_loop, bench_planner_in_loop_path, bench_thesis_via1m, bench_thesis_via05, bench_goal_4m_via1m,
         bench_planner_in_loop_path_via1m, bench_planner_in_loop_path_1m, bench_planner_in_loop_1m, bench_smooth, bench_goal_4m, bench_collision_discounted, bench_curriculum,
         bench_frame_stack1, bench_obs_scaled, restaurant_social,
         bench_restaurant_thesis, bench_restaurant_thesis_sf, bench_restaurant_social, bench_restaurant_social_sf]
@@ -199,6 +199,18 @@ claims:
     references: [dwa_astar, pure_pursuit_astar]
     scenarios: [long_range, standard, same_room]
     overrides: [env=two_rooms, episodes=100, navigator.via_spacing=1.0]
+    contrasts:
+      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar, metrics: [success_rate, collision_rate]}
+  bench_thesis_via05:
+    title: the thesis's policy with via-points 0.5 m apart, reached at 0.25 m
+    thesis: sac_astar at or above dwa_astar (the target)
+    world: two_rooms, via-points 0.5 m apart
+    kind: evaluate
+    policies: thesis:claim3/action_freq_5hz
+    controllers: [sac, sac_astar]
+    references: [dwa_astar, pure_pursuit_astar]
+    scenarios: [long_range, standard, same_room]
+    overrides: [env=two_rooms, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
     contrasts:
       - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar, metrics: [success_rate, collision_rate]}
   bench_goal_4m_via1m:
