@@ -1,0 +1,9 @@
+- controller=[dwa_astar,pure_pursuit_astar]
+- env=two_rooms
+- episodes=100
+- navigator.via_spacing=0.5
+- navigator.reach_radius=0.25
+- scenario=same_room
+- out=/work/main/results/navigator/bench_thesis_via05/references
+- figures=false
+- workers=1
