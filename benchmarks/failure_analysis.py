@@ -79,6 +79,7 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=100)
     parser.add_argument("--seed", type=int, default=2_000_000, help="the evaluation CLI's default test set")
     parser.add_argument("--via-spacing", type=float, default=4.0, help="m, navigator.via_spacing (thesis: 4)")
+    parser.add_argument("--reach-radius", type=float, default=0.5, help="m, navigator.reach_radius (default 0.5)")
     parser.add_argument("--switch-window", type=float, default=2.0, help="s after a via-point switch")
     parser.add_argument("--figures", type=int, default=6)
     parser.add_argument("--out", type=Path, default=Path("benchmarks/results/failures"))
@@ -96,7 +97,8 @@ def main() -> None:
     env_config = evaluation_env_config({"world": args.world}, policy)
     env = SkidSteerNavEnv(config=env_config)
     robot = env_config.robot
-    controller = make_controller(args.controller, env_config, policy, NavigatorConfig(via_spacing=args.via_spacing))
+    navigator = NavigatorConfig(via_spacing=args.via_spacing, reach_radius=args.reach_radius)
+    controller = make_controller(args.controller, env_config, policy, navigator)
     specs = make_test_set(env, args.scenario, args.episodes, args.seed)
     rows, outcomes = [], Counter()
     args.out.mkdir(parents=True, exist_ok=True)
@@ -137,7 +139,7 @@ def main() -> None:
     n = len(specs)
     collisions = [r for r in rows if r["outcome"].startswith("collision")]
     lines = [f"# Failures of {args.controller} on {args.world} {args.scenario} ({n} episodes, {args.checkpoint}, "
-             f"via-points {args.via_spacing:g} m apart)", "",
+             f"via-points {args.via_spacing:g} m apart, reached at {args.reach_radius:g} m)", "",
              "| outcome | episodes | share |", "|---|---|---|"]
     lines += [f"| {k} | {v} | {v / n:.2f} |" for k, v in sorted(outcomes.items())]
     lines += ["", "Collisions by what the chassis was nearest to:", "", "| obstacle | collisions | within "
