@@ -1,0 +1,9 @@
+- controller=[sac,sac_astar]
+- env=two_rooms
+- episodes=100
+- navigator.via_spacing=1.0
+- scenario=same_room
+- out=/work/main/results/navigator/bench_planner_in_loop_1m/seed0
+- figures=false
+- workers=2
+- checkpoint=/work/main/results/navigator/planner_in_loop_1m/nav_planner_in_loop_1m/seed0/actor.npz
