@@ -19,6 +19,8 @@ import io
 import tempfile
 from pathlib import Path
 
+RATES = ("success_rate", "collision_rate", "timeout_rate")
+
 
 def _rate(summary: dict, key: str) -> str:
     m = summary[key]
@@ -58,11 +60,10 @@ def main() -> None:
                     summary = evaluate(config, {"world": args.world}, progress=False)["summary"][controller]
                 row = {"controller": controller, "policy": checkpoint or "-", "via_spacing": spacing,
                        "scenario": args.scenario, "episodes": args.episodes,
-                       **{k: summary[k]["value"] for k in ("success_rate", "collision_rate",
-                                                                      "timeout_rate")}}
+                       **{k: summary[k]["value"] for k in RATES}}
                 rows.append(row)
-                print(f"| {controller} | {row['policy']} | {spacing:g} | {_rate(summary, 'success_rate')} | "
-                      f"{_rate(summary, 'collision_rate')} | {_rate(summary, 'timeout_rate')} |", flush=True)
+                print(f"| {controller} | {row['policy']} | {spacing:g} | "
+                      + " | ".join(_rate(summary, k) for k in RATES) + " |", flush=True)
     if args.csv:
         with args.csv.open("w", newline="") as f:
             writer = csv.DictWriter(f, fieldnames=list(rows[0]))
