@@ -132,14 +132,41 @@ def test_references_from_a_claim_with_other_overrides_is_refused(tmp_path):
     assert load_study("navigator").claims["bench_goal_4m_via1m"].references_from == "bench_thesis_via1m"
     (conf / "study" / "navigator.yaml").write_text(text)
     load_study("navigator", conf=conf)  # the shipped study passes
-    edited = text.replace("policies: goal_4m/nav_goal_4m\n    controllers: [sac, sac_astar]\n"
-                          "    references_from: bench_thesis_via1m",
-                          "policies: goal_4m/nav_goal_4m\n    controllers: [sac, sac_astar]\n"
-                          "    references_from: bench_thesis")
+    edited = text.replace("policies: goal_4m/nav_goal_4m\n    references_from: bench_thesis_via1m",
+                          "policies: goal_4m/nav_goal_4m\n    references_from: bench_thesis")
     assert edited != text
     (conf / "study" / "navigator.yaml").write_text(edited)
     with pytest.raises(ConfigError, match=r"claims.bench_goal_4m_via1m.overrides .*via_spacing=1.0.* differ from "
                                           r"those of references_from 'bench_thesis'"):
+        load_study("navigator", conf=conf)
+
+
+def test_claim_template_fills_keys_the_claim_leaves_out(tmp_path):
+    """A bench claim takes its template's keys, its own win, and an unknown template is named."""
+    import shutil
+
+    bench = load_study("navigator").claims["bench_thesis_via05"]
+    assert bench.kind == "evaluate" and bench.controllers == ["sac", "sac_astar"]
+    assert bench.scenarios == ["long_range", "standard", "same_room"]
+    assert [c.label for c in bench.contrasts] == ["sac_astar - dwa_astar"]
+    assert bench.overrides[-1] == "navigator.reach_radius=0.25"  # its own key, not the template's
+    restaurant = load_study("navigator").claims["bench_restaurant_social_sf"]
+    assert restaurant.scenarios == ["standard"]
+    assert "collision_pedestrian_rate" in restaurant.contrasts[0].metrics
+
+    conf = tmp_path / "conf"
+    shutil.copytree(CONF / "arm", conf / "arm")
+    (conf / "study").mkdir()
+    text = (CONF / "study" / "navigator.yaml").read_text()
+    own = text.replace("  bench_obs_scaled:\n    template: two_rooms_bench\n",
+                       "  bench_obs_scaled:\n    template: two_rooms_bench\n    controllers: [sac_astar]\n")
+    assert own != text
+    (conf / "study" / "navigator.yaml").write_text(own)
+    assert load_study("navigator", conf=conf).claims["bench_obs_scaled"].controllers == ["sac_astar"]
+    (conf / "study" / "navigator.yaml").write_text(text.replace("    template: two_rooms_bench\n",
+                                                                "    template: two_room_bench\n", 1))
+    with pytest.raises(ConfigError, match=r"template 'two_room_bench' is not in templates \(restaurant_bench, "
+                                          r"two_rooms_bench\)"):
         load_study("navigator", conf=conf)
 
 
@@ -323,6 +350,8 @@ def test_report_from_fixture_results(tmp_path):
     text = report.read_text()
     assert "| claim1: sin/cos removes the 0 / 2 pi instability | sin/cos - angle | 60,000 steps |" in text
     assert "**holds**" in text and "**pending**" in text
+    assert "| claim5: " in text and "| long_range | +0.47 [" in text  # the evaluation summary's row
+    assert "Pending, no verdict yet: `claim4`, `claim2`" in text
     assert (tmp_path / "docs" / "reproduction" / "claim1.png").stat().st_size > 10_000
     assert "![claim1](reproduction/claim1.png)" in text
 
@@ -365,7 +394,12 @@ def test_evaluation_contrasts_read_collisions_as_lower_is_better(tmp_path):
     assert "| policy | scenario | controller | success | collision | timeout | SPL | pedestrian collision |" in text
     assert "| thesis:claim4/transfer_from_5hz seed 1 | standard | sac_astar | 0.62 [0.57, 0.67] |" in text
     assert "| reference | standard | dwa_astar | 0.70 [0.65, 0.75] |" in text
-    assert "sac_astar - dwa_astar, standard (pedestrian collisions) | evaluation | -0.10" in text
+    assert ("| claim | contrast | test set | success | pedestrian collisions | collisions |\n"
+            "|---|---|---|---|---|---|\n"
+            "| bench_restaurant_thesis: the thesis's restaurant policy among random-walk people | "
+            "sac_astar - dwa_astar | standard | -0.01 [") in text
+    assert "**inconclusive** | -0.10 [" in text
+    assert "Pending, no verdict yet: `planner_in_loop`, " in text
 
 
 def test_miniature_study_end_to_end(tmp_path):

@@ -20,6 +20,24 @@ order: [planner_in_loop, goal_4m, planner_in_loop_path, planner_in_loop_path_1m,
         bench_planner_in_loop_path_via1m, bench_planner_in_loop_path_1m, bench_planner_in_loop_1m, bench_smooth, bench_goal_4m, bench_collision_discounted, bench_curriculum,
         bench_frame_stack1, bench_obs_scaled, restaurant_social,
         bench_restaurant_thesis, bench_restaurant_thesis_sf, bench_restaurant_social, bench_restaurant_social_sf]
+# What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
+# the test sets and the target's contrast.
+templates:
+  two_rooms_bench:
+    thesis: sac_astar at or above dwa_astar (the target)
+    kind: evaluate
+    controllers: [sac, sac_astar]
+    scenarios: [long_range, standard, same_room]
+    contrasts:
+      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar, metrics: [success_rate, collision_rate]}
+  restaurant_bench:
+    thesis: sac_astar ahead of dwa_astar in success and in pedestrian collisions (the target)
+    kind: evaluate
+    controllers: [sac, sac_astar]
+    scenarios: [standard]
+    contrasts:
+      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar,
+         metrics: [success_rate, collision_pedestrian_rate, collision_rate]}
 claims:
   collision_discounted:
     title: a crash costs at least hovering for ever
@@ -118,185 +136,110 @@ claims:
     contrasts:
       - {better: nav_obs_scaled, worse: thesis:claim3/action_freq_5hz, label: scaled - metres}
   bench_thesis:
+    template: two_rooms_bench
     title: the thesis's policy on the navigation benchmark
-    thesis: sac_astar at or above dwa_astar (the target)
     world: two_rooms
-    kind: evaluate
     policies: thesis:claim3/action_freq_5hz
-    controllers: [sac, sac_astar]
     references: [dwa_astar, pure_pursuit_astar]
-    scenarios: [long_range, standard, same_room]
     overrides: [env=two_rooms, episodes=100]
-    contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar, metrics: [success_rate, collision_rate]}
   bench_collision_discounted:
+    template: two_rooms_bench
     title: the collision_discounted policy on the navigation benchmark
-    thesis: sac_astar at or above dwa_astar (the target)
     world: two_rooms
-    kind: evaluate
     policies: collision_discounted/nav_collision_discounted
-    controllers: [sac, sac_astar]
     references_from: bench_thesis
-    scenarios: [long_range, standard, same_room]
     overrides: [env=two_rooms, episodes=100]
-    contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar, metrics: [success_rate, collision_rate]}
   bench_planner_in_loop_path:
+    template: two_rooms_bench
     title: the planner_in_loop_path policy on the navigation benchmark
-    thesis: sac_astar at or above dwa_astar (the target)
     world: two_rooms
-    kind: evaluate
     policies: planner_in_loop_path/nav_planner_in_loop_path
-    controllers: [sac, sac_astar]
     references_from: bench_thesis
-    scenarios: [long_range, standard, same_room]
     overrides: [env=two_rooms, episodes=100]
-    contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar, metrics: [success_rate, collision_rate]}
   bench_smooth:
+    template: two_rooms_bench
     title: the smooth policy on the navigation benchmark
-    thesis: sac_astar at or above dwa_astar (the target)
     world: two_rooms
-    kind: evaluate
     policies: smooth/nav_smooth
-    controllers: [sac, sac_astar]
     references_from: bench_thesis
-    scenarios: [long_range, standard, same_room]
     overrides: [env=two_rooms, episodes=100]
-    contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar, metrics: [success_rate, collision_rate]}
   bench_goal_4m:
+    template: two_rooms_bench
     title: the goal_4m policy on the navigation benchmark
-    thesis: sac_astar at or above dwa_astar (the target)
     world: two_rooms
-    kind: evaluate
     policies: goal_4m/nav_goal_4m
-    controllers: [sac, sac_astar]
     references_from: bench_thesis
-    scenarios: [long_range, standard, same_room]
     overrides: [env=two_rooms, episodes=100]
-    contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar, metrics: [success_rate, collision_rate]}
   bench_planner_in_loop:
+    template: two_rooms_bench
     title: the planner_in_loop policy on the navigation benchmark
-    thesis: sac_astar at or above dwa_astar (the target)
     world: two_rooms
-    kind: evaluate
     policies: planner_in_loop/nav_planner_in_loop
-    controllers: [sac, sac_astar]
     references_from: bench_thesis
-    scenarios: [long_range, standard, same_room]
     overrides: [env=two_rooms, episodes=100]
-    contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar, metrics: [success_rate, collision_rate]}
   bench_thesis_via1m:
+    template: two_rooms_bench
     title: the thesis's policy with via-points 1 m apart
-    thesis: sac_astar at or above dwa_astar (the target)
     world: two_rooms, via-points 1 m apart
-    kind: evaluate
     policies: thesis:claim3/action_freq_5hz
-    controllers: [sac, sac_astar]
     references: [dwa_astar, pure_pursuit_astar]
-    scenarios: [long_range, standard, same_room]
     overrides: [env=two_rooms, episodes=100, navigator.via_spacing=1.0]
-    contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar, metrics: [success_rate, collision_rate]}
   bench_thesis_via05:
+    template: two_rooms_bench
     title: the thesis's policy with via-points 0.5 m apart, reached at 0.25 m
-    thesis: sac_astar at or above dwa_astar (the target)
     world: two_rooms, via-points 0.5 m apart
-    kind: evaluate
     policies: thesis:claim3/action_freq_5hz
-    controllers: [sac, sac_astar]
     references: [dwa_astar, pure_pursuit_astar]
-    scenarios: [long_range, standard, same_room]
     overrides: [env=two_rooms, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
-    contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar, metrics: [success_rate, collision_rate]}
   bench_goal_4m_via1m:
+    template: two_rooms_bench
     title: the goal_4m policy with via-points 1 m apart
-    thesis: sac_astar at or above dwa_astar (the target)
     world: two_rooms, via-points 1 m apart
-    kind: evaluate
     policies: goal_4m/nav_goal_4m
-    controllers: [sac, sac_astar]
     references_from: bench_thesis_via1m
-    scenarios: [long_range, standard, same_room]
     overrides: [env=two_rooms, episodes=100, navigator.via_spacing=1.0]
-    contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar, metrics: [success_rate, collision_rate]}
   bench_planner_in_loop_path_via1m:
+    template: two_rooms_bench
     title: the planner_in_loop_path policy with via-points 1 m apart
-    thesis: sac_astar at or above dwa_astar (the target)
     world: two_rooms, via-points 1 m apart
-    kind: evaluate
     policies: planner_in_loop_path/nav_planner_in_loop_path
-    controllers: [sac, sac_astar]
     references_from: bench_thesis_via1m
-    scenarios: [long_range, standard, same_room]
     overrides: [env=two_rooms, episodes=100, navigator.via_spacing=1.0]
-    contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar, metrics: [success_rate, collision_rate]}
   bench_planner_in_loop_path_1m:
+    template: two_rooms_bench
     title: the planner_in_loop_path_1m policy with via-points 1 m apart, as trained
-    thesis: sac_astar at or above dwa_astar (the target)
     world: two_rooms, via-points 1 m apart
-    kind: evaluate
     policies: planner_in_loop_path_1m/nav_planner_in_loop_path_1m
-    controllers: [sac, sac_astar]
     references_from: bench_thesis_via1m
-    scenarios: [long_range, standard, same_room]
     overrides: [env=two_rooms, episodes=100, navigator.via_spacing=1.0]
-    contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar, metrics: [success_rate, collision_rate]}
   bench_planner_in_loop_1m:
+    template: two_rooms_bench
     title: the planner_in_loop_1m policy with via-points 1 m apart, as trained
-    thesis: sac_astar at or above dwa_astar (the target)
     world: two_rooms, via-points 1 m apart
-    kind: evaluate
     policies: planner_in_loop_1m/nav_planner_in_loop_1m
-    controllers: [sac, sac_astar]
     references_from: bench_thesis_via1m
-    scenarios: [long_range, standard, same_room]
     overrides: [env=two_rooms, episodes=100, navigator.via_spacing=1.0]
-    contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar, metrics: [success_rate, collision_rate]}
   bench_curriculum:
+    template: two_rooms_bench
     title: the curriculum policy on the navigation benchmark
-    thesis: sac_astar at or above dwa_astar (the target)
     world: two_rooms
-    kind: evaluate
     policies: curriculum/nav_curriculum
-    controllers: [sac, sac_astar]
     references_from: bench_thesis
-    scenarios: [long_range, standard, same_room]
     overrides: [env=two_rooms, episodes=100]
-    contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar, metrics: [success_rate, collision_rate]}
   bench_frame_stack1:
+    template: two_rooms_bench
     title: the frame_stack1 policy on the navigation benchmark
-    thesis: sac_astar at or above dwa_astar (the target)
     world: two_rooms
-    kind: evaluate
     policies: frame_stack1/nav_frame_stack1
-    controllers: [sac, sac_astar]
     references_from: bench_thesis
-    scenarios: [long_range, standard, same_room]
     overrides: [env=two_rooms, episodes=100]
-    contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar, metrics: [success_rate, collision_rate]}
   bench_obs_scaled:
+    template: two_rooms_bench
     title: the obs_scaled policy on the navigation benchmark
-    thesis: sac_astar at or above dwa_astar (the target)
     world: two_rooms
-    kind: evaluate
     policies: obs_scaled/nav_obs_scaled
-    controllers: [sac, sac_astar]
     references_from: bench_thesis
-    scenarios: [long_range, standard, same_room]
     overrides: [env=two_rooms, episodes=100]
-    contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar, metrics: [success_rate, collision_rate]}
   restaurant_social:
     title: the restaurant trained among social-force people
     thesis: ours (the thesis trained among random walkers only; both policies are judged on both kinds of people by the benches below)
@@ -311,54 +254,30 @@ claims:
   # The restaurant target: the thesis's restaurant policies (claim 4, transferred from 5 Hz) among
   # random-walk and social-force people, against the classic controllers on the same episodes.
   bench_restaurant_thesis:
+    template: restaurant_bench
     title: the thesis's restaurant policy among random-walk people
-    thesis: sac_astar ahead of dwa_astar in success and in pedestrian collisions (the target)
     world: restaurant, random-walk people
-    kind: evaluate
     policies: thesis:claim4/transfer_from_5hz
-    controllers: [sac, sac_astar]
     references: [dwa_astar, pure_pursuit_astar]
-    scenarios: [standard]
     overrides: [env=restaurant, episodes=100]
-    contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar,
-         metrics: [success_rate, collision_pedestrian_rate, collision_rate]}
   bench_restaurant_thesis_sf:
+    template: restaurant_bench
     title: the thesis's restaurant policy among social-force people
-    thesis: sac_astar ahead of dwa_astar in success and in pedestrian collisions (the target)
     world: restaurant, social-force people
-    kind: evaluate
     policies: thesis:claim4/transfer_from_5hz
-    controllers: [sac, sac_astar]
     references: [dwa_astar, pure_pursuit_astar]
-    scenarios: [standard]
     overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100]
-    contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar,
-         metrics: [success_rate, collision_pedestrian_rate, collision_rate]}
   bench_restaurant_social:
+    template: restaurant_bench
     title: the social-force-trained restaurant policy among random-walk people
-    thesis: sac_astar ahead of dwa_astar in success and in pedestrian collisions (the target)
     world: restaurant, random-walk people
-    kind: evaluate
     policies: restaurant_social/nav_restaurant_social
-    controllers: [sac, sac_astar]
     references_from: bench_restaurant_thesis
-    scenarios: [standard]
     overrides: [env=restaurant, episodes=100]
-    contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar,
-         metrics: [success_rate, collision_pedestrian_rate, collision_rate]}
   bench_restaurant_social_sf:
+    template: restaurant_bench
     title: the social-force-trained restaurant policy among social-force people
-    thesis: sac_astar ahead of dwa_astar in success and in pedestrian collisions (the target)
     world: restaurant, social-force people
-    kind: evaluate
     policies: restaurant_social/nav_restaurant_social
-    controllers: [sac, sac_astar]
     references_from: bench_restaurant_thesis_sf
-    scenarios: [standard]
     overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100]
-    contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar,
-         metrics: [success_rate, collision_pedestrian_rate, collision_rate]}

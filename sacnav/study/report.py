@@ -278,6 +278,45 @@ def claim_command(study: Study, claim: Claim) -> str:
     return f"python -m sacnav.study {study.name} --claims {claim.key.removeprefix('claim')}"
 
 
+def _summary(study: Study, collected: dict[str, ClaimResult]) -> list[str]:
+    """Two tables, training claims (one row per contrast) and evaluation claims (one row per
+    contrast and test set, a column per metric), then the claims with no result yet in one line."""
+
+    def cell(row: Row | None) -> str:
+        return "-" if row is None else f"{_fmt_diff(row.diff)} **{row.verdict}**"
+
+    started = [k for k in study.order if any(row.verdict != "pending" for row in collected[k].rows)]
+    waiting = [k for k in study.order if k not in started]
+    lines: list[str] = []
+    train = [k for k in started if collected[k].claim.kind == "train"]
+    if train:
+        lines += ["| claim | contrast | budget | final success | success averaged over milestones | "
+                  "spread (steadiness) | fall (steadiness) |", "|---|---|---|---|---|---|---|"]
+        for key in train:
+            r = collected[key]
+            for contrast in r.claim.contrasts:
+                cells = {row.metric: row for row in r.rows if row.contrast == contrast}
+                lines.append(f"| {key}: {r.claim.title} | {contrast.label} | {r.claim.budget:,} steps | "
+                             + " | ".join(cell(cells.get(m)) for m in ("final", "mean", "spread", "drop")) + " |")
+    evaluation = [k for k in started if collected[k].claim.kind == "evaluate"]
+    if evaluation:
+        metrics = list(dict.fromkeys(m for k in evaluation for c in collected[k].claim.contrasts for m in c.metrics))
+        lines += ["" if lines else None,
+                  "| claim | contrast | test set | " + " | ".join(EVAL_NAMES[m] for m in metrics) + " |",
+                  "|---|---|---|" + "---|" * len(metrics)]
+        for key in evaluation:
+            r = collected[key]
+            for contrast in r.claim.contrasts:
+                cells = {(row.scenario, row.metric): row for row in r.rows if row.contrast == contrast}
+                for scenario in r.claim.scenarios:
+                    lines.append(f"| {key}: {r.claim.title} | {contrast.label} | {scenario} | "
+                                 + " | ".join(cell(cells.get((scenario, m))) for m in metrics) + " |")
+    if waiting:
+        lines += ["" if lines else None, "Pending, no verdict yet: " + ", ".join(f"`{k}`" for k in waiting)
+                  + " (each claim's section below lists the runs or seeds missing)."]
+    return [x for x in lines if x is not None]
+
+
 def render(results: Path, study: Study, figures: Path, report: Path) -> str:
     collected = collect(results, study)
     lines = [f"# {study.title}", "",
@@ -289,29 +328,8 @@ def render(results: Path, study: Study, figures: Path, report: Path) -> str:
              "with Welch's 95 % interval over seeds (evaluation claims: Student's t on the differences paired by "
              "policy); the verdict is read from the interval: **holds** if it excludes 0 in the thesis's "
              "direction, **contradicted** if it excludes 0 the other way, **inconclusive** otherwise.", "",
-             "## Summary", "",
-             "| claim | contrast | budget | final success | success averaged over milestones | spread (steadiness) | "
-             "fall (steadiness) |",
-             "|---|---|---|---|---|---|---|"]
-    for key in study.order:
-        r = collected[key]
-        budget = "evaluation" if r.claim.kind == "evaluate" else f"{r.claim.budget:,} steps"
-        for contrast in r.claim.contrasts:
-            cells = {(row.scenario, row.metric): row for row in r.rows if row.contrast == contrast}
-
-            def cell(metric: str, scenario: str = "", cells: dict[tuple[str, str], Row] = cells) -> str:
-                row = cells.get((scenario, metric))
-                return "-" if row is None else f"{_fmt_diff(row.diff)} **{row.verdict}**"
-
-            if r.claim.kind == "evaluate":
-                for scenario in r.claim.scenarios:
-                    for metric in contrast.metrics:
-                        what = "" if metric == "success_rate" else f" ({EVAL_NAMES[metric]})"
-                        lines.append(f"| {key}: {r.claim.title} | {contrast.label}, {scenario}{what} | {budget} | "
-                                     f"{cell(metric, scenario)} | - | - | - |")
-                continue
-            lines.append(f"| {key}: {r.claim.title} | {contrast.label} | {budget} | {cell('final')} | {cell('mean')} | "
-                         f"{cell('spread')} | {cell('drop')} |")
+             "## Summary", ""]
+    lines += _summary(study, collected)
     for key in study.order:
         r = collected[key]
         c = r.claim

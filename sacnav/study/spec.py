@@ -110,9 +110,18 @@ def load_study(name: str, conf: Path = CONF) -> Study:
         known = sorted(p.stem for p in (conf / "study").glob("*.yaml"))
         raise ConfigError(f"unknown study {name!r}; known studies: {', '.join(known) or 'none'}")
     raw: dict[str, Any] = OmegaConf.to_container(OmegaConf.load(path), resolve=True)  # type: ignore[assignment]
+    templates: dict[str, Any] = raw.get("templates") or {}
     claims: dict[str, Claim] = {}
     for key, c in raw["claims"].items():
         c = dict(c)
+        if "template" in c:
+            # A template holds the keys that claims share (a bench's controllers, scenarios,
+            # contrasts); the claim's own keys win.
+            name = c.pop("template")
+            if name not in templates:
+                raise ConfigError(f"{path}: claims.{key}.template {name!r} is not in templates "
+                                  f"({', '.join(sorted(templates)) or 'none defined'})")
+            c = {**templates[name], **c}
         evaluation = c.get("kind", "train") == "evaluate"
         valid, default = (tuple(EVAL_METRICS), ("success_rate",)) if evaluation else (METRICS, ("final", "mean"))
         contrasts = []
