@@ -286,16 +286,21 @@ def test_a_board_ignores_other_addresses(build):
     assert board.drive_at(board.time) == (0, 0)
 
 
-@pytest.mark.xfail(strict=True, raises=OSError, reason="Arduino's Wire (twi.c) answers a refused byte (TWSR 0x88) "
-                   "with TWEA=0, which leaves the slave ignoring its own address until reset; the Jetson never "
-                   "writes more than 7 bytes, and the watchdog stops the motors of a deaf board")
-def test_the_board_still_answers_after_an_oversized_write(build):
+def test_the_board_answers_again_after_an_oversized_write(build):
+    """Arduino's Wire refuses the 33rd byte of a write by clearing TWEA, which leaves the TWI deaf
+    to its own address; the firmware's loop re-arms it, and the refused write is not a command."""
     board = boot(build, side=0)
     with pytest.raises(OSError) as err:
-        board.write(0x08, bytes(40))  # Wire's buffer holds 32 bytes: the 34th is refused
+        board.write(0x08, bytes(40))  # Wire's buffer holds 32 bytes: the 33rd is refused
     assert err.value.errno == errno.EREMOTEIO
+    refused_at = board.time
     board.run_for(0.01)
-    board.write(0x08, packet.encode_command(1, 10, 10))  # ENXIO: nobody acknowledges 0x08 any more
+    assert board.status() == packet.MotorStatus(0, False, False, False, 0, 0)  # answers, nothing taken
+    transfer = board.send(1, 10, 10)
+    assert transfer.stop - refused_at < 0.02
+    board.run_for(0.01)
+    status = board.status()
+    assert status.accepted == 1 and status.has_command and status.driving
 
 
 # ---------------------------------------------------------------------- the watchdog

@@ -126,6 +126,35 @@ static void on_request() {
     Wire.write(out, MOTOR_STATUS_SIZE);
 }
 
+/* Arduino's twi.c answers a written byte it has no room for (status 0x88, past Wire's 32-byte
+ * buffer) with TWEA cleared, after which the TWI ignores its own address until TWEA is set again:
+ * one oversized write would leave the board deaf until reset. TWEA is otherwise clear only while
+ * the last byte of a status read goes out (one byte time, 90 us at 100 kHz), so clear for
+ * MOTOR_I2C_REARM_US with no TWI interrupt pending means deaf, and the loop sets it again. */
+#ifndef MOTOR_I2C_REARM_US
+#define MOTOR_I2C_REARM_US 2000
+#endif
+
+static void rearm_i2c() {
+    static uint8_t clear = 0;
+    static uint32_t since = 0;
+    if (TWCR & (_BV(TWEA) | _BV(TWINT))) {
+        clear = 0;
+        return;
+    }
+    const uint32_t now = micros();
+    if (!clear) {
+        clear = 1;
+        since = now;
+        return;
+    }
+    if (now - since < MOTOR_I2C_REARM_US) return;
+    noInterrupts();
+    if (!(TWCR & (_BV(TWEA) | _BV(TWINT)))) TWCR = _BV(TWEN) | _BV(TWIE) | _BV(TWEA);
+    interrupts();
+    clear = 0;
+}
+
 static void drive(uint8_t en, uint8_t in_a, uint8_t in_b, int16_t pwm) {
     if (pwm > MOTOR_PWM_LIMIT) pwm = MOTOR_PWM_LIMIT;
     if (pwm < -MOTOR_PWM_LIMIT) pwm = -MOTOR_PWM_LIMIT;
@@ -206,4 +235,5 @@ void loop() {
 #endif
     apply(pwm);
     publish_status();
+    rearm_i2c();
 }
