@@ -4,7 +4,8 @@ Runs one controller (default ``sac_astar``) on the seeded test set of ``sacnav.e
 each episode that does not succeed, records the outcome, the obstacle nearest the chassis at the
 end (its class: outer wall, door frame, dividing wall, thin leg, other furniture, pedestrian), the
 seconds since the last via-point switch, whether the last command drove backwards, and the
-distance left to the goal; then tabulates the classes and draws the failed trajectories.
+distance left to the goal; then tabulates the classes and draws the failed trajectories. Over
+every episode it also counts the control steps driven backwards, the base rate of that column.
 
     python benchmarks/failure_analysis.py --checkpoint results/thesis/claim3/action_freq_5hz/seed0/weights.pt \\
         --scenario long_range --episodes 100 --out benchmarks/results/failures/long_range
@@ -70,6 +71,15 @@ def nearest_class(layout: Layout, world: str, pose: np.ndarray, length: float, w
     return best, dist
 
 
+def backwards_share(trajectory: np.ndarray) -> float:
+    """Share of the control steps of a trajectory (N, 3: x, y in m, heading in rad, world frame)
+    that moved the robot backwards (its displacement against its heading); NaN if it never moved."""
+    step = np.diff(trajectory[:, :2], axis=0)
+    along = step[:, 0] * np.cos(trajectory[:-1, 2]) + step[:, 1] * np.sin(trajectory[:-1, 2])
+    moving = np.abs(along) > 1e-3  # m per control step; turning on the spot does not count
+    return float(np.mean(along[moving] < 0)) if moving.any() else float("nan")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--checkpoint", required=True, help="a training checkpoint or weights.pt")
@@ -79,7 +89,10 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=100)
     parser.add_argument("--seed", type=int, default=2_000_000, help="the evaluation CLI's default test set")
     parser.add_argument("--via-spacing", type=float, default=4.0, help="m, navigator.via_spacing (thesis: 4)")
-    parser.add_argument("--reach-radius", type=float, default=0.5, help="m, navigator.reach_radius (default 0.5)")
+    parser.add_argument("--reach-radius", type=float, default=None, help="m, navigator.reach_radius (default: "
+                        "NavigatorConfig's)")
+    parser.add_argument("--lookahead", type=float, default=0.0, help="m, navigator.lookahead (0: via-points; > 0: "
+                        "carrot following, a 'switch' is then a replan after progress)")
     parser.add_argument("--switch-window", type=float, default=2.0, help="s after a via-point switch")
     parser.add_argument("--figures", type=int, default=6)
     parser.add_argument("--out", type=Path, default=Path("benchmarks/results/failures"))
@@ -97,10 +110,12 @@ def main() -> None:
     env_config = evaluation_env_config({"world": args.world}, policy)
     env = SkidSteerNavEnv(config=env_config)
     robot = env_config.robot
-    navigator = NavigatorConfig(via_spacing=args.via_spacing, reach_radius=args.reach_radius)
+    extra = {} if args.reach_radius is None else {"reach_radius": args.reach_radius}
+    navigator = NavigatorConfig(via_spacing=args.via_spacing, lookahead=args.lookahead, **extra)
     controller = make_controller(args.controller, env_config, policy, navigator)
     specs = make_test_set(env, args.scenario, args.episodes, args.seed)
     rows, outcomes = [], Counter()
+    gait: dict[bool, list[float]] = {True: [], False: []}  # success -> each episode's backwards share
     args.out.mkdir(parents=True, exist_ok=True)
     drawn = 0
     for spec in specs:
@@ -109,6 +124,7 @@ def main() -> None:
         run = run_episode(env, controller, spec, args.scenario, ref)
         rec = run.record
         outcomes[rec.outcome] += 1
+        gait[rec.outcome == "success"].append(backwards_share(np.asarray(run.trajectory)))
         if rec.outcome == "success":
             continue
         pose = run.trajectory[-1]
@@ -139,7 +155,9 @@ def main() -> None:
     n = len(specs)
     collisions = [r for r in rows if r["outcome"].startswith("collision")]
     lines = [f"# Failures of {args.controller} on {args.world} {args.scenario} ({n} episodes, {args.checkpoint}, "
-             f"via-points {args.via_spacing:g} m apart, reached at {args.reach_radius:g} m)", "",
+             + (f"a carrot {navigator.lookahead:g} m ahead, replanned every {navigator.via_spacing:g} m)"
+                if navigator.lookahead > 0 else
+                f"via-points {navigator.via_spacing:g} m apart, reached at {navigator.reach_radius:g} m)"), "",
              "| outcome | episodes | share |", "|---|---|---|"]
     lines += [f"| {k} | {v} | {v / n:.2f} |" for k, v in sorted(outcomes.items())]
     lines += ["", "Collisions by what the chassis was nearest to:", "", "| obstacle | collisions | within "
@@ -148,6 +166,10 @@ def main() -> None:
         mine = [r for r in collisions if r["nearest"] == name]
         lines.append(f"| {name} | {count} | {sum(r['since_switch_s'] <= args.switch_window for r in mine)} | "
                      f"{sum(r['backwards'] for r in mine)} |")
+    # The base rate for the collisions' "driving backwards" column: how the policy drives anyway.
+    share = {k: f"{np.nanmedian(v):.2f}" if v and not np.all(np.isnan(v)) else "-" for k, v in gait.items()}
+    lines += ["", f"Share of moving control steps driven backwards, median over episodes: {share[True]} in the "
+              f"successful ones, {share[False]} in the failed ones."]
     timeouts = [r for r in rows if r["outcome"] == "timeout"]
     if timeouts:
         d = np.array([r["final_distance_m"] for r in timeouts])

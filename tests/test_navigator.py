@@ -157,3 +157,69 @@ def test_bad_back_off_config_is_named():
         NavigatorConfig(retry_min_steps=0).validate()
     with pytest.raises(ConfigError, match=r"navigator\.retry_max_steps"):
         NavigatorConfig(retry_min_steps=4, retry_max_steps=2).validate()
+
+
+# ---------------------------------------------------------------------- carrot following
+def test_carrot_slides_along_the_path_a_lookahead_ahead():
+    nav = navigator(lookahead=1.0, via_spacing=3.0)
+    start, goal = np.array([0.0, 0.0, 0.0]), np.array([7.0, 0.0])
+    target = nav.reset(start, goal, free_scan())
+    # Open space: a straight path, the carrot 1 m along it from the robot.
+    assert target == pytest.approx([1.0, 0.0], abs=0.06)
+    events = len(nav.events)
+    for x in (0.3, 0.9, 1.7):
+        # Beside the path (0.2 m off it): the carrot is 1 m beyond the robot's nearest path point.
+        target = nav.update(np.array([x, 0.2, 0.0]), free_scan())
+        assert target == pytest.approx([x + 1.0, 0.0], abs=0.06)
+    assert len(nav.events) == events  # no replan before 3 m of progress
+    nav.update(np.array([3.1, 0.0, 0.0]), free_scan())
+    assert nav.events[-1].reason == "reached" and nav.events[-1].found
+    assert nav.target == pytest.approx([4.1, 0.0], abs=0.06)
+    # Within a lookahead of the end the target is the goal itself.
+    assert nav.update(np.array([6.2, 0.0, 0.0]), free_scan()) == pytest.approx(goal)
+
+
+def test_carrot_never_moves_back_when_the_robot_reverses():
+    nav = navigator(lookahead=0.5)
+    nav.reset(np.array([0.0, 0.0, 0.0]), np.array([6.0, 0.0]), free_scan())
+    for x in (0.5, 1.0, 1.5):
+        nav.update(np.array([x, 0.0, 0.0]), free_scan())
+    ahead = nav.update(np.array([2.0, 0.0, 0.0]), free_scan()).copy()
+    assert ahead == pytest.approx([2.5, 0.0], abs=0.06)
+    back = nav.update(np.array([1.7, 0.0, 0.0]), free_scan())  # 0.3 m back: still on the path
+    np.testing.assert_allclose(back, ahead)
+
+
+def test_carrot_replans_when_the_robot_leaves_the_path():
+    nav = navigator(lookahead=0.5, reach_radius=0.5)
+    nav.reset(np.array([0.0, 0.0, 0.0]), np.array([6.0, 0.0]), free_scan())
+    nav.update(np.array([1.0, 0.4, 0.0]), free_scan())
+    assert nav.events[-1].reason == "start"  # 0.4 m off: still on it
+    nav.update(np.array([1.0, 0.8, 0.0]), free_scan())
+    assert nav.events[-1].reason == "off_path"
+    # The new path starts at the robot: the carrot is half a metre from it again.
+    assert np.hypot(*(nav.target - [1.0, 0.8])) == pytest.approx(0.5, abs=0.06)
+
+
+def test_negative_lookahead_is_refused():
+    with pytest.raises(ConfigError, match=r"navigator.lookahead must be >= 0, got -1.0"):
+        NavigatorConfig(lookahead=-1.0).validate()
+
+
+def test_failure_analysis_counts_backward_steps_against_the_heading():
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    from failure_analysis import backwards_share
+
+    heading = 0.5
+    ahead = np.array([np.cos(heading), np.sin(heading)])
+    # 3 steps forward, 1 back, 2 turning on the spot (not counted).
+    xy = np.cumsum([[0, 0], *(0.05 * ahead,) * 3, -0.05 * ahead, [0, 0], [0, 0]], axis=0)
+    trajectory = np.column_stack([xy, np.full(len(xy), heading)])
+    assert backwards_share(trajectory) == pytest.approx(0.25)
+    # The same path with the robot turned round is driven backwards three times in four.
+    trajectory[:, 2] += np.pi
+    assert backwards_share(trajectory) == pytest.approx(0.75)
+    assert np.isnan(backwards_share(np.zeros((3, 3))))

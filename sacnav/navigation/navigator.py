@@ -15,6 +15,13 @@ Replanning happens
 - every ``check_every`` steps, if a cell of the rest of the path has become lethal in the
   freshly inflated map (the path turned out blocked, e.g. by a wall first seen now).
 
+With ``lookahead`` > 0 the target is a carrot instead (pure pursuit's lookahead point): the
+point of the current path ``lookahead`` m of arc length beyond the path point nearest the robot,
+moved every control step, so the target never jumps behind the robot at a via-point switch. A*
+then runs again after every ``via_spacing`` m of progress along the path (the via-point rule's
+cadence), when the path is blocked, and when the robot is farther than ``max(lookahead,
+reach_radius)`` from the rest of the path (reason ``"off_path"``; also after backing up that far).
+
 A failed plan keeps the previous path (or, before any, heads for the goal directly) and is
 counted in :attr:`ViaPointNavigator.plan_failures`; it never raises. A via-point reached when
 planning fails is passed all the same: the next via-point of the previous path becomes the
@@ -57,12 +64,13 @@ class NavigatorConfig:
     cost_weight: float = 2.0  # weight of the graded cost in A*'s step cost (0: shortest path)
     retry_min_steps: int = 1  # control steps before the first retry after a failed plan
     retry_max_steps: int = 32  # longest wait between retries (the wait doubles per failure)
+    lookahead: float = 0.0  # m; > 0: the target slides along the path this far ahead (a carrot)
 
     def validate(self) -> NavigatorConfig:
         for name in ("resolution", "via_spacing", "reach_radius", "cost_scaling"):
             if not getattr(self, name) > 0:
                 raise ConfigError(f"navigator.{name} must be > 0, got {getattr(self, name)!r}")
-        for name in ("margin", "cost_weight"):
+        for name in ("margin", "cost_weight", "lookahead"):
             if not getattr(self, name) >= 0:
                 raise ConfigError(f"navigator.{name} must be >= 0, got {getattr(self, name)!r}")
         if len(self.map_size) != 2 or min(self.map_size) <= 0:
@@ -82,7 +90,7 @@ class PlanEvent:
     """One planning call, for logs and figures."""
 
     time: float  # s, episode time
-    reason: str  # "start", "reached" or "blocked"; a retry after a failure keeps its own reason
+    reason: str  # "start", "reached", "blocked" or "off_path"; a retry after a failure keeps its own reason
     found: bool
     duration: float  # s, wall-clock time of the A* call with the costmap
     via_points: np.ndarray = field(repr=False)
@@ -116,7 +124,7 @@ class ViaPointNavigator:
         self.plan_retries = 0
         self._wait = 0  # control steps of the current back-off (0: the last plan succeeded)
         self._retry_at = 0  # step count from which A* may run again
-        self.path = np.asarray([pose[:2], self.goal], dtype=np.float64)
+        self._take_path(np.asarray([pose[:2], self.goal], dtype=np.float64))
         self.vias = self.goal[None].copy()
         self._steps = 0
         self.grid.update(np.asarray(pose, np.float64), ranges, self.scan.angles, self.scan.range_max)
@@ -145,6 +153,8 @@ class ViaPointNavigator:
         pose = np.asarray(pose, np.float64)
         self.grid.update(pose, ranges, self.scan.angles, self.scan.range_max)
         self._steps += 1
+        if self.config.lookahead > 0:
+            return self._follow_carrot(pose, t)
         final = len(self.vias) == 1
         may_plan = self._steps >= self._retry_at
         if not final and np.hypot(*(self.target - pose[:2])) < self.config.reach_radius:
@@ -153,6 +163,44 @@ class ViaPointNavigator:
         elif may_plan and self._steps % self.config.check_every == 0 and self._blocked(pose):
             self._replan(pose, "blocked", t)
         return self.target
+
+    # ------------------------------------------------------------------ carrot following
+    def _follow_carrot(self, pose: np.ndarray, t: float) -> np.ndarray:
+        c = self.config
+        off = self._project(pose)
+        if self._steps >= self._retry_at:
+            if self._along[self._nearest] >= c.via_spacing:
+                self._replan(pose, "reached", t)
+            elif off > max(c.lookahead, c.reach_radius):
+                self._replan(pose, "off_path", t)
+            elif self._steps % c.check_every == 0 and self._blocked(pose):
+                self._replan(pose, "blocked", t)
+        self._place_carrot()
+        return self.target
+
+    def _project(self, pose: np.ndarray) -> float:
+        """Move the nearest path point on (never back, and at most a lookahead plus a metre at a
+        time, so a path that folds back past the robot is not skipped); the robot's distance (m)
+        from the path."""
+        reach = self._along[self._nearest] + self.config.lookahead + 1.0
+        end = int(np.searchsorted(self._along, reach, side="right"))
+        window = self.path[self._nearest : max(end, self._nearest + 1)]
+        d = np.hypot(*(window - pose[:2]).T)
+        self._nearest += int(np.argmin(d))
+        return float(d.min())
+
+    def _place_carrot(self) -> None:
+        s = self._along[self._nearest] + self.config.lookahead
+        if s >= self._along[-1]:
+            self.vias = self.goal[None].copy()
+        else:
+            carrot = [np.interp(s, self._along, self.path[:, 0]), np.interp(s, self._along, self.path[:, 1])]
+            self.vias = np.asarray([carrot, self.goal], dtype=np.float64)
+
+    def _take_path(self, path: np.ndarray) -> None:
+        self.path = path
+        self._along = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(path, axis=0).T))])
+        self._nearest = 0
 
     # ------------------------------------------------------------------ planning
     def _grid(self) -> OccupancyGrid:
@@ -176,7 +224,12 @@ class ViaPointNavigator:
         result = plan_path(self._costmap(), pose[:2], self.goal, self.planner_config)
         duration = time.perf_counter() - t0
         if result.found:
-            self.path = result.path
+            self._take_path(result.path)
+            if self.config.lookahead > 0:
+                self._place_carrot()
+                self._wait = 0
+                self.events.append(PlanEvent(t, reason, True, duration, self.vias.copy()))
+                return True
             vias = via_points(result.path, self.config.via_spacing)
             # A via-point already within reach would be "reached" at once; skip it.
             while len(vias) > 1 and np.hypot(*(vias[0] - pose[:2])) < self.config.reach_radius:
