@@ -19,7 +19,8 @@ order: [planner_in_loop, goal_4m, planner_in_loop_path, planner_in_loop_path_1m,
         bench_thesis, bench_planner_in_loop, bench_planner_in_loop_path, bench_thesis_via1m, bench_thesis_via05, bench_goal_4m_via1m,
         bench_planner_in_loop_path_via1m, bench_planner_in_loop_path_1m, bench_planner_in_loop_1m, bench_smooth, bench_goal_4m, bench_collision_discounted, bench_curriculum,
         bench_frame_stack1, bench_obs_scaled, restaurant_social,
-        bench_restaurant_thesis, bench_restaurant_thesis_sf, bench_restaurant_social, bench_restaurant_social_sf]
+        bench_restaurant_thesis, bench_restaurant_thesis_sf, bench_restaurant_social, bench_restaurant_social_sf,
+        bench_restaurant_thesis_via05, bench_restaurant_thesis_sf_via05, bench_planner_in_loop_1m_via05]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -281,3 +282,27 @@ claims:
     policies: restaurant_social/nav_restaurant_social
     references_from: bench_restaurant_thesis_sf
     overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100]
+  # The deployment setting that closed most of the gap in two_rooms (via-points 0.5 m apart,
+  # reached at 0.25 m), in the restaurant; own references, run under the same overrides.
+  bench_restaurant_thesis_via05:
+    template: restaurant_bench
+    title: the thesis's restaurant policy among random-walk people, via-points 0.5 m apart
+    world: restaurant, random-walk people, via-points 0.5 m apart
+    policies: thesis:claim4/transfer_from_5hz
+    references: [dwa_astar, pure_pursuit_astar]
+    overrides: [env=restaurant, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
+  bench_restaurant_thesis_sf_via05:
+    template: restaurant_bench
+    title: the thesis's restaurant policy among social-force people, via-points 0.5 m apart
+    world: restaurant, social-force people, via-points 0.5 m apart
+    policies: thesis:claim4/transfer_from_5hz
+    references: [dwa_astar, pure_pursuit_astar]
+    overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100, navigator.via_spacing=0.5,
+                navigator.reach_radius=0.25]
+  bench_planner_in_loop_1m_via05:
+    template: two_rooms_bench
+    title: the planner_in_loop_1m policy with via-points 0.5 m apart, reached at 0.25 m
+    world: two_rooms, via-points 0.5 m apart
+    policies: planner_in_loop_1m/nav_planner_in_loop_1m
+    references_from: bench_thesis_via05
+    overrides: [env=two_rooms, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
