@@ -40,13 +40,14 @@ def plan(results: Path, study: Study, claims: list[str], seeds: list[int], jobs:
     from sacnav.study.evaluation import evaluation_status
     from sacnav.study.runs import estimated_seconds
 
-    lines, total = [], 0.0
+    lines, total, evaluations = [], 0.0, 0
     for key in claims:
         claim = study.claims[key]
         if claim.kind == "evaluate":
             evals = [s for s in evaluation_status(results, study, claim, seeds) if s.state != "complete"]
             lines.append(f"{key}: {len(evals)} evaluation(s) to run: "
                          f"{', '.join(f'{s.label} ({s.state})' for s in evals) or 'none'}")
+            evaluations += sum(s.state != "blocked" for s in evals)
             continue
         statuses = _statuses(results, study, claim, seeds)
         todo = [s for s in statuses if s.state != "complete"]
@@ -57,7 +58,8 @@ def plan(results: Path, study: Study, claims: list[str], seeds: list[int], jobs:
         lines += [f"  {s.label} ({s.state}{f', evaluated to step {s.last_eval_step}' if s.last_eval_step else ''})"
                   for s in todo]
     lines.append(f"total: about {_hours(total)} of compute, {_hours(total / max(jobs, 1))} of wall time with "
-                 f"{jobs} job(s) side by side")
+                 f"{jobs} job(s) side by side"
+                 + (f", plus {evaluations} evaluation(s) (a few minutes each, not estimated)" if evaluations else ""))
     return lines
 
 
