@@ -1,0 +1,7 @@
+- controller=[dwa_astar,pure_pursuit_astar]
+- env=restaurant
+- episodes=100
+- scenario=standard
+- out=/work/main/results/navigator/bench_restaurant_thesis/references
+- figures=false
+- workers=1
