@@ -289,6 +289,32 @@ def test_dry_run_lists_only_unfinished_runs(tmp_path, capsys):
     assert "action_freq_5hz/seed" not in out and "claim3/action_freq_20hz/seed4 (missing)" in out
 
 
+def test_a_claim_with_its_own_seeds_runs_and_judges_only_those(tmp_path, capsys):
+    """The 500k-step curve runs seed 0 only: the dry run lists that run, the report waits for no other."""
+    import shutil
+
+    study = load_study("navigator")
+    claim = study.claims["budget_500k"]
+    assert claim.seeds == [0] and study.claims["goal_4m"].seeds == study.seeds == [0, 1, 2]
+    assert study_main(["navigator", "--claims", "budget_500k", "--results", str(tmp_path), "--dry-run"]) == 0
+    out = capsys.readouterr().out
+    assert "budget_500k: 0 of 1 runs complete; to run: 1 x 500000 steps" in out
+    assert "budget_500k/action_freq_5hz/seed0 (missing)" in out and "seed1" not in out
+    _fake_run(run_dir(tmp_path, study, "budget_500k/action_freq_5hz", 0), claim.budget, claim.milestones,
+              list(np.linspace(0.3, 0.8, claim.milestones)))
+    result = collect(tmp_path, study)["budget_500k"]
+    assert not result.pending and list(result.curves["budget_500k/action_freq_5hz"]) == [0]
+
+    conf = tmp_path / "conf"
+    shutil.copytree(CONF / "arm", conf / "arm")
+    (conf / "study").mkdir()
+    text = (CONF / "study" / "navigator.yaml").read_text()
+    (conf / "study" / "navigator.yaml").write_text(text.replace("    seeds: [0]  #", "    seeds: [0, 7]  #"))
+    with pytest.raises(ConfigError, match=r"claims.budget_500k.seeds \[7\] are not among the study's seeds "
+                                          r"\[0, 1, 2\]"):
+        load_study("navigator", conf=conf)
+
+
 def test_bad_command_line_exits_2(capsys):
     with pytest.raises(SystemExit) as exit_info:
         study_main(["thesis", "--claims", "9", "--dry-run"])

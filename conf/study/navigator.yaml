@@ -15,7 +15,7 @@ eval:
 # Levers in the order the failure analysis ranks them (docs/benchmarks.md: sac_astar's long-range
 # failures are collisions at short range and hovering), so a study run over several sittings
 # answers the likeliest first.
-order: [planner_in_loop, goal_4m, planner_in_loop_path, planner_in_loop_path_1m, planner_in_loop_1m, smooth, collision_discounted, curriculum, frame_stack1, obs_scaled,
+order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_loop_path_1m, planner_in_loop_1m, smooth, collision_discounted, curriculum, frame_stack1, obs_scaled,
         bench_thesis, bench_planner_in_loop, bench_planner_in_loop_path, bench_thesis_via1m, bench_thesis_via05, bench_goal_4m_via1m,
         bench_planner_in_loop_path_via1m, bench_planner_in_loop_path_1m, bench_planner_in_loop_1m, bench_smooth, bench_goal_4m, bench_collision_discounted, bench_curriculum,
         bench_frame_stack1, bench_obs_scaled, restaurant_social,
@@ -136,6 +136,15 @@ claims:
     arms: [thesis:claim3/action_freq_5hz, nav_obs_scaled]
     contrasts:
       - {better: nav_obs_scaled, worse: thesis:claim3/action_freq_5hz, label: scaled - metres}
+  budget_500k:
+    title: the thesis's 5 Hz configuration trained to 500,000 steps
+    thesis: ours (the budget/benefit curve; published lidar-navigation MLPs went from 13 % at 100k transitions to 58 % at 500k)
+    world: two_rooms, 5 Hz
+    budget: 500000
+    milestones: 10
+    seeds: [0]  # about 3 h of one 2-core Zen 2 machine, 80 min on Sapphire Rapids: one seed
+    arms: [action_freq_5hz]
+    contrasts: []  # a curve, not a contrast: the thesis arm's 80,000 steps are its first milestones' budget
   bench_thesis:
     template: two_rooms_bench
     title: the thesis's policy on the navigation benchmark

@@ -28,7 +28,8 @@ DEFAULT_RESULTS = Path("results")
 def _statuses(results: Path, study: Study, claim: Claim, seeds: list[int]):
     from sacnav.study.runs import run_status
 
-    return [run_status(results, study, claim, arm, seed) for arm in claim.own_arms for seed in seeds]
+    return [run_status(results, study, claim, arm, seed) for arm in claim.own_arms for seed in seeds
+            if seed in claim.seeds]
 
 
 def _hours(seconds: float) -> str:
@@ -44,7 +45,8 @@ def plan(results: Path, study: Study, claims: list[str], seeds: list[int], jobs:
     for key in claims:
         claim = study.claims[key]
         if claim.kind == "evaluate":
-            evals = [s for s in evaluation_status(results, study, claim, seeds) if s.state != "complete"]
+            evals = [s for s in evaluation_status(results, study, claim, [x for x in seeds if x in claim.seeds])
+                     if s.state != "complete"]
             lines.append(f"{key}: {len(evals)} evaluation(s) to run: "
                          f"{', '.join(f'{s.label} ({s.state})' for s in evals) or 'none'}")
             evaluations += sum(s.state != "blocked" for s in evals)
@@ -72,7 +74,7 @@ def run(results: Path, study: Study, claims: list[str], seeds: list[int], launch
     for key in claims:
         claim = study.claims[key]
         if claim.kind == "evaluate":
-            if run_evaluations(results, study, claim, seeds, jobs, log):
+            if run_evaluations(results, study, claim, [x for x in seeds if x in claim.seeds], jobs, log):
                 return 1
             continue
         statuses = _statuses(results, study, claim, seeds)

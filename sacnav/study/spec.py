@@ -58,6 +58,9 @@ class Claim:
     references_from: str = ""  # or read another evaluation claim's references (same test sets)
     scenarios: list[str] = field(default_factory=lambda: ["standard"])  # test sets, each evaluated
     overrides: list[str] = field(default_factory=list)
+    # The seeds this claim runs and judges (a subset of the study's; empty: all of them), for a
+    # claim too costly for every seed, such as a long-budget curve.
+    seeds: list[int] = field(default_factory=list)
 
     @property
     def own_arms(self) -> list[str]:
@@ -145,6 +148,11 @@ def load_study(name: str, conf: Path = CONF) -> Study:
     study = Study(raw["name"], [int(s) for s in raw["seeds"]], int(raw["eval"]["episodes"]), int(raw["eval"]["seed"]),
                   list(raw.get("order", claims)), claims, str(raw.get("report", f"docs/{raw['name']}.md")),
                   str(raw.get("title", f"Reproduction: the study `{raw['name']}`")))
+    for c in claims.values():
+        bad = [x for x in c.seeds if x not in study.seeds]
+        if bad:
+            raise ConfigError(f"{path}: claims.{c.key}.seeds {bad} are not among the study's seeds {study.seeds}")
+        c.seeds = [int(x) for x in c.seeds] or list(study.seeds)
     _check(study, conf, path)
     return study
 
