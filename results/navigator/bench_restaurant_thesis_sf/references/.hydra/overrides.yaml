@@ -1,0 +1,8 @@
+- controller=[dwa_astar,pure_pursuit_astar]
+- env=restaurant
+- env.pedestrians.model=social_force
+- episodes=100
+- scenario=standard
+- out=/work/main/results/navigator/bench_restaurant_thesis_sf/references
+- figures=false
+- workers=1

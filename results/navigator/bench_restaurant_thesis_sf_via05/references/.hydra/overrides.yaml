@@ -1,0 +1,10 @@
+- controller=[dwa_astar,pure_pursuit_astar]
+- env=restaurant
+- env.pedestrians.model=social_force
+- episodes=100
+- navigator.via_spacing=0.5
+- navigator.reach_radius=0.25
+- scenario=standard
+- out=/work/main/results/navigator/bench_restaurant_thesis_sf_via05/references
+- figures=false
+- workers=1
