@@ -295,14 +295,14 @@ def _summary(study: Study, collected: dict[str, ClaimResult]) -> list[str]:
         for key in train:
             r = collected[key]
             for contrast in r.claim.contrasts:
-                cells = {row.metric: row for row in r.rows if row.contrast == contrast}
+                by_metric = {row.metric: row for row in r.rows if row.contrast == contrast}
                 lines.append(f"| {key}: {r.claim.title} | {contrast.label} | {r.claim.budget:,} steps | "
-                             + " | ".join(cell(cells.get(m)) for m in ("final", "mean", "spread", "drop")) + " |")
+                             + " | ".join(cell(by_metric.get(m)) for m in ("final", "mean", "spread", "drop")) + " |")
     evaluation = [k for k in started if collected[k].claim.kind == "evaluate"]
     if evaluation:
         metrics = list(dict.fromkeys(m for k in evaluation for c in collected[k].claim.contrasts for m in c.metrics))
-        lines += ["" if lines else None,
-                  "| claim | contrast | test set | " + " | ".join(EVAL_NAMES[m] for m in metrics) + " |",
+        lines += [""] if lines else []
+        lines += ["| claim | contrast | test set | " + " | ".join(EVAL_NAMES[m] for m in metrics) + " |",
                   "|---|---|---|" + "---|" * len(metrics)]
         for key in evaluation:
             r = collected[key]
@@ -312,9 +312,10 @@ def _summary(study: Study, collected: dict[str, ClaimResult]) -> list[str]:
                     lines.append(f"| {key}: {r.claim.title} | {contrast.label} | {scenario} | "
                                  + " | ".join(cell(cells.get((scenario, m))) for m in metrics) + " |")
     if waiting:
-        lines += ["" if lines else None, "Pending, no verdict yet: " + ", ".join(f"`{k}`" for k in waiting)
+        lines += [""] if lines else []
+        lines += ["Pending, no verdict yet: " + ", ".join(f"`{k}`" for k in waiting)
                   + " (each claim's section below lists the runs or seeds missing)."]
-    return [x for x in lines if x is not None]
+    return lines
 
 
 def render(results: Path, study: Study, figures: Path, report: Path) -> str:
