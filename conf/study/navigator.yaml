@@ -20,7 +20,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         bench_planner_in_loop_path_via1m, bench_planner_in_loop_path_1m, bench_planner_in_loop_1m, bench_smooth, bench_goal_4m, bench_collision_discounted, bench_curriculum,
         bench_frame_stack1, bench_obs_scaled, restaurant_social,
         bench_restaurant_thesis, bench_restaurant_thesis_sf, bench_restaurant_social, bench_restaurant_social_sf,
-        bench_restaurant_thesis_via05, bench_restaurant_thesis_sf_via05, bench_planner_in_loop_1m_via05]
+        bench_restaurant_thesis_via05, bench_restaurant_thesis_sf_via05, bench_planner_in_loop_1m_via05,
+        bench_budget_500k_via05]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -313,5 +314,13 @@ claims:
     title: the planner_in_loop_1m policy with via-points 0.5 m apart, reached at 0.25 m
     world: two_rooms, via-points 0.5 m apart
     policies: planner_in_loop_1m/nav_planner_in_loop_1m
+    references_from: bench_thesis_via05
+    overrides: [env=two_rooms, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
+  bench_budget_500k_via05:
+    template: two_rooms_bench
+    title: the thesis configuration trained to 500,000 steps, via-points 0.5 m apart, reached at 0.25 m
+    world: two_rooms, via-points 0.5 m apart
+    policies: budget_500k/action_freq_5hz
+    seeds: [0]  # one policy: McNemar against dwa_astar per episode, no interval across seeds
     references_from: bench_thesis_via05
     overrides: [env=two_rooms, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
