@@ -46,6 +46,7 @@ from sacnav.config import ConfigError, RobotConfig
 from sacnav.errors import reset_first
 from sacnav.navigation.state import ScanGeometry
 from sacnav.planning import Costmap, CostmapConfig, GridConfig, OccupancyGrid, PlannerConfig, plan_path, via_points
+from sacnav.planning.path import cumulative_length, point_at, project
 
 
 @dataclass
@@ -169,7 +170,7 @@ class ViaPointNavigator:
         c = self.config
         off = self._project(pose)
         if self._steps >= self._retry_at:
-            if self._along[self._nearest] >= c.via_spacing:
+            if self._progress >= c.via_spacing:
                 self._replan(pose, "reached", t)
             elif off > max(c.lookahead, c.reach_radius):
                 self._replan(pose, "off_path", t)
@@ -179,28 +180,27 @@ class ViaPointNavigator:
         return self.target
 
     def _project(self, pose: np.ndarray) -> float:
-        """Move the nearest path point on (never back, and at most a lookahead plus a metre at a
-        time, so a path that folds back past the robot is not skipped); the robot's distance (m)
-        from the path."""
-        reach = self._along[self._nearest] + self.config.lookahead + 1.0
-        end = int(np.searchsorted(self._along, reach, side="right"))
-        window = self.path[self._nearest : max(end, self._nearest + 1)]
-        d = np.hypot(*(window - pose[:2]).T)
-        self._nearest += int(np.argmin(d))
-        return float(d.min())
+        """Move the robot's progress along the path (m of arc length) to its nearest point, never
+        back and at most a lookahead plus a metre at a time, so a path that folds back past the
+        robot is not skipped; the robot's distance (m) from that stretch of the path."""
+        along = self._along
+        first = max(int(np.searchsorted(along, self._progress, side="right")) - 1, 0)
+        last = int(np.searchsorted(along, self._progress + self.config.lookahead + 1.0, side="right")) + 1
+        s, distance, _ = project(self.path[first:last], pose[:2], along[first:last])
+        self._progress = max(self._progress, s)
+        return distance
 
     def _place_carrot(self) -> None:
-        s = self._along[self._nearest] + self.config.lookahead
+        s = self._progress + self.config.lookahead
         if s >= self._along[-1]:
             self.vias = self.goal[None].copy()
         else:
-            carrot = [np.interp(s, self._along, self.path[:, 0]), np.interp(s, self._along, self.path[:, 1])]
-            self.vias = np.asarray([carrot, self.goal], dtype=np.float64)
+            self.vias = np.asarray([point_at(self.path, s, self._along), self.goal], dtype=np.float64)
 
     def _take_path(self, path: np.ndarray) -> None:
         self.path = path
-        self._along = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(path, axis=0).T))])
-        self._nearest = 0
+        self._along = cumulative_length(path)
+        self._progress = 0.0  # m of arc length from the path's start (lookahead mode; never decreases)
 
     # ------------------------------------------------------------------ planning
     def _grid(self) -> OccupancyGrid:
