@@ -111,6 +111,9 @@ class ViaPointNavigator:
         self.planner_config = PlannerConfig(cost_weight=config.cost_weight if config.graded_cost else 0.0)
         self.grid: OccupancyGrid | None = None
         self.events: list[PlanEvent] = []
+        self.path = np.zeros((1, 2))
+        self._along = np.zeros(1)  # m of arc length at each path point
+        self._progress = 0.0  # m along the path the robot has reached (lookahead mode)
 
     # ------------------------------------------------------------------ episode
     def reset(self, pose: np.ndarray, goal: np.ndarray, ranges: np.ndarray, t: float = 0.0) -> np.ndarray:
