@@ -287,12 +287,12 @@ def test_a_board_ignores_other_addresses(build):
 
 
 def test_the_board_answers_again_after_an_oversized_write(build):
-    """Arduino's Wire refuses the 33rd byte of a write by clearing TWEA, which leaves the TWI deaf
+    """Arduino's Wire refuses the 34th byte of a write by clearing TWEA, which leaves the TWI deaf
     to its own address; the firmware's loop re-arms it, and the refused write is not a command."""
     board = boot(build, side=0)
     with pytest.raises(OSError) as err:
-        board.write(0x08, bytes(40))  # Wire's buffer holds 32 bytes: the 33rd is refused
-    assert err.value.errno == errno.EREMOTEIO
+        board.write(0x08, bytes(40))  # Wire's buffer holds 32 bytes; the 33rd is acknowledged and dropped
+    assert err.value.errno == errno.EREMOTEIO and "(33 acknowledged)" in str(err.value)
     refused_at = board.time
     board.run_for(0.01)
     assert board.status() == packet.MotorStatus(0, False, False, False, 0, 0)  # answers, nothing taken

@@ -309,7 +309,10 @@ def test_a_claim_with_its_own_seeds_runs_and_judges_only_those(tmp_path, capsys)
     shutil.copytree(CONF / "arm", conf / "arm")
     (conf / "study").mkdir()
     text = (CONF / "study" / "navigator.yaml").read_text()
-    (conf / "study" / "navigator.yaml").write_text(text.replace("    seeds: [0]  #", "    seeds: [0, 7]  #"))
+    arms = "\n    arms: [action_freq_5hz]"
+    edited = text.replace("    seeds: [0]" + arms, "    seeds: [0, 7]" + arms)
+    assert edited != text
+    (conf / "study" / "navigator.yaml").write_text(edited)
     with pytest.raises(ConfigError, match=r"claims.budget_500k.seeds \[7\] are not among the study's seeds "
                                           r"\[0, 1, 2\]"):
         load_study("navigator", conf=conf)

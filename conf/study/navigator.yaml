@@ -143,9 +143,11 @@ claims:
     world: two_rooms, 5 Hz
     budget: 500000
     milestones: 10
-    seeds: [0]  # about 3 h of one 2-core Zen 2 machine, 80 min on Sapphire Rapids: one seed
+    # One seed: about 2.8 h on a 2-core Zen 2 (the dry run's estimate from the study's own runs);
+    # on Sapphire Rapids make bench-sac's 106 steps/s give about 80 min before evaluations.
+    seeds: [0]
     arms: [action_freq_5hz]
-    contrasts: []  # a curve, not a contrast: the thesis arm's 80,000 steps are its first milestones' budget
+    contrasts: []  # a curve, no verdict: the thesis arm ran another budget (80,000 steps)
   bench_thesis:
     template: two_rooms_bench
     title: the thesis's policy on the navigation benchmark

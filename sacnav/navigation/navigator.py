@@ -230,14 +230,12 @@ class ViaPointNavigator:
             self._take_path(result.path)
             if self.config.lookahead > 0:
                 self._place_carrot()
-                self._wait = 0
-                self.events.append(PlanEvent(t, reason, True, duration, self.vias.copy()))
-                return True
-            vias = via_points(result.path, self.config.via_spacing)
-            # A via-point already within reach would be "reached" at once; skip it.
-            while len(vias) > 1 and np.hypot(*(vias[0] - pose[:2])) < self.config.reach_radius:
-                vias = vias[1:]
-            self.vias = vias
+            else:
+                vias = via_points(result.path, self.config.via_spacing)
+                # A via-point already within reach would be "reached" at once; skip it.
+                while len(vias) > 1 and np.hypot(*(vias[0] - pose[:2])) < self.config.reach_radius:
+                    vias = vias[1:]
+                self.vias = vias
             self._wait = 0
         else:
             self.plan_failures += 1

@@ -25,11 +25,16 @@ from sacnav.study.spec import Claim, Study, load_study, parse_selection
 DEFAULT_RESULTS = Path("results")
 
 
+def _claim_seeds(claim: Claim, seeds: list[int]) -> list[int]:
+    """The selected seeds this claim runs (a claim may name fewer than the study)."""
+    return [s for s in seeds if s in claim.seeds]
+
+
 def _statuses(results: Path, study: Study, claim: Claim, seeds: list[int]):
     from sacnav.study.runs import run_status
 
-    return [run_status(results, study, claim, arm, seed) for arm in claim.own_arms for seed in seeds
-            if seed in claim.seeds]
+    return [run_status(results, study, claim, arm, seed) for arm in claim.own_arms
+            for seed in _claim_seeds(claim, seeds)]
 
 
 def _hours(seconds: float) -> str:
@@ -45,7 +50,7 @@ def plan(results: Path, study: Study, claims: list[str], seeds: list[int], jobs:
     for key in claims:
         claim = study.claims[key]
         if claim.kind == "evaluate":
-            evals = [s for s in evaluation_status(results, study, claim, [x for x in seeds if x in claim.seeds])
+            evals = [s for s in evaluation_status(results, study, claim, _claim_seeds(claim, seeds))
                      if s.state != "complete"]
             lines.append(f"{key}: {len(evals)} evaluation(s) to run: "
                          f"{', '.join(f'{s.label} ({s.state})' for s in evals) or 'none'}")
@@ -74,7 +79,7 @@ def run(results: Path, study: Study, claims: list[str], seeds: list[int], launch
     for key in claims:
         claim = study.claims[key]
         if claim.kind == "evaluate":
-            if run_evaluations(results, study, claim, [x for x in seeds if x in claim.seeds], jobs, log):
+            if run_evaluations(results, study, claim, _claim_seeds(claim, seeds), jobs, log):
                 return 1
             continue
         statuses = _statuses(results, study, claim, seeds)

@@ -126,9 +126,9 @@ static void on_request() {
     Wire.write(out, MOTOR_STATUS_SIZE);
 }
 
-/* Arduino's twi.c answers a written byte it has no room for (status 0x88, past Wire's 32-byte
- * buffer) with TWEA cleared, after which the TWI ignores its own address until TWEA is set again:
- * one oversized write would leave the board deaf until reset. TWEA is otherwise clear only while
+/* Wire's buffer holds 32 bytes: twi.c acknowledges and drops the 33rd byte of a write and then
+ * clears TWEA, so the 34th is refused (status 0x88), after which the TWI ignores its own address
+ * until TWEA is set again: one oversized write would leave the board deaf until reset. TWEA is otherwise clear only while
  * the last byte of a status read goes out (one byte time, 90 us at 100 kHz), so clear for
  * MOTOR_I2C_REARM_US with no TWI interrupt pending means deaf, and the loop sets it again. */
 #ifndef MOTOR_I2C_REARM_US
