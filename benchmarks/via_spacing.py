@@ -54,29 +54,30 @@ def main() -> None:
     from sacnav.navigation.navigator import NavigatorConfig
 
     jobs_policy = [("sac_astar", c) for c in args.checkpoints]
-    jobs = [(r, None) for r in args.references.split(",") if r] + jobs_policy
+    references = [(r, None) for r in args.references.split(",") if r]
     rows = []
     extra = {} if args.reach_radius is None else {"reach_radius": args.reach_radius}
     print("| controller | policy | via spacing (m) | lookahead (m) | success | collision | timeout |")
     print("|---|---|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as tmp:
         for spacing in spacings:
-            for lookahead in lookaheads:
-                # The references follow the path themselves: the carrot changes only when they replan.
-                for controller, checkpoint in (jobs if lookahead == lookaheads[0] else jobs_policy):
-                    navigator = NavigatorConfig(via_spacing=spacing, lookahead=lookahead, **extra)
-                    config = EvaluateConfig(controller=controller, episodes=args.episodes, scenario=args.scenario,
-                                            checkpoint=checkpoint, out=tmp, figures=False, workers=args.workers,
-                                            navigator=navigator)
-                    with contextlib.redirect_stdout(io.StringIO()):  # evaluate() prints its own tables
-                        summary = evaluate(config, {"world": args.world}, progress=False)["summary"][controller]
-                    row = {"controller": controller, "policy": checkpoint or "-", "via_spacing": spacing,
-                           "lookahead": lookahead, "reach_radius": navigator.reach_radius,
-                           "scenario": args.scenario, "episodes": args.episodes,
-                           **{k: summary[k]["value"] for k in RATES}}
-                    rows.append(row)
-                    print(f"| {controller} | {row['policy']} | {spacing:g} | {lookahead:g} | "
-                          + " | ".join(_rate(summary, k) for k in RATES) + " |", flush=True)
+            # The references follow the A* path themselves, so they run once per spacing in via-point
+            # mode (lookahead 0): carrot following would only change when they replan.
+            runs = [(c, p, 0.0) for c, p in references] + [(c, p, la) for la in lookaheads for c, p in jobs_policy]
+            for controller, checkpoint, lookahead in runs:
+                navigator = NavigatorConfig(via_spacing=spacing, lookahead=lookahead, **extra)
+                config = EvaluateConfig(controller=controller, episodes=args.episodes, scenario=args.scenario,
+                                        checkpoint=checkpoint, out=tmp, figures=False, workers=args.workers,
+                                        navigator=navigator)
+                with contextlib.redirect_stdout(io.StringIO()):  # evaluate() prints its own tables
+                    summary = evaluate(config, {"world": args.world}, progress=False)["summary"][controller]
+                row = {"controller": controller, "policy": checkpoint or "-", "via_spacing": spacing,
+                       "lookahead": lookahead, "reach_radius": navigator.reach_radius,
+                       "scenario": args.scenario, "episodes": args.episodes,
+                       **{k: summary[k]["value"] for k in RATES}}
+                rows.append(row)
+                print(f"| {controller} | {row['policy']} | {spacing:g} | {lookahead:g} | "
+                      + " | ".join(_rate(summary, k) for k in RATES) + " |", flush=True)
     if args.csv:
         with args.csv.open("w", newline="") as f:
             writer = csv.DictWriter(f, fieldnames=list(rows[0]))

@@ -89,6 +89,14 @@ def test_summary_of_hand_made_episodes():
     assert s["min_pedestrian_distance"].n == 4
     assert s["min_pedestrian_distance"].value == pytest.approx((0.5 + 0.1 + 1.0 - 0.01) / 4)
     assert s["discomfort_frequency"].value == pytest.approx((0 + 0.1 + 0 + 0.25) / 4)
+    assert s["collision_pedestrian_active_rate"].value == 0.0  # the person walked into the robot
+    # Contacts the robot moved into count only where the episode ended on a person (penalty-only
+    # episodes keep going through theirs).
+    recs[3] = record("collision_pedestrian", pedestrian_contacts_active=1)
+    recs[4] = record("timeout", pedestrian_contacts_active=3)
+    s = summarize(recs)
+    assert s["collision_pedestrian_active_rate"].value == 0.2 and s["collision_pedestrian_rate"].value == 0.2
+    assert s["pedestrian_contacts_active"].value == pytest.approx(4 / 5)
 
 
 def test_paired_success_mcnemar_exact():
@@ -110,13 +118,16 @@ def test_bad_outcome_rejected():
 
 
 def test_csv_row_round_trip():
-    r = record("success", replans=3, final_distance=0.2, contact_steps=4, plan_failures=2, plan_retries=1)
+    r = record("success", replans=3, final_distance=0.2, contact_steps=4, plan_failures=2, plan_retries=1,
+               pedestrian_contacts_active=1)
     row = {k: str(v) for k, v in r.row().items()}
     assert EpisodeRecord.from_row(row) == r
     # The later columns come last, after the derived ones, and older files without them still load.
-    assert list(row)[-5:] == ["spl", "discomfort_frequency", "contact_steps", "plan_failures", "plan_retries"]
-    old = {k: v for k, v in row.items() if k not in ("contact_steps", "plan_failures", "plan_retries")}
-    assert EpisodeRecord.from_row(old).plan_retries == 0
+    assert list(row)[-6:] == ["spl", "discomfort_frequency", "contact_steps", "plan_failures", "plan_retries",
+                              "pedestrian_contacts_active"]
+    old = {k: v for k, v in row.items()
+           if k not in ("contact_steps", "plan_failures", "plan_retries", "pedestrian_contacts_active")}
+    assert EpisodeRecord.from_row(old).plan_retries == EpisodeRecord.from_row(old).pedestrian_contacts_active == 0
 
 
 def test_path_length():

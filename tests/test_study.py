@@ -13,7 +13,7 @@ import pytest
 from sacnav.config import ConfigError
 from sacnav.study.__main__ import main as study_main
 from sacnav.study.report import collect, write_report
-from sacnav.study.runs import clean_partial, run_dir, run_status, sweeps
+from sacnav.study.runs import clean_partial, estimated_run_seconds, makespan, run_dir, run_status, sweeps
 from sacnav.study.spec import CONF, load_study, parse_selection
 from sacnav.study.stats import (
     StudyError,
@@ -287,6 +287,32 @@ def test_dry_run_lists_only_unfinished_runs(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "claim3: 5 of 15 runs complete; to run: 10 x 80000 steps" in out
     assert "action_freq_5hz/seed" not in out and "claim3/action_freq_20hz/seed4 (missing)" in out
+
+
+def test_estimates_use_the_claims_runs_then_the_studys_and_wall_time_is_a_makespan(tmp_path, capsys):
+    study = load_study("thesis")
+    claim1, claim3 = study.claims["claim1"], study.claims["claim3"]
+
+    def timed(arm: str, seed: int, budget: int, wall_s: float) -> None:
+        path = run_dir(tmp_path, study, arm, seed)
+        _fake_run(path, budget, 4, [0.1, 0.2, 0.3, 0.4])
+        (path / "run_info.json").write_text(json.dumps({"steps": budget, "wall_s": wall_s}))
+
+    for seed, wall in enumerate([800.0, 1600.0, 2400.0]):  # 0.01, 0.02, 0.03 s per step: median 0.02
+        timed("claim3/action_freq_5hz", seed, claim3.budget, wall * claim3.budget / 80_000)
+    # claim 1 has no runs of its own yet: the study's median rate, 0.02 s per step
+    statuses = [run_status(tmp_path, study, claim1, a, s) for a in claim1.own_arms for s in study.seeds]
+    assert estimated_run_seconds(tmp_path, study, claim1, statuses) == pytest.approx([0.02 * claim1.budget] * 10)
+    timed("claim1/setup1_angle_decoupled", 0, claim1.budget, 0.05 * claim1.budget)  # its own rate wins
+    statuses = [run_status(tmp_path, study, claim1, a, s) for a in claim1.own_arms for s in study.seeds]
+    assert estimated_run_seconds(tmp_path, study, claim1, statuses) == pytest.approx([0.05 * claim1.budget] * 9)
+    # 9 equal runs on 2 slots take 5 run-lengths; one run takes its own length however many jobs
+    assert makespan([3.0] * 9, 2) == 15.0 and makespan([7.0], 2) == 7.0 and makespan([4, 3, 3, 2], 2) == 6.0
+    assert makespan([], 2) == 0.0
+    assert study_main(["thesis", "--claims", "1", "--results", str(tmp_path), "--dry-run"]) == 0
+    out = capsys.readouterr().out
+    assert f"about {0.05 * claim1.budget * 9 / 3600:.1f} h of compute, {0.05 * claim1.budget * 5 / 3600:.1f} h " \
+           "of wall time with 2 job(s)" in out
 
 
 def test_a_claim_with_its_own_seeds_runs_and_judges_only_those(tmp_path, capsys):

@@ -26,6 +26,7 @@ from sacnav.config import ConfigError, EnvConfig, env_config_from_dict
 from sacnav.envs.rollout import rollout
 from sacnav.navigation.controllers import CONTROLLERS, SAC_CONTROLLERS, Controller, make_controller
 from sacnav.navigation.metrics import (
+    ACTIVE_CLOSING,
     DISCOMFORT_DISTANCE,
     EpisodeRecord,
     paired_success,
@@ -100,19 +101,24 @@ def run_episode(env, controller: Controller, spec: EpisodeSpec, scenario: str, r
     robot = env.config.robot
     state: NavState | None = None
     vias: list[np.ndarray] = []
-    min_ped, discomfort = np.inf, 0
+    min_ped, discomfort, active_contacts = np.inf, 0, 0
 
     def act(_obs, _info) -> np.ndarray:
         assert state is not None
         return controller.act(state)
 
     def observe(_obs, info: dict, wheels, _reward: float) -> None:
-        nonlocal state, min_ped, discomfort
+        nonlocal state, min_ped, discomfort, active_contacts
         if wheels is None:  # the reset: at rest, and the navigator plans its first via-point
             zero = np.zeros(2)
             state = NavState(info["robot_pose"], zero, zero, env.ranges.copy(), info["goal"], 0.0)
             controller.reset(state)
         else:
+            if info["collision_with"] == "pedestrian":
+                assert state is not None
+                # The robot's own share of the approach: its last step, the people held where they are now.
+                closing = env.min_pedestrian_distance(state.pose) - env.min_pedestrian_distance(info["robot_pose"])
+                active_contacts += closing > ACTIVE_CLOSING
             v, omega = body_velocity(wheels[0], wheels[1], robot)
             state = NavState(info["robot_pose"], np.asarray(wheels, np.float64), np.array([v, omega]),
                              env.ranges.copy(), info["goal"], info["time"])
@@ -139,7 +145,7 @@ def run_episode(env, controller: Controller, spec: EpisodeSpec, scenario: str, r
         replans=navigator.replans if navigator else 0,
         final_distance=float(info["distance_to_goal"]), contact_steps=int(info.get("contact_steps", 0)),
         plan_failures=navigator.plan_failures if navigator else 0,
-        plan_retries=navigator.plan_retries if navigator else 0)
+        plan_retries=navigator.plan_retries if navigator else 0, pedestrian_contacts_active=int(active_contacts))
     return EpisodeRun(record, trajectory, np.asarray(vias).reshape(-1, 2))
 
 
@@ -255,8 +261,9 @@ def _run_parallel(env_config: EnvConfig, config: EvaluateConfig, specs: list[Epi
                 for name, jobs in parts.items()}
 
 
-SUMMARY_COLUMNS = ("success_rate", "collision_static_rate", "collision_pedestrian_rate", "timeout_rate",
-                   "navigation_time", "path_length", "spl", "min_pedestrian_distance", "discomfort_frequency")
+SUMMARY_COLUMNS = ("success_rate", "collision_static_rate", "collision_pedestrian_rate",
+                   "collision_pedestrian_active_rate", "timeout_rate", "navigation_time", "path_length", "spl",
+                   "min_pedestrian_distance", "discomfort_frequency")
 
 
 def summary_table(summary: dict[str, dict], world: str, scenario: str) -> str:

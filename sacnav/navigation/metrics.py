@@ -22,11 +22,16 @@ intervals and means with Student-t intervals:
 - ``spl``: success weighted by path length (Anderson et al., 2018),
   ``S_i * L_i / max(P_i, L_i)`` with ``L_i`` the reference length (A* on the true map inflated
   by the robot's radius) and ``P_i`` the travelled length;
+- ``collision_pedestrian_active_rate``: the pedestrian collisions in which the robot's own motion
+  over its last control step brought its chassis closer to the nearest person (that person held
+  where it was at contact) by more than ``ACTIVE_CLOSING`` = 1 mm; the rest are people walking
+  into a robot that stood still or was backing away (random walkers do not avoid the robot);
 - ``min_pedestrian_distance`` (m, the closest approach of the chassis to a person's edge over
   the episode; episodes without people are left out) and ``discomfort_frequency`` (share of an
   episode's steps closer than ``DISCOMFORT_DISTANCE`` = 0.25 m to a person, as in CrowdNav);
-- ``contact_steps``, ``plan_failures`` and ``plan_retries``: per-episode means of the steps with
-  contact, the A* calls that found no path, and the calls made to retry after one (see
+- ``contact_steps``, ``pedestrian_contacts_active``, ``plan_failures`` and ``plan_retries``:
+  per-episode means of the steps with contact, of those with a person the robot moved towards,
+  of the A* calls that found no path, and of the calls made to retry after one (see
   :class:`~sacnav.navigation.navigator.ViaPointNavigator`).
 """
 
@@ -42,8 +47,9 @@ from scipy.special import stdtrit
 
 from sacnav.envs.rollout import OUTCOMES
 
-LATER_FIELDS = ("contact_steps", "plan_failures", "plan_retries")
+LATER_FIELDS = ("contact_steps", "plan_failures", "plan_retries", "pedestrian_contacts_active")
 DISCOMFORT_DISTANCE = 0.25  # m
+ACTIVE_CLOSING = 1e-3  # m: the robot's own approach over a step that makes a contact with a person its doing
 Z95 = 1.959963984540054
 
 
@@ -70,6 +76,12 @@ class EpisodeRecord:
     contact_steps: int = 0  # steps with contact (only the last one where contact ends episodes)
     plan_failures: int = 0  # global plans that found no path
     plan_retries: int = 0  # global plans made to retry after a failed one
+    pedestrian_contacts_active: int = 0  # steps touching a person that the robot's own motion closed in on
+
+    @property
+    def active_pedestrian_collision(self) -> bool:
+        """Ended in a collision with a person that the robot drove (or turned) into."""
+        return self.outcome == "collision_pedestrian" and self.pedestrian_contacts_active > 0
 
     def __post_init__(self) -> None:
         if self.outcome not in OUTCOMES:
@@ -158,9 +170,9 @@ def mean_interval(values: Sequence[float], bounds: tuple[float, float] = (-math.
 
 
 RATE_METRICS = ("success_rate", "collision_rate", "collision_static_rate", "collision_pedestrian_rate",
-                "timeout_rate")
+                "collision_pedestrian_active_rate", "timeout_rate")
 MEAN_METRICS = ("navigation_time", "path_length", "spl", "min_pedestrian_distance", "discomfort_frequency",
-                "contact_steps", "plan_failures", "plan_retries")
+                "contact_steps", "plan_failures", "plan_retries", "pedestrian_contacts_active")
 
 
 def summarize(records: Iterable[EpisodeRecord]) -> dict[str, Estimate]:
@@ -174,6 +186,7 @@ def summarize(records: Iterable[EpisodeRecord]) -> dict[str, Estimate]:
         "collision_rate": wilson_interval(count["collision_static"] + count["collision_pedestrian"], n),
         "collision_static_rate": wilson_interval(count["collision_static"], n),
         "collision_pedestrian_rate": wilson_interval(count["collision_pedestrian"], n),
+        "collision_pedestrian_active_rate": wilson_interval(sum(r.active_pedestrian_collision for r in recs), n),
         "timeout_rate": wilson_interval(count["timeout"], n),
         "navigation_time": mean_interval([r.time for r in recs if r.success]),
         "path_length": mean_interval([r.path_length for r in recs]),

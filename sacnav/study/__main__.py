@@ -44,9 +44,9 @@ def _hours(seconds: float) -> str:
 def plan(results: Path, study: Study, claims: list[str], seeds: list[int], jobs: int) -> list[str]:
     """Lines describing what would run and how long it would take."""
     from sacnav.study.evaluation import evaluation_status
-    from sacnav.study.runs import estimated_seconds
+    from sacnav.study.runs import estimated_run_seconds, makespan
 
-    lines, total, evaluations = [], 0.0, 0
+    lines, total, wall, evaluations = [], 0.0, 0.0, 0
     for key in claims:
         claim = study.claims[key]
         if claim.kind == "evaluate":
@@ -58,13 +58,15 @@ def plan(results: Path, study: Study, claims: list[str], seeds: list[int], jobs:
             continue
         statuses = _statuses(results, study, claim, seeds)
         todo = [s for s in statuses if s.state != "complete"]
-        seconds = estimated_seconds(results, study, claim, statuses)
+        per_run = estimated_run_seconds(results, study, claim, statuses)
+        seconds = sum(per_run)
         total += seconds
+        wall += makespan(per_run, jobs)  # claims run one after the other
         lines.append(f"{key}: {len(statuses) - len(todo)} of {len(statuses)} runs complete; "
                      f"to run: {len(todo)} x {claim.budget} steps, about {_hours(seconds)} of compute")
         lines += [f"  {s.label} ({s.state}{f', evaluated to step {s.last_eval_step}' if s.last_eval_step else ''})"
                   for s in todo]
-    lines.append(f"total: about {_hours(total)} of compute, {_hours(total / max(jobs, 1))} of wall time with "
+    lines.append(f"total: about {_hours(total)} of compute, {_hours(wall)} of wall time with "
                  f"{jobs} job(s) side by side"
                  + (f", plus {evaluations} evaluation(s) (a few minutes each, not estimated)" if evaluations else ""))
     return lines

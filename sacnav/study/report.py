@@ -241,10 +241,14 @@ def _arm_table(result: ClaimResult) -> list[str]:
 # Columns of an evaluation table: summary.json metric -> heading. The pedestrian ones only where
 # the world has people.
 EVAL_COLUMNS = {"success_rate": "success", "collision_rate": "collision", "timeout_rate": "timeout", "spl": "SPL"}
-PEDESTRIAN_COLUMNS = {"collision_pedestrian_rate": "pedestrian collision", "discomfort_frequency": "discomfort",
+PEDESTRIAN_COLUMNS = {"collision_pedestrian_rate": "pedestrian collision",
+                      "collision_pedestrian_active_rate": "of which the robot moved in",
+                      "discomfort_frequency": "discomfort",
                       "min_pedestrian_distance": "min. distance to people (m)"}
 EVAL_NAMES = {"success_rate": "success", "collision_rate": "collisions", "collision_static_rate": "static collisions",
-              "collision_pedestrian_rate": "pedestrian collisions", "timeout_rate": "timeouts", "spl": "SPL",
+              "collision_pedestrian_rate": "pedestrian collisions",
+              "collision_pedestrian_active_rate": "pedestrian collisions the robot moved into",
+              "timeout_rate": "timeouts", "spl": "SPL",
               "discomfort_frequency": "discomfort"}
 
 
@@ -259,7 +263,8 @@ def _evaluation_table(result: ClaimResult) -> list[str]:
                 if scenario in c.scenarios]
     columns = dict(EVAL_COLUMNS)
     if any((m or {}).get("min_pedestrian_distance", {}).get("n") for *_, m in entries):
-        columns |= PEDESTRIAN_COLUMNS
+        # A metric added after some evaluations were made shows only once one of them has it.
+        columns |= {k: v for k, v in PEDESTRIAN_COLUMNS.items() if any(k in (m or {}) for *_, m in entries)}
     lines = ["| policy | scenario | controller | " + " | ".join(columns.values()) + " |",
              "|---" * (len(columns) + 3) + "|"]
     for policy, scenario, k, m in entries:

@@ -173,18 +173,41 @@ class RecordRun(Callback):
         record_run(Path(hc.runtime.output_dir), keep_weights=arm in self.keep)
 
 
-def estimated_seconds(results: Path, study: Study, claim: Claim, statuses: list[RunStatus]) -> float:
-    """Wall time the unfinished runs need: from this study's finished runs of the same claim
-    (seconds per env step, median), else :data:`DEFAULT_STEPS_PER_SECOND`."""
+def _seconds_per_step(paths: Sequence[Path]) -> list[float]:
     import json
-    import statistics
 
-    per_step = []
-    for s in statuses:
-        info = s.path / "run_info.json"
-        if s.state == "complete" and info.exists():
+    rates = []
+    for path in paths:
+        info = path / "run_info.json"
+        if info.exists():
             data = json.loads(info.read_text())
             if data.get("wall_s") and data.get("steps"):
-                per_step.append(data["wall_s"] / data["steps"])
-    rate = statistics.median(per_step) if per_step else 1.0 / DEFAULT_STEPS_PER_SECOND
-    return sum(rate * (claim.budget - min(s.last_eval_step, claim.budget)) for s in statuses if s.state != "complete")
+                rates.append(data["wall_s"] / data["steps"])
+    return rates
+
+
+def estimated_run_seconds(results: Path, study: Study, claim: Claim, statuses: list[RunStatus]) -> list[float]:
+    """Wall time each unfinished run of ``statuses`` needs (s), at the median seconds per env step
+    of this claim's finished runs; before the claim has any, of the whole study's finished runs
+    (the SAC update, not the world, dominates a step), else :data:`DEFAULT_STEPS_PER_SECOND`."""
+    import statistics
+
+    rates = _seconds_per_step([s.path for s in statuses if s.state == "complete"])
+    if not rates:
+        rates = _seconds_per_step([p.parent for p in (results / study.name).glob("*/*/seed*/run_info.json")])
+    rate = statistics.median(rates) if rates else 1.0 / DEFAULT_STEPS_PER_SECOND
+    return [rate * (claim.budget - min(s.last_eval_step, claim.budget)) for s in statuses if s.state != "complete"]
+
+
+def estimated_seconds(results: Path, study: Study, claim: Claim, statuses: list[RunStatus]) -> float:
+    """Compute the unfinished runs need (s), summed over runs: :func:`estimated_run_seconds`."""
+    return sum(estimated_run_seconds(results, study, claim, statuses))
+
+
+def makespan(seconds: Sequence[float], jobs: int) -> float:
+    """Wall time (s) of runs taking ``seconds`` each with ``jobs`` side by side, each run started
+    in the first free slot, longest first (one run takes its own time, however many jobs)."""
+    slots = [0.0] * max(jobs, 1)
+    for s in sorted(seconds, reverse=True):
+        slots[slots.index(min(slots))] += s
+    return max(slots)

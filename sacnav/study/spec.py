@@ -19,7 +19,8 @@ METRICS = ("final", "mean", "spread", "drop")
 # Evaluation claims compare controllers on the benchmark's metrics (summary.json); +1 if higher is
 # better, -1 if lower is.
 EVAL_METRICS = {"success_rate": 1, "collision_rate": -1, "collision_static_rate": -1,
-                "collision_pedestrian_rate": -1, "timeout_rate": -1, "spl": 1, "discomfort_frequency": -1}
+                "collision_pedestrian_rate": -1, "collision_pedestrian_active_rate": -1, "timeout_rate": -1, "spl": 1,
+                "discomfort_frequency": -1}
 
 
 @dataclass(frozen=True)
