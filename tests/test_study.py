@@ -77,6 +77,37 @@ def test_spread_counts_every_change_and_drop_only_the_falls():
     assert flat.drop == rising.drop == 0.0
 
 
+def test_speed_up_to_the_worse_arms_final_success_at_milestone_resolution():
+    from sacnav.study.stats import RunCurve, reach, speed_up
+
+    steps = np.arange(1, 5) * 100
+
+    def curve(success, episodes_per_step=0.1, hz=5.0):
+        return RunCurve(steps, np.asarray(success, float), np.zeros(4), np.zeros(4), steps,
+                        steps * episodes_per_step, steps / hz)
+
+    # worse: mean final 0.4, first reached at its last milestone (400 steps, 40 episodes, 80 s)
+    worse = [curve([0.0, 0.1, 0.2, 0.3]), curve([0.1, 0.2, 0.3, 0.5])]
+    # better: mean 0.45 at its second milestone (200 steps), with episodes twice as long
+    better = [curve([0.1, 0.4, 0.6, 0.7], 0.05), curve([0.1, 0.5, 0.7, 0.8], 0.05)]
+    s = speed_up(better, worse)
+    assert s.level == pytest.approx(0.4) and s.bound == "="
+    assert s.ratios == pytest.approx({"steps": 2.0, "episodes": 4.0, "seconds": 2.0})
+    # Reached by the first milestone: perhaps sooner, so the ratio is a lower bound.
+    fast = [curve([0.5, 0.6, 0.7, 0.8])]
+    s = speed_up(fast, worse)
+    assert s.bound == ">=" and s.ratios["steps"] == pytest.approx(4.0) and s.better.at_first
+    # Never there: slower than the worse arm, the ratio against its whole budget an upper bound.
+    slow = [curve([0.0, 0.1, 0.1, 0.2])]
+    s = speed_up(slow, worse)
+    assert s.better is None and s.bound == "<=" and s.ratios["steps"] == pytest.approx(1.0)
+    # Both there by the first milestone: no ratio at all.
+    assert speed_up(fast, [curve([0.3, 0.3, 0.3, 0.3])]).bound is None
+    assert reach(worse, 0.9) is None
+    with pytest.raises(StudyError, match="at least one run"):
+        reach([], 0.5)
+
+
 def test_missing_seed_is_refused_with_a_clear_message():
     with pytest.raises(StudyError, match=r"arm claim1/a: seed\(s\) 3 missing \(have 0, 1, 2, 4\)"):
         seeded_values("claim1/a", {0: 0.1, 1: 0.2, 2: 0.3, 4: 0.5}, [0, 1, 2, 3, 4])
@@ -409,6 +440,8 @@ def test_report_from_fixture_results(tmp_path):
     assert "Pending, no verdict yet: `claim4`, `claim2`" in text
     assert (tmp_path / "docs" / "reproduction" / "claim1.png").stat().st_size > 10_000
     assert "![claim1](reproduction/claim1.png)" in text
+    # sin/cos was at the angle's final success by its first milestone, the angle only at its last.
+    assert "| sin/cos - angle | 0.2" in text and ">= 4.0x steps" in text
 
 
 # ---------------------------------------------------------------------- end to end

@@ -26,6 +26,7 @@ from sacnav.study.stats import (
     paired_difference,
     read_curve,
     seeded_values,
+    speed_up,
     verdict,
     welch_difference,
 )
@@ -273,6 +274,37 @@ def _evaluation_table(result: ClaimResult) -> list[str]:
     return lines
 
 
+def _speed_table(result: ClaimResult) -> list[str]:
+    """For each contrast with a direction and every seed present: how much sooner the better arm
+    reached the worse arm's final success (the thesis's "faster"), at milestone resolution."""
+    c = result.claim
+    rows = []
+    for contrast in c.contrasts:
+        better, worse = (list(result.curves.get(arm, {}).values()) for arm in (contrast.better, contrast.worse))
+        if contrast.direction == "none" or len(better) < len(c.seeds) or len(worse) < len(c.seeds):
+            continue
+        s = speed_up(better, worse)
+
+        def when(r) -> str:
+            if r is None:
+                return "not by its budget"
+            return (f"{'by ' if r.at_first else ''}{r.steps:,.0f} steps, {r.episodes:,.0f} episodes, "
+                    f"{r.seconds:,.0f} s")
+
+        ratios = ("-" if s.bound is None else
+                  ", ".join(f"{'' if s.bound == '=' else s.bound + ' '}{s.ratios[a]:.1f}x {name}"
+                            for a, name in (("steps", "steps"), ("episodes", "episodes"), ("seconds", "time"))
+                            if a in s.ratios))
+        rows.append(f"| {contrast.label} | {s.level:.2f} | {when(s.better)} | {when(s.worse)} | {ratios} |")
+    if not rows:
+        return []
+    return ["", "How much sooner (descriptive, no interval): the first milestone at which each arm's success, "
+            "averaged over seeds, reached the worse arm's final success; \"by\" where that was the first milestone "
+            "(it may have been sooner, so the speed-up is a lower bound).", "",
+            "| contrast | level | better arm there at | worse arm there at | speed-up |",
+            "|---|---|---|---|---|", *rows]
+
+
 def _estimate(e: dict | None) -> str:
     if not e or not e.get("n"):
         return "-"
@@ -363,6 +395,8 @@ def render(results: Path, study: Study, figures: Path, report: Path) -> str:
             method = "-" if row.diff is None else row.diff.method
             lines.append(f"| {row.contrast.label} | {name} | {_fmt_diff(row.diff)} | {method} | **{row.verdict}** | "
                          f"{row.note} |")
+        if c.kind == "train":
+            lines += _speed_table(r)
     return "\n".join(lines) + "\n"
 
 

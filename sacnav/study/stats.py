@@ -169,3 +169,66 @@ def mean_band(values: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         return m, m, m
     half = stdtrit(len(v) - 1, 0.975) * v.std(axis=0, ddof=1) / math.sqrt(len(v))
     return m, m - half, m + half
+
+
+@dataclass
+class Reach:
+    """Where an arm's learning curve, averaged over seeds, first reaches a success level: the
+    milestone's env steps, training episodes and simulated seconds (each averaged over seeds)."""
+
+    steps: float
+    episodes: float
+    seconds: float
+    at_first: bool  # reached by the first milestone, so perhaps sooner: the figures are upper bounds
+
+    def axis(self, name: str) -> float:
+        return float(getattr(self, name))
+
+
+def reach(curves: Sequence[RunCurve], level: float) -> Reach | None:
+    """The first milestone at which the mean success over ``curves`` is at least ``level``
+    (within 1e-9), or None if it never is. Milestones are far apart (a quarter of the budget in
+    the thesis study): the answer is only as fine as they are."""
+    if not curves:
+        raise StudyError("reach needs at least one run")
+    success = np.mean([c.success for c in curves], axis=0)
+    hits = np.flatnonzero(success >= level - 1e-9)
+    if not len(hits):
+        return None
+    k = int(hits[0])
+    return Reach(float(np.mean([c.milestones[k] for c in curves])), float(np.mean([c.episodes[k] for c in curves])),
+                 float(np.mean([c.seconds[k] for c in curves])), k == 0)
+
+
+@dataclass
+class SpeedUp:
+    """How many times sooner ``better`` reached ``worse``'s final success than ``worse`` did, per
+    axis (env steps, episodes, simulated seconds). ``bound``: "=" at milestone resolution, ">="
+    where ``better`` was there by its first milestone, "<=" where it never got there (then against
+    its whole budget), None where both were there by their first milestone (no ratio)."""
+
+    level: float  # the worse arm's final success, averaged over seeds
+    better: Reach | None
+    worse: Reach
+    ratios: dict[str, float]
+    bound: str | None
+
+
+def speed_up(better: Sequence[RunCurve], worse: Sequence[RunCurve]) -> SpeedUp:
+    """Time to the worse arm's final mean success, worse arm over better arm."""
+    level = float(np.mean([c.final for c in worse]))
+    w = reach(worse, level)
+    assert w is not None  # its last milestone is at the level by construction
+    b = reach(better, level)
+    axes = ("steps", "episodes", "seconds")
+    if b is None:  # never there: it would have needed more than its whole budget
+        ends = Reach(*(float(np.mean([getattr(c, a if a != "steps" else "milestones")[-1] for c in better]))
+                       for a in axes), at_first=False)
+        return SpeedUp(level, None, w, _ratios(w, ends), "<=")
+    if b.at_first and w.at_first:
+        return SpeedUp(level, b, w, {}, None)
+    return SpeedUp(level, b, w, _ratios(w, b), ">=" if b.at_first else "=")
+
+
+def _ratios(num: Reach, den: Reach) -> dict[str, float]:
+    return {a: num.axis(a) / den.axis(a) for a in ("steps", "episodes", "seconds") if den.axis(a) > 0}
