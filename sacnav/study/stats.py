@@ -220,10 +220,10 @@ def speed_up(better: Sequence[RunCurve], worse: Sequence[RunCurve]) -> SpeedUp:
     w = reach(worse, level)
     assert w is not None  # its last milestone is at the level by construction
     b = reach(better, level)
-    axes = ("steps", "episodes", "seconds")
     if b is None:  # never there: it would have needed more than its whole budget
-        ends = Reach(*(float(np.mean([getattr(c, a if a != "steps" else "milestones")[-1] for c in better]))
-                       for a in axes), at_first=False)
+        ends = Reach(float(np.mean([c.milestones[-1] for c in better])),
+                     float(np.mean([c.episodes[-1] for c in better])),
+                     float(np.mean([c.seconds[-1] for c in better])), at_first=False)
         return SpeedUp(level, None, w, _ratios(w, ends), "<=")
     if b.at_first and w.at_first:
         return SpeedUp(level, b, w, {}, None)
