@@ -3,12 +3,14 @@
 # navigation benchmark (sac and sac_astar against dwa_astar and pure_pursuit_astar, same episodes).
 #   python -m sacnav.study navigator --dry-run
 #   python -m sacnav.study navigator --claims collision_discounted,bench_collision_discounted
-# The baseline arm is the thesis study's (results/thesis/claim3/action_freq_5hz, seeds 0-2): it is
+# The baseline arm is the thesis study's (results/thesis/claim3/action_freq_5hz): it is
 # read, never trained here. Budgets: the thesis's 80,000 steps, fixed before any result.
 name: navigator
 report: docs/navigator.md   # written by every run of the study and by --report-only
 title: "The learned navigator: each lever against the thesis policy"
-seeds: [0, 1, 2]
+# Training levers run seeds 0-2 (each claim says so); the thesis's own policies exist for seeds
+# 0-4 (results/thesis), so their benchmark claims at the best deployment settings use all five.
+seeds: [0, 1, 2, 3, 4]
 eval:
   episodes: 100
   seed: 1000000
@@ -28,6 +30,7 @@ templates:
   two_rooms_bench:
     thesis: sac_astar at or above dwa_astar (the target)
     kind: evaluate
+    seeds: [0, 1, 2]
     controllers: [sac, sac_astar]
     scenarios: [long_range, standard, same_room]
     contrasts:
@@ -35,6 +38,7 @@ templates:
   restaurant_bench:
     thesis: sac_astar ahead of dwa_astar in success and in pedestrian collisions (the target)
     kind: evaluate
+    seeds: [0, 1, 2]
     controllers: [sac, sac_astar]
     scenarios: [standard]
     contrasts:
@@ -46,6 +50,7 @@ claims:
     thesis: ours (the collision penalty consistent with the discount; docs/training.md)
     world: two_rooms, 5 Hz
     budget: 80000
+    seeds: [0, 1, 2]
     milestones: 4
     arms: [thesis:claim3/action_freq_5hz, nav_collision_discounted]
     contrasts:
@@ -55,6 +60,7 @@ claims:
     thesis: ours (train on what it is deployed on)
     world: two_rooms, 5 Hz
     budget: 80000
+    seeds: [0, 1, 2]
     milestones: 4
     arms: [thesis:claim3/action_freq_5hz, nav_goal_4m]
     contrasts:
@@ -64,6 +70,7 @@ claims:
     thesis: ours (true-map A* via-points as the training goals)
     world: two_rooms, 5 Hz
     budget: 80000
+    seeds: [0, 1, 2]
     milestones: 4
     arms: [thesis:claim3/action_freq_5hz, nav_planner_in_loop]
     contrasts:
@@ -75,6 +82,7 @@ claims:
       crash: 0.58 collisions alone and 19 of 20 under sac_astar on long-range episodes)
     world: two_rooms, 5 Hz
     budget: 80000
+    seeds: [0, 1, 2]
     milestones: 4
     arms: [thesis:claim3/action_freq_5hz, nav_planner_in_loop_path]
     contrasts:
@@ -86,6 +94,7 @@ claims:
       that spacing, rewarded on the distance left along the plan)
     world: two_rooms, 5 Hz
     budget: 80000
+    seeds: [0, 1, 2]
     milestones: 4
     arms: [thesis:claim3/action_freq_5hz, nav_planner_in_loop_path_1m]
     contrasts:
@@ -97,6 +106,7 @@ claims:
       pays distance_weight * spacing / (1 - gamma) = 200, neither the terminal reward nor nothing)
     world: two_rooms, 5 Hz
     budget: 80000
+    seeds: [0, 1, 2]
     milestones: 4
     arms: [thesis:claim3/action_freq_5hz, nav_planner_in_loop_1m]
     contrasts:
@@ -106,6 +116,7 @@ claims:
     thesis: ours (eq. 4.8 leaves flipping the wheel speeds free; conf/reward/eq4_8_smooth.yaml)
     world: two_rooms, 5 Hz
     budget: 80000
+    seeds: [0, 1, 2]
     milestones: 4
     arms: [thesis:claim3/action_freq_5hz, nav_smooth]
     contrasts:
@@ -115,6 +126,7 @@ claims:
     thesis: ours (arena-rosnav's staged training; the evaluation measures the full task)
     world: two_rooms, 5 Hz
     budget: 80000
+    seeds: [0, 1, 2]
     milestones: 4
     arms: [thesis:claim3/action_freq_5hz, nav_curriculum]
     contrasts:
@@ -124,6 +136,7 @@ claims:
     thesis: ours (a Jackal benchmark found stacking hurt a static-world MLP)
     world: two_rooms, 5 Hz
     budget: 80000
+    seeds: [0, 1, 2]
     milestones: 4
     arms: [thesis:claim3/action_freq_5hz, nav_frame_stack1]
     contrasts:
@@ -133,6 +146,7 @@ claims:
     thesis: ours (goal and bins in lidar ranges, wheel speeds in limits)
     world: two_rooms, 5 Hz
     budget: 80000
+    seeds: [0, 1, 2]
     milestones: 4
     arms: [thesis:claim3/action_freq_5hz, nav_obs_scaled]
     contrasts:
@@ -199,6 +213,7 @@ claims:
     overrides: [env=two_rooms, episodes=100, navigator.via_spacing=1.0]
   bench_thesis_via05:
     template: two_rooms_bench
+    seeds: [0, 1, 2, 3, 4]  # the thesis policies of all five seeds
     title: the thesis's policy with via-points 0.5 m apart, reached at 0.25 m
     world: two_rooms, via-points 0.5 m apart
     policies: thesis:claim3/action_freq_5hz
@@ -258,6 +273,7 @@ claims:
     thesis: ours (the thesis trained among random walkers only; both policies are judged on both kinds of people by the benches below)
     world: restaurant, 5 Hz
     budget: 56000
+    seeds: [0, 1, 2]
     milestones: 4
     arms: [thesis:claim4/transfer_from_5hz, nav_restaurant_social]
     starts_from: {nav_restaurant_social: thesis:claim3/action_freq_5hz}
@@ -298,6 +314,7 @@ claims:
   # reached at 0.25 m), in the restaurant; own references, run under the same overrides.
   bench_restaurant_thesis_via05:
     template: restaurant_bench
+    seeds: [0, 1, 2, 3, 4]  # the thesis policies of all five seeds
     title: the thesis's restaurant policy among random-walk people, via-points 0.5 m apart
     world: restaurant, random-walk people, via-points 0.5 m apart
     policies: thesis:claim4/transfer_from_5hz
@@ -305,6 +322,7 @@ claims:
     overrides: [env=restaurant, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
   bench_restaurant_thesis_sf_via05:
     template: restaurant_bench
+    seeds: [0, 1, 2, 3, 4]  # the thesis policies of all five seeds
     title: the thesis's restaurant policy among social-force people, via-points 0.5 m apart
     world: restaurant, social-force people, via-points 0.5 m apart
     policies: thesis:claim4/transfer_from_5hz
