@@ -233,26 +233,28 @@ class _Wheels:
         return self.wheels
 
 
-@pytest.mark.parametrize("robot_drives", [True, False])
-def test_a_pedestrian_collision_is_active_only_when_the_robot_moves_into_the_person(robot_drives):
-    """The robot drives at a person standing 0.5 m ahead (active), or stands still while the person
-    walks straight at it (not active): both end in a pedestrian collision."""
+@pytest.mark.parametrize(("wheels", "walk", "active"), [
+    (5.0, 0.0, True),  # the robot drives at a person standing 0.5 m ahead
+    (0.0, -0.8, False),  # the robot stands still and the person walks straight at it
+    (5.0, -0.8, True),  # both close in: the robot's doing too, though the person pushes it back
+    (-5.0, -0.8, False),  # the robot backs away from a person walking at it faster
+])
+def test_a_pedestrian_collision_is_active_only_when_the_robot_drives_into_the_person(wheels, walk, active):
+    """Each ends in a pedestrian collision; only those the robot drove into are active."""
     env = SkidSteerNavEnv(world="empty", pedestrians={"count": 1}, action={"mode": "decoupled"})
     spec = EpisodeSpec(0, seed=0, options={"start": (2.0, 4.0, 0.0), "goal": (6.0, 1.0)})
 
     def place_person(env, _controller):
         if env.steps == 0:
             env.crowd.position[:] = [[2.0 + 0.133 + 0.5 + env.config.pedestrians.radius, 4.0]]
-            walk = -0.8 * (not robot_drives)  # m/s along x, towards the robot
 
-            def update(_rng, dt, _robot_position):
+            def update(_rng, dt, _robot_position):  # walk m/s along x
                 env.crowd._move(env.crowd.position + [walk * dt, 0.0], dt)
 
             env.crowd.update = update
             env.physics.set_pedestrians(env.crowd.position, np.zeros((1, 2)))
 
-    controller = _Wheels([5.0, 5.0] if robot_drives else [0.0, 0.0])
-    record = run_episode(env, controller, spec, "standard", 5.0, on_step=place_person).record
+    record = run_episode(env, _Wheels([wheels, wheels]), spec, "standard", 5.0, on_step=place_person).record
     assert record.outcome == "collision_pedestrian"
-    assert record.active_pedestrian_collision is robot_drives
-    assert record.pedestrian_contacts_active == int(robot_drives)
+    assert record.active_pedestrian_collision is active
+    assert record.pedestrian_contacts_active == int(active)

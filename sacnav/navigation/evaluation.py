@@ -114,12 +114,19 @@ def run_episode(env, controller: Controller, spec: EpisodeSpec, scenario: str, r
             state = NavState(info["robot_pose"], zero, zero, env.ranges.copy(), info["goal"], 0.0)
             controller.reset(state)
         else:
+            v, omega = body_velocity(wheels[0], wheels[1], robot)
             if info["collision_with"] == "pedestrian":
                 assert state is not None
-                # The robot's own share of the approach: its last step, the people held where they are now.
-                closing = env.min_pedestrian_distance(state.pose) - env.min_pedestrian_distance(info["robot_pose"])
+                # The robot's own share of the approach: the motion it commanded over the step (not
+                # the pose it ended in, which a person walking into it pushes back), the people
+                # held where they are at contact.
+                dt = 1.0 / env.config.control_hz
+                x, y, heading = state.pose
+                mid = heading + 0.5 * float(omega) * dt
+                driven = np.array([x + float(v) * dt * np.cos(mid), y + float(v) * dt * np.sin(mid),
+                                   heading + float(omega) * dt])
+                closing = env.min_pedestrian_distance(state.pose) - env.min_pedestrian_distance(driven)
                 active_contacts += closing > ACTIVE_CLOSING
-            v, omega = body_velocity(wheels[0], wheels[1], robot)
             state = NavState(info["robot_pose"], np.asarray(wheels, np.float64), np.array([v, omega]),
                              env.ranges.copy(), info["goal"], info["time"])
             discomfort += info["min_pedestrian_distance"] < DISCOMFORT_DISTANCE

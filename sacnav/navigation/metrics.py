@@ -22,10 +22,11 @@ intervals and means with Student-t intervals:
 - ``spl``: success weighted by path length (Anderson et al., 2018),
   ``S_i * L_i / max(P_i, L_i)`` with ``L_i`` the reference length (A* on the true map inflated
   by the robot's radius) and ``P_i`` the travelled length;
-- ``collision_pedestrian_active_rate``: the pedestrian collisions in which the robot's own motion
-  over its last control step brought its chassis closer to the nearest person (that person held
-  where it was at contact) by more than ``ACTIVE_CLOSING`` = 1 mm; the rest are people walking
-  into a robot that stood still or was backing away (random walkers do not avoid the robot);
+- ``collision_pedestrian_active_rate``: the pedestrian collisions in which the robot drove into
+  the person: the motion it commanded over its last control step (from the pose before it, the
+  people held where they were at contact) brings its chassis more than ``ACTIVE_CLOSING`` = 1 mm
+  closer to the nearest person; the rest are people walking into a robot that stood still, drove
+  past them or backed away (random walkers do not avoid the robot);
 - ``min_pedestrian_distance`` (m, the closest approach of the chassis to a person's edge over
   the episode; episodes without people are left out) and ``discomfort_frequency`` (share of an
   episode's steps closer than ``DISCOMFORT_DISTANCE`` = 0.25 m to a person, as in CrowdNav);
@@ -49,7 +50,7 @@ from sacnav.envs.rollout import OUTCOMES
 
 LATER_FIELDS = ("contact_steps", "plan_failures", "plan_retries", "pedestrian_contacts_active")
 DISCOMFORT_DISTANCE = 0.25  # m
-ACTIVE_CLOSING = 1e-3  # m: the robot's own approach over a step that makes a contact with a person its doing
+ACTIVE_CLOSING = 1e-3  # m: the commanded approach over a step that makes a contact with a person the robot's doing
 Z95 = 1.959963984540054
 
 
