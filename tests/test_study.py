@@ -189,15 +189,15 @@ def test_claim_template_fills_keys_the_claim_leaves_out(tmp_path):
     shutil.copytree(CONF / "arm", conf / "arm")
     (conf / "study").mkdir()
     text = (CONF / "study" / "navigator.yaml").read_text()
-    own = text.replace("  bench_obs_scaled:\n    template: two_rooms_bench\n",
-                       "  bench_obs_scaled:\n    template: two_rooms_bench\n    controllers: [sac_astar]\n")
+    own = text.replace("  bench_obs_scaled_via05:\n    template: two_rooms_bench_via05\n",
+                       "  bench_obs_scaled_via05:\n    template: two_rooms_bench_via05\n    controllers: [sac_astar]\n")
     assert own != text
     (conf / "study" / "navigator.yaml").write_text(own)
-    assert load_study("navigator", conf=conf).claims["bench_obs_scaled"].controllers == ["sac_astar"]
+    assert load_study("navigator", conf=conf).claims["bench_obs_scaled_via05"].controllers == ["sac_astar"]
     (conf / "study" / "navigator.yaml").write_text(text.replace("    template: two_rooms_bench\n",
                                                                 "    template: two_room_bench\n", 1))
     with pytest.raises(ConfigError, match=r"template 'two_room_bench' is not in templates \(restaurant_bench, "
-                                          r"two_rooms_bench\)"):
+                                          r"two_rooms_bench, two_rooms_bench_via05\)"):
         load_study("navigator", conf=conf)
 
 

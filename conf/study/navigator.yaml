@@ -19,11 +19,11 @@ eval:
 # answers the likeliest first.
 order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_loop_path_1m, planner_in_loop_1m, smooth, collision_discounted, curriculum, frame_stack1, obs_scaled,
         bench_thesis, bench_planner_in_loop, bench_planner_in_loop_path, bench_thesis_via1m, bench_thesis_via05, bench_goal_4m_via1m,
-        bench_planner_in_loop_path_via1m, bench_planner_in_loop_path_1m, bench_planner_in_loop_1m, bench_smooth, bench_goal_4m, bench_collision_discounted, bench_curriculum,
-        bench_frame_stack1, bench_obs_scaled, restaurant_social,
+        bench_planner_in_loop_path_via1m, bench_planner_in_loop_path_1m, bench_planner_in_loop_1m, bench_smooth_via05, bench_goal_4m, bench_collision_discounted, bench_curriculum_via05,
+        bench_frame_stack1_via05, bench_obs_scaled_via05, restaurant_social,
         bench_restaurant_thesis, bench_restaurant_thesis_sf, bench_restaurant_social, bench_restaurant_social_sf,
         bench_restaurant_thesis_via05, bench_restaurant_thesis_sf_via05, bench_planner_in_loop_1m_via05,
-        bench_budget_500k_via05]
+        bench_collision_discounted_via05, bench_goal_4m_via05, bench_budget_500k_via05]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -33,6 +33,19 @@ templates:
     seeds: [0, 1, 2]
     controllers: [sac, sac_astar]
     scenarios: [long_range, standard, same_room]
+    contrasts:
+      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar, metrics: [success_rate, collision_rate]}
+  # The deployment setting that did most for the thesis policy (docs/benchmarks.md): levers are
+  # benchmarked there, against the references of bench_thesis_via05.
+  two_rooms_bench_via05:
+    thesis: sac_astar at or above dwa_astar (the target)
+    kind: evaluate
+    seeds: [0, 1, 2]
+    controllers: [sac, sac_astar]
+    scenarios: [long_range, standard, same_room]
+    world: two_rooms, via-points 0.5 m apart
+    references_from: bench_thesis_via05
+    overrides: [env=two_rooms, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
     contrasts:
       - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar, metrics: [success_rate, collision_rate]}
   restaurant_bench:
@@ -183,13 +196,10 @@ claims:
     policies: planner_in_loop_path/nav_planner_in_loop_path
     references_from: bench_thesis
     overrides: [env=two_rooms, episodes=100]
-  bench_smooth:
-    template: two_rooms_bench
-    title: the smooth policy on the navigation benchmark
-    world: two_rooms
+  bench_smooth_via05:
+    template: two_rooms_bench_via05
+    title: the smooth policy with via-points 0.5 m apart, reached at 0.25 m
     policies: smooth/nav_smooth
-    references_from: bench_thesis
-    overrides: [env=two_rooms, episodes=100]
   bench_goal_4m:
     template: two_rooms_bench
     title: the goal_4m policy on the navigation benchmark
@@ -247,27 +257,18 @@ claims:
     policies: planner_in_loop_1m/nav_planner_in_loop_1m
     references_from: bench_thesis_via1m
     overrides: [env=two_rooms, episodes=100, navigator.via_spacing=1.0]
-  bench_curriculum:
-    template: two_rooms_bench
-    title: the curriculum policy on the navigation benchmark
-    world: two_rooms
+  bench_curriculum_via05:
+    template: two_rooms_bench_via05
+    title: the curriculum policy with via-points 0.5 m apart, reached at 0.25 m
     policies: curriculum/nav_curriculum
-    references_from: bench_thesis
-    overrides: [env=two_rooms, episodes=100]
-  bench_frame_stack1:
-    template: two_rooms_bench
-    title: the frame_stack1 policy on the navigation benchmark
-    world: two_rooms
+  bench_frame_stack1_via05:
+    template: two_rooms_bench_via05
+    title: the frame_stack1 policy with via-points 0.5 m apart, reached at 0.25 m
     policies: frame_stack1/nav_frame_stack1
-    references_from: bench_thesis
-    overrides: [env=two_rooms, episodes=100]
-  bench_obs_scaled:
-    template: two_rooms_bench
-    title: the obs_scaled policy on the navigation benchmark
-    world: two_rooms
+  bench_obs_scaled_via05:
+    template: two_rooms_bench_via05
+    title: the obs_scaled policy with via-points 0.5 m apart, reached at 0.25 m
     policies: obs_scaled/nav_obs_scaled
-    references_from: bench_thesis
-    overrides: [env=two_rooms, episodes=100]
   restaurant_social:
     title: the restaurant trained among social-force people
     thesis: ours (the thesis trained among random walkers only; both policies are judged on both kinds of people by the benches below)
@@ -318,6 +319,11 @@ claims:
     title: the thesis's restaurant policy among random-walk people, via-points 0.5 m apart
     world: restaurant, random-walk people, via-points 0.5 m apart
     policies: thesis:claim4/transfer_from_5hz
+    # The template's contrast plus the pedestrian collisions the robot drove into (a metric since
+    # 2026-12-17; these claims were evaluated again with it, same outcomes).
+    contrasts:
+      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar,
+         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
     references: [dwa_astar, pure_pursuit_astar]
     overrides: [env=restaurant, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
   bench_restaurant_thesis_sf_via05:
@@ -326,21 +332,28 @@ claims:
     title: the thesis's restaurant policy among social-force people, via-points 0.5 m apart
     world: restaurant, social-force people, via-points 0.5 m apart
     policies: thesis:claim4/transfer_from_5hz
+    # The template's contrast plus the pedestrian collisions the robot drove into (a metric since
+    # 2026-12-17; these claims were evaluated again with it, same outcomes).
+    contrasts:
+      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar,
+         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
     references: [dwa_astar, pure_pursuit_astar]
     overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100, navigator.via_spacing=0.5,
                 navigator.reach_radius=0.25]
   bench_planner_in_loop_1m_via05:
-    template: two_rooms_bench
+    template: two_rooms_bench_via05
     title: the planner_in_loop_1m policy with via-points 0.5 m apart, reached at 0.25 m
-    world: two_rooms, via-points 0.5 m apart
     policies: planner_in_loop_1m/nav_planner_in_loop_1m
-    references_from: bench_thesis_via05
-    overrides: [env=two_rooms, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
+  bench_collision_discounted_via05:
+    template: two_rooms_bench_via05
+    title: the collision_discounted policy with via-points 0.5 m apart, reached at 0.25 m
+    policies: collision_discounted/nav_collision_discounted
+  bench_goal_4m_via05:
+    template: two_rooms_bench_via05
+    title: the goal_4m policy with via-points 0.5 m apart, reached at 0.25 m
+    policies: goal_4m/nav_goal_4m
   bench_budget_500k_via05:
-    template: two_rooms_bench
+    template: two_rooms_bench_via05
     title: the thesis configuration trained to 500,000 steps, via-points 0.5 m apart, reached at 0.25 m
-    world: two_rooms, via-points 0.5 m apart
     policies: budget_500k/action_freq_5hz
     seeds: [0]  # one policy: McNemar against dwa_astar per episode, no interval across seeds
-    references_from: bench_thesis_via05
-    overrides: [env=two_rooms, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25]

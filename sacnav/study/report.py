@@ -243,12 +243,12 @@ def _arm_table(result: ClaimResult) -> list[str]:
 # the world has people.
 EVAL_COLUMNS = {"success_rate": "success", "collision_rate": "collision", "timeout_rate": "timeout", "spl": "SPL"}
 PEDESTRIAN_COLUMNS = {"collision_pedestrian_rate": "pedestrian collision",
-                      "collision_pedestrian_active_rate": "of which the robot moved in",
+                      "collision_pedestrian_active_rate": "of which driven into",
                       "discomfort_frequency": "discomfort",
                       "min_pedestrian_distance": "min. distance to people (m)"}
 EVAL_NAMES = {"success_rate": "success", "collision_rate": "collisions", "collision_static_rate": "static collisions",
               "collision_pedestrian_rate": "pedestrian collisions",
-              "collision_pedestrian_active_rate": "pedestrian collisions the robot moved into",
+              "collision_pedestrian_active_rate": "pedestrian collisions driven into",
               "timeout_rate": "timeouts", "spl": "SPL",
               "discomfort_frequency": "discomfort"}
 
