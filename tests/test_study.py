@@ -352,7 +352,7 @@ def test_a_claim_with_its_own_seeds_runs_and_judges_only_those(tmp_path, capsys)
 
     study = load_study("navigator")
     claim = study.claims["budget_500k"]
-    assert claim.seeds == [0] and study.claims["goal_4m"].seeds == [0, 1, 2] and study.seeds == [0, 1, 2, 3, 4]
+    assert claim.seeds == [0] and study.claims["smooth"].seeds == [0, 1, 2] and study.seeds == [0, 1, 2, 3, 4]
     assert study.claims["bench_thesis_via05"].seeds == study.seeds  # the thesis policies of every seed
     assert study_main(["navigator", "--claims", "budget_500k", "--results", str(tmp_path), "--dry-run"]) == 0
     out = capsys.readouterr().out

@@ -73,7 +73,10 @@ claims:
     thesis: ours (train on what it is deployed on)
     world: two_rooms, 5 Hz
     budget: 80000
-    seeds: [0, 1, 2]
+    # Seeds 3-4 added on 2026-12-17, after seeds 0-2 gave the most even benchmark at 0.5 m
+    # via-points (bench_goal_4m_via05): they test that out of sample. The verdicts over all five
+    # still include the three that prompted them; read seeds 3-4 on their own as well.
+    seeds: [0, 1, 2, 3, 4]
     milestones: 4
     arms: [thesis:claim3/action_freq_5hz, nav_goal_4m]
     contrasts:
@@ -352,6 +355,7 @@ claims:
     template: two_rooms_bench_via05
     title: the goal_4m policy with via-points 0.5 m apart, reached at 0.25 m
     policies: goal_4m/nav_goal_4m
+    seeds: [0, 1, 2, 3, 4]  # as goal_4m
   bench_budget_500k_via05:
     template: two_rooms_bench_via05
     title: the thesis configuration trained to 500,000 steps, via-points 0.5 m apart, reached at 0.25 m
