@@ -249,7 +249,7 @@ def test_a_pedestrian_collision_is_active_only_when_the_robot_drives_into_the_pe
             env.crowd.position[:] = [[2.0 + 0.133 + 0.5 + env.config.pedestrians.radius, 4.0]]
 
             def update(_rng, dt, _robot_position):  # walk m/s along x
-                env.crowd._move(env.crowd.position + [walk * dt, 0.0], dt)
+                env.crowd._move(env.crowd.position + np.array([walk * dt, 0.0]), dt)
 
             env.crowd.update = update
             env.physics.set_pedestrians(env.crowd.position, np.zeros((1, 2)))
