@@ -101,6 +101,9 @@ def test_speed_up_to_the_worse_arms_final_success_at_milestone_resolution():
     slow = [curve([0.0, 0.1, 0.1, 0.2])]
     s = speed_up(slow, worse)
     assert s.better is None and s.bound == "<=" and s.ratios["steps"] == pytest.approx(1.0)
+    # The worse arm there by its first milestone and the better one later: an upper bound.
+    s = speed_up(better, [curve([0.3, 0.3, 0.3, 0.3])])
+    assert s.bound == "<=" and s.ratios["steps"] == pytest.approx(0.5)
     # Both there by the first milestone: no ratio at all.
     assert speed_up(fast, [curve([0.3, 0.3, 0.3, 0.3])]).bound is None
     assert reach(worse, 0.9) is None

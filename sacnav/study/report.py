@@ -20,6 +20,7 @@ from sacnav.study.runs import run_status
 from sacnav.study.spec import EVAL_METRICS, Claim, Contrast, Study
 from sacnav.study.stats import (
     Difference,
+    Reach,
     RunCurve,
     StudyError,
     mean_band,
@@ -274,6 +275,12 @@ def _evaluation_table(result: ClaimResult) -> list[str]:
     return lines
 
 
+def _when(r: Reach | None) -> str:
+    if r is None:
+        return "not by its budget"
+    return f"{'by ' if r.at_first else ''}{r.steps:,.0f} steps, {r.episodes:,.0f} episodes, {r.seconds:,.0f} s"
+
+
 def _speed_table(result: ClaimResult) -> list[str]:
     """For each contrast with a direction and every seed present: how much sooner the better arm
     reached the worse arm's final success (the thesis's "faster"), at milestone resolution."""
@@ -284,23 +291,17 @@ def _speed_table(result: ClaimResult) -> list[str]:
         if contrast.direction == "none" or len(better) < len(c.seeds) or len(worse) < len(c.seeds):
             continue
         s = speed_up(better, worse)
-
-        def when(r) -> str:
-            if r is None:
-                return "not by its budget"
-            return (f"{'by ' if r.at_first else ''}{r.steps:,.0f} steps, {r.episodes:,.0f} episodes, "
-                    f"{r.seconds:,.0f} s")
-
         ratios = ("-" if s.bound is None else
                   ", ".join(f"{'' if s.bound == '=' else s.bound + ' '}{s.ratios[a]:.1f}x {name}"
                             for a, name in (("steps", "steps"), ("episodes", "episodes"), ("seconds", "time"))
                             if a in s.ratios))
-        rows.append(f"| {contrast.label} | {s.level:.2f} | {when(s.better)} | {when(s.worse)} | {ratios} |")
+        rows.append(f"| {contrast.label} | {s.level:.2f} | {_when(s.better)} | {_when(s.worse)} | {ratios} |")
     if not rows:
         return []
     return ["", "How much sooner (descriptive, no interval): the first milestone at which each arm's success, "
             "averaged over seeds, reached the worse arm's final success; \"by\" where that was the first milestone "
-            "(it may have been sooner, so the speed-up is a lower bound).", "",
+            "(it may have been sooner: the better arm's gives a lower bound on the speed-up, the worse arm's an upper "
+            "one), and against the whole budget where the better arm never got there (an upper bound).", "",
             "| contrast | level | better arm there at | worse arm there at | speed-up |",
             "|---|---|---|---|---|", *rows]
 

@@ -204,8 +204,9 @@ def reach(curves: Sequence[RunCurve], level: float) -> Reach | None:
 class SpeedUp:
     """How many times sooner ``better`` reached ``worse``'s final success than ``worse`` did, per
     axis (env steps, episodes, simulated seconds). ``bound``: "=" at milestone resolution, ">="
-    where ``better`` was there by its first milestone, "<=" where it never got there (then against
-    its whole budget), None where both were there by their first milestone (no ratio)."""
+    where ``better`` was there by its first milestone, "<=" where ``worse`` was and ``better`` was
+    not, or where ``better`` never got there (then against its whole budget), None where both were
+    there by their first milestone (no ratio)."""
 
     level: float  # the worse arm's final success, averaged over seeds
     better: Reach | None
@@ -227,7 +228,8 @@ def speed_up(better: Sequence[RunCurve], worse: Sequence[RunCurve]) -> SpeedUp:
         return SpeedUp(level, None, w, _ratios(w, ends), "<=")
     if b.at_first and w.at_first:
         return SpeedUp(level, b, w, {}, None)
-    return SpeedUp(level, b, w, _ratios(w, b), ">=" if b.at_first else "=")
+    # Reached by the first milestone means perhaps sooner: a bound on that side of the ratio.
+    return SpeedUp(level, b, w, _ratios(w, b), ">=" if b.at_first else "<=" if w.at_first else "=")
 
 
 def _ratios(num: Reach, den: Reach) -> dict[str, float]:
