@@ -202,6 +202,16 @@ def test_claim_template_fills_keys_the_claim_leaves_out(tmp_path):
     with pytest.raises(ConfigError, match=r"template 'two_room_bench' is not in templates \(restaurant_bench, "
                                           r"two_rooms_bench, two_rooms_bench_via05\)"):
         load_study("navigator", conf=conf)
+    # A template may name another: the 0.5 m bench takes the two_rooms bench's keys and adds its own.
+    via05 = load_study("navigator").claims["bench_smooth_via05"]
+    assert via05.controllers == ["sac", "sac_astar"] and via05.references_from == "bench_thesis_via05"
+    assert "navigator.via_spacing=0.5" in via05.overrides and via05.seeds == [0, 1, 2]
+    looped = text.replace("  two_rooms_bench:\n", "  two_rooms_bench:\n    template: two_rooms_bench_via05\n", 1)
+    assert looped != text
+    (conf / "study" / "navigator.yaml").write_text(looped)
+    with pytest.raises(ConfigError, match=r"claims.bench_thesis: templates name each other in a loop "
+                                          r"\(two_rooms_bench -> two_rooms_bench_via05 -> two_rooms_bench\)"):
+        load_study("navigator", conf=conf)
 
 
 THESIS_ARMS = [a for c in load_study("thesis").claims.values() for a in c.own_arms]

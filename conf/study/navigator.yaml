@@ -38,16 +38,10 @@ templates:
   # The deployment setting that did most for the thesis policy (docs/benchmarks.md): levers are
   # benchmarked there, against the references of bench_thesis_via05.
   two_rooms_bench_via05:
-    thesis: sac_astar at or above dwa_astar (the target)
-    kind: evaluate
-    seeds: [0, 1, 2]
-    controllers: [sac, sac_astar]
-    scenarios: [long_range, standard, same_room]
+    template: two_rooms_bench
     world: two_rooms, via-points 0.5 m apart
     references_from: bench_thesis_via05
     overrides: [env=two_rooms, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
-    contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar, metrics: [success_rate, collision_rate]}
   restaurant_bench:
     thesis: sac_astar ahead of dwa_astar in success and in pedestrian collisions (the target)
     kind: evaluate

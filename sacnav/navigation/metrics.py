@@ -31,7 +31,7 @@ intervals and means with Student-t intervals:
   the episode; episodes without people are left out) and ``discomfort_frequency`` (share of an
   episode's steps closer than ``DISCOMFORT_DISTANCE`` = 0.25 m to a person, as in CrowdNav);
 - ``contact_steps``, ``pedestrian_contacts_active``, ``plan_failures`` and ``plan_retries``:
-  per-episode means of the steps with contact, of those with a person the robot moved towards,
+  per-episode means of the steps with contact, of those with a person the robot drove towards,
   of the A* calls that found no path, and of the calls made to retry after one (see
   :class:`~sacnav.navigation.navigator.ViaPointNavigator`).
 """
@@ -77,7 +77,7 @@ class EpisodeRecord:
     contact_steps: int = 0  # steps with contact (only the last one where contact ends episodes)
     plan_failures: int = 0  # global plans that found no path
     plan_retries: int = 0  # global plans made to retry after a failed one
-    pedestrian_contacts_active: int = 0  # steps touching a person that the robot's own motion closed in on
+    pedestrian_contacts_active: int = 0  # steps touching a person that the robot's commanded motion closed in on
 
     @property
     def active_pedestrian_collision(self) -> bool:

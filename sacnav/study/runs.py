@@ -199,11 +199,6 @@ def estimated_run_seconds(results: Path, study: Study, claim: Claim, statuses: l
     return [rate * (claim.budget - min(s.last_eval_step, claim.budget)) for s in statuses if s.state != "complete"]
 
 
-def estimated_seconds(results: Path, study: Study, claim: Claim, statuses: list[RunStatus]) -> float:
-    """Compute the unfinished runs need (s), summed over runs: :func:`estimated_run_seconds`."""
-    return sum(estimated_run_seconds(results, study, claim, statuses))
-
-
 def makespan(seconds: Sequence[float], jobs: int) -> float:
     """Wall time (s) of runs taking ``seconds`` each with ``jobs`` side by side, each run started
     in the first free slot, longest first (one run takes its own time, however many jobs)."""

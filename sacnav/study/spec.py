@@ -105,6 +105,24 @@ def split_arm(arm: str, study: str) -> tuple[str, str]:
     return tuple(arm.split(":", 1)) if ":" in arm else (study, arm)  # type: ignore[return-value]
 
 
+def _with_template(c: dict[str, Any], templates: dict[str, Any], where: str) -> dict[str, Any]:
+    """A claim's keys over its ``template:``'s (a template may name one of its own): templates hold
+    what claims share (a bench's controllers, scenarios, contrasts); the more specific key wins."""
+    seen: list[str] = []
+    claim = where
+    while "template" in c:
+        name = c.pop("template")
+        if name not in templates:
+            raise ConfigError(f"{where}.template {name!r} is not in templates "
+                              f"({', '.join(sorted(templates)) or 'none defined'})")
+        if name in seen:
+            raise ConfigError(f"{claim}: templates name each other in a loop ({' -> '.join([*seen, name])})")
+        seen.append(name)
+        c = {**templates[name], **c}
+        where = f"templates.{name}"
+    return c
+
+
 def load_study(name: str, conf: Path = CONF) -> Study:
     """Read ``conf/study/<name>.yaml``; :class:`ConfigError` naming what is wrong."""
     from omegaconf import OmegaConf
@@ -117,15 +135,7 @@ def load_study(name: str, conf: Path = CONF) -> Study:
     templates: dict[str, Any] = raw.get("templates") or {}
     claims: dict[str, Claim] = {}
     for key, c in raw["claims"].items():
-        c = dict(c)
-        if "template" in c:
-            # A template holds the keys that claims share (a bench's controllers, scenarios,
-            # contrasts); the claim's own keys win.
-            name = c.pop("template")
-            if name not in templates:
-                raise ConfigError(f"{path}: claims.{key}.template {name!r} is not in templates "
-                                  f"({', '.join(sorted(templates)) or 'none defined'})")
-            c = {**templates[name], **c}
+        c = _with_template(dict(c), templates, f"{path}: claims.{key}")
         evaluation = c.get("kind", "train") == "evaluate"
         valid, default = (tuple(EVAL_METRICS), ("success_rate",)) if evaluation else (METRICS, ("final", "mean"))
         contrasts = []
