@@ -4,6 +4,7 @@ a report from fixture results, and a miniature study end to end through the jobl
 from __future__ import annotations
 
 import csv
+import dataclasses
 import json
 from pathlib import Path
 
@@ -260,13 +261,22 @@ def test_every_navigator_arm_composes_into_its_preset(arm):
 
     cfg, init = _compose(f"+arm=navigator/{arm}", "seed=2")
     preset, _ = _compose(f"+experiment={arm.split('/')[1]}", "seed=2")
-    assert init == (SWEEP_WEIGHTS if arm == "restaurant_social/nav_restaurant_social" else None)
+    # The restaurant levers start from the thesis's two_rooms weights, as its claim 4 does.
+    assert init == (SWEEP_WEIGHTS if arm.startswith("restaurant") else None)
     config = run_config_from_hydra(cfg)
     # The study's arm is the documented preset, nothing added.
     assert config == run_config_from_hydra(preset)
     assert config.env.world == ("restaurant" if arm.startswith("restaurant") else "two_rooms")
     if arm.startswith("restaurant"):
-        assert config.env.pedestrians.model == "social_force"
+        expected = "social_force" if arm.startswith("restaurant_social") else "random_walk"
+        assert config.env.pedestrians.model == expected
+    if arm == "restaurant_goal_4m/nav_restaurant_goal_4m":
+        # One factor changed from the thesis's transfer: the training goals.
+        thesis, _ = _compose("+arm=thesis/claim4/transfer_from_5hz", "seed=2")
+        transfer = run_config_from_hydra(thesis)
+        assert config.env.task.goal_distance == (1.0, 4.0) and transfer.env.task.goal_distance == (1.0, np.inf)
+        assert dataclasses.replace(config.env, task=transfer.env.task) == transfer.env
+        assert config.agent == transfer.agent and config.train.total_steps == transfer.train.total_steps
 
 
 # ---------------------------------------------------------------------- skip-completed logic

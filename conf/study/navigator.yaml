@@ -23,7 +23,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         bench_frame_stack1_via05, bench_obs_scaled_via05, restaurant_social,
         bench_restaurant_thesis, bench_restaurant_thesis_sf, bench_restaurant_social, bench_restaurant_social_sf,
         bench_restaurant_thesis_via05, bench_restaurant_thesis_sf_via05, bench_planner_in_loop_1m_via05,
-        bench_collision_discounted_via05, bench_goal_4m_via05, bench_budget_500k_via05]
+        bench_collision_discounted_via05, bench_goal_4m_via05, bench_budget_500k_via05,
+        restaurant_goal_4m, bench_restaurant_goal_4m_via05, bench_restaurant_goal_4m_sf_via05]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -278,6 +279,19 @@ claims:
     contrasts:
       # Each arm's held-out episodes have its own kind of people: no verdict from this one.
       - {better: nav_restaurant_social, worse: thesis:claim4/transfer_from_5hz, label: social-force - random-walk people, direction: none}
+  restaurant_goal_4m:
+    title: the restaurant trained on goals 1 to 4 m away, as the via-points
+    thesis: >-
+      ours (goal_4m gave the most even two_rooms benchmark at 0.5 m via-points; the same change to
+      the thesis's restaurant transfer, judged on the thesis's held-out restaurant episodes)
+    world: restaurant, 5 Hz
+    budget: 56000
+    seeds: [0, 1, 2]
+    milestones: 4
+    arms: [thesis:claim4/transfer_from_5hz, nav_restaurant_goal_4m]
+    starts_from: {nav_restaurant_goal_4m: thesis:claim3/action_freq_5hz}
+    contrasts:
+      - {better: nav_restaurant_goal_4m, worse: thesis:claim4/transfer_from_5hz, label: goals <= 4 m - anywhere}
   # The restaurant target: the thesis's restaurant policies (claim 4, transferred from 5 Hz) among
   # random-walk and social-force people, against the classic controllers on the same episodes.
   bench_restaurant_thesis:
@@ -355,3 +369,24 @@ claims:
     title: the thesis configuration trained to 500,000 steps, via-points 0.5 m apart, reached at 0.25 m
     policies: budget_500k/action_freq_5hz
     seeds: [0]  # one policy: McNemar against dwa_astar per episode, no interval across seeds
+  bench_restaurant_goal_4m_via05:
+    template: restaurant_bench
+    title: the restaurant_goal_4m policy among random-walk people, via-points 0.5 m apart
+    world: restaurant, random-walk people, via-points 0.5 m apart
+    policies: restaurant_goal_4m/nav_restaurant_goal_4m
+    contrasts:
+      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar,
+         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
+    references_from: bench_restaurant_thesis_via05
+    overrides: [env=restaurant, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
+  bench_restaurant_goal_4m_sf_via05:
+    template: restaurant_bench
+    title: the restaurant_goal_4m policy among social-force people, via-points 0.5 m apart
+    world: restaurant, social-force people, via-points 0.5 m apart
+    policies: restaurant_goal_4m/nav_restaurant_goal_4m
+    contrasts:
+      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar,
+         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
+    references_from: bench_restaurant_thesis_sf_via05
+    overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100, navigator.via_spacing=0.5,
+                navigator.reach_radius=0.25]
