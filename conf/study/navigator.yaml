@@ -24,7 +24,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         bench_restaurant_thesis, bench_restaurant_thesis_sf, bench_restaurant_social, bench_restaurant_social_sf,
         bench_restaurant_thesis_via05, bench_restaurant_thesis_sf_via05, bench_planner_in_loop_1m_via05,
         bench_collision_discounted_via05, bench_goal_4m_via05, bench_budget_500k_via05,
-        restaurant_goal_4m, bench_restaurant_goal_4m_via05, bench_restaurant_goal_4m_sf_via05]
+        restaurant_goal_4m, bench_restaurant_goal_4m_via05, bench_restaurant_goal_4m_sf_via05,
+        bench_thesis_shield_via05, bench_restaurant_thesis_shield_via05, bench_restaurant_thesis_shield_sf_via05]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -282,8 +283,9 @@ claims:
   restaurant_goal_4m:
     title: the restaurant trained on goals 1 to 4 m away, as the via-points
     thesis: >-
-      ours (goal_4m gave the most even two_rooms benchmark at 0.5 m via-points; the same change to
-      the thesis's restaurant transfer, judged on the thesis's held-out restaurant episodes)
+      ours (the same change as goal_4m, to the thesis's restaurant transfer, judged on the thesis's
+      held-out restaurant episodes; chosen when goal_4m's first three seeds looked the most even at
+      0.5 m via-points, before seeds 3-4 showed they were not)
     world: restaurant, 5 Hz
     budget: 56000
     seeds: [0, 1, 2]
@@ -386,6 +388,43 @@ claims:
     policies: restaurant_goal_4m/nav_restaurant_goal_4m
     contrasts:
       - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar,
+         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
+    references_from: bench_restaurant_thesis_sf_via05
+    overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100, navigator.via_spacing=0.5,
+                navigator.reach_radius=0.25]
+  # A hybrid, not a lever of training: the thesis's policies unchanged, their wheel commands passed
+  # through a safety filter (controller sac_astar_shield; docs/evaluation.md) that changes them only
+  # where the current scan says they would hit something within a second.
+  bench_thesis_shield_via05:
+    template: two_rooms_bench_via05
+    seeds: [0, 1, 2, 3, 4]  # the thesis policies of all five seeds
+    title: the thesis's policy behind a safety filter, via-points 0.5 m apart, reached at 0.25 m
+    world: two_rooms, via-points 0.5 m apart, safety filter
+    policies: thesis:claim3/action_freq_5hz
+    controllers: [sac_astar_shield]
+    contrasts:
+      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar, metrics: [success_rate, collision_rate]}
+  bench_restaurant_thesis_shield_via05:
+    template: restaurant_bench
+    seeds: [0, 1, 2, 3, 4]
+    title: the thesis's restaurant policy behind a safety filter among random-walk people, via-points 0.5 m apart
+    world: restaurant, random-walk people, via-points 0.5 m apart, safety filter
+    policies: thesis:claim4/transfer_from_5hz
+    controllers: [sac_astar_shield]
+    contrasts:
+      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar,
+         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
+    references_from: bench_restaurant_thesis_via05
+    overrides: [env=restaurant, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
+  bench_restaurant_thesis_shield_sf_via05:
+    template: restaurant_bench
+    seeds: [0, 1, 2, 3, 4]
+    title: the thesis's restaurant policy behind a safety filter among social-force people, via-points 0.5 m apart
+    world: restaurant, social-force people, via-points 0.5 m apart, safety filter
+    policies: thesis:claim4/transfer_from_5hz
+    controllers: [sac_astar_shield]
+    contrasts:
+      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar,
          metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
     references_from: bench_restaurant_thesis_sf_via05
     overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100, navigator.via_spacing=0.5,

@@ -7,6 +7,9 @@ them sees the map or the people directly: the planners build their map from the 
 - ``sac``: the trained policy alone, its goal the final goal.
 - ``sac_astar``: the thesis's approach: :class:`~sacnav.navigation.navigator.ViaPointNavigator`
   hands the policy the current via-point as its goal.
+- ``sac_astar_shield``: ``sac_astar`` with a safety filter
+  (:class:`~sacnav.navigation.shield.SafetyShield`): the least change to the policy's wheel
+  command that keeps the robot clear of the current scan for a second. A hybrid, reported apart.
 - ``dwa_astar``: the same A* and via-points with a Dynamic Window Approach local controller that
   avoids the obstacles in the current scan.
 - ``pure_pursuit_astar``: the same A* followed by pure pursuit, which ignores anything not yet in
@@ -22,13 +25,14 @@ import numpy as np
 from sacnav.config import ConfigError, EnvConfig, RobotConfig
 from sacnav.envs.observation import ObservationBuilder
 from sacnav.navigation.navigator import NavigatorConfig, ViaPointNavigator
+from sacnav.navigation.shield import SafetyShield, ShieldConfig
 from sacnav.navigation.state import NavState, ScanGeometry
 from sacnav.planning import DWAConfig, DWAController, PurePursuit, PurePursuitConfig, scan_to_points
 from sacnav.policy import Policy
 from sacnav.sim.kinematics import action_to_wheels, command_to_wheels
 
-CONTROLLERS = ("sac", "sac_astar", "dwa_astar", "pure_pursuit_astar")
-SAC_CONTROLLERS = ("sac", "sac_astar")
+CONTROLLERS = ("sac", "sac_astar", "sac_astar_shield", "dwa_astar", "pure_pursuit_astar")
+SAC_CONTROLLERS = ("sac", "sac_astar", "sac_astar_shield")
 
 
 class Controller(ABC):
@@ -36,6 +40,11 @@ class Controller(ABC):
 
     name: str
     navigator: ViaPointNavigator | None = None
+
+    @property
+    def interventions(self) -> int:
+        """Steps of this episode where a safety shield changed the command (none here)."""
+        return 0
 
     @abstractmethod
     def reset(self, state: NavState) -> None:
@@ -62,12 +71,15 @@ class SACController(Controller):
     the policy saw in training.
     """
 
-    def __init__(self, policy: Policy, navigator: ViaPointNavigator | None = None):
+    def __init__(self, policy: Policy, navigator: ViaPointNavigator | None = None,
+                 shield: SafetyShield | None = None):
         if policy.env_config is None:
             raise ConfigError(f"checkpoint {policy.path} was trained on a Gymnasium env, not a sacnav world")
+        if shield is not None and navigator is None:
+            raise ConfigError("the safety shield is built for sac_astar (a policy with A* via-points)")
         cfg = policy.env_config
-        self.name = "sac_astar" if navigator is not None else "sac"
-        self.policy, self.navigator = policy, navigator
+        self.name = "sac" if navigator is None else "sac_astar_shield" if shield is not None else "sac_astar"
+        self.policy, self.navigator, self.shield = policy, navigator, shield
         limit = cfg.robot.max_wheel_speed
         self.observations = ObservationBuilder.from_env_config(cfg)
         if self.observations.size != policy.obs_dim:
@@ -81,8 +93,15 @@ class SACController(Controller):
     def _frame(self, state: NavState, target: np.ndarray) -> np.ndarray:
         return self.observations.frame(state.pose, target, state.wheels, state.ranges)
 
+    @property
+    def interventions(self) -> int:
+        """Steps of this episode where the shield changed the policy's command (0 without one)."""
+        return self.shield.interventions if self.shield is not None else 0
+
     def reset(self, state: NavState) -> None:
         self.observations.reset(self._frame(state, self._target(state, first=True)))
+        if self.shield is not None:
+            self.shield.reset()
         self._started = True
 
     def act(self, state: NavState) -> np.ndarray:
@@ -90,7 +109,10 @@ class SACController(Controller):
             self.observations.push(self._frame(state, self._target(state, first=False)))
         self._started = False
         action = self.policy(self.observations.observation())
-        return action_to_wheels(action, self.action_mode, self.limit)
+        wheels = action_to_wheels(action, self.action_mode, self.limit)
+        # The observation's encoder stand-in is the command actually sent (state.wheels), so the
+        # policy sees what the shield did, as it would on the robot.
+        return wheels if self.shield is None else self.shield.filter(state, wheels)
 
 
 class LocalPlannerController(Controller):
@@ -121,7 +143,7 @@ class LocalPlannerController(Controller):
 
 def make_controller(name: str, env_config: EnvConfig, policy: Policy | None = None,
                     navigator: NavigatorConfig | None = None, dwa: DWAConfig | None = None,
-                    pure_pursuit: PurePursuitConfig | None = None) -> Controller:
+                    pure_pursuit: PurePursuitConfig | None = None, shield: ShieldConfig | None = None) -> Controller:
     """The controller called ``name`` (one of :data:`CONTROLLERS`) for the env described by
     ``env_config``; SAC controllers need ``policy``."""
     if name not in CONTROLLERS:
@@ -132,7 +154,8 @@ def make_controller(name: str, env_config: EnvConfig, policy: Policy | None = No
     if name in SAC_CONTROLLERS:
         if policy is None:
             raise ConfigError(f"controller {name!r} needs a trained policy: pass checkpoint=PATH")
-        return SACController(policy, nav)
+        safety = SafetyShield(shield or ShieldConfig(), robot, scan) if name == "sac_astar_shield" else None
+        return SACController(policy, nav, safety)
     assert nav is not None  # only "sac" has none
     if name == "dwa_astar":
         return LocalPlannerController(name, nav, robot, scan, DWAController(dwa or DWAConfig(), robot,

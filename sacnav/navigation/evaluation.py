@@ -35,6 +35,7 @@ from sacnav.navigation.metrics import (
 )
 from sacnav.navigation.navigator import NavigatorConfig
 from sacnav.navigation.scenarios import SCENARIOS, EpisodeSpec, make_test_set, reference_length
+from sacnav.navigation.shield import ShieldConfig
 from sacnav.navigation.state import NavState
 from sacnav.planning import DWAConfig, PurePursuitConfig, path_length
 from sacnav.provenance import code_commit, machine
@@ -59,6 +60,7 @@ class EvaluateConfig:
     navigator: NavigatorConfig = field(default_factory=NavigatorConfig)
     dwa: DWAConfig = field(default_factory=DWAConfig)
     pure_pursuit: PurePursuitConfig = field(default_factory=PurePursuitConfig)
+    shield: ShieldConfig = field(default_factory=ShieldConfig)  # sac_astar_shield's safety filter
 
     def validate(self) -> EvaluateConfig:
         if isinstance(self.controller, str):
@@ -82,6 +84,7 @@ class EvaluateConfig:
         self.navigator.validate()
         self.dwa.validate()
         self.pure_pursuit.validate()
+        self.shield.validate()
         return self
 
 
@@ -152,7 +155,8 @@ def run_episode(env, controller: Controller, spec: EpisodeSpec, scenario: str, r
         replans=navigator.replans if navigator else 0,
         final_distance=float(info["distance_to_goal"]), contact_steps=int(info.get("contact_steps", 0)),
         plan_failures=navigator.plan_failures if navigator else 0,
-        plan_retries=navigator.plan_retries if navigator else 0, pedestrian_contacts_active=int(active_contacts))
+        plan_retries=navigator.plan_retries if navigator else 0, pedestrian_contacts_active=int(active_contacts),
+        shield_steps=controller.interventions)
     return EpisodeRun(record, trajectory, np.asarray(vias).reshape(-1, 2))
 
 
@@ -202,7 +206,8 @@ def evaluate(config: EvaluateConfig, env_raw: dict[str, Any], progress: bool = T
     for name in config.controller:
         if name in runs:
             continue
-        controller = make_controller(name, env_config, policy, config.navigator, config.dwa, config.pure_pursuit)
+        controller = make_controller(name, env_config, policy, config.navigator, config.dwa, config.pure_pursuit,
+                                 config.shield)
         iterator = zip(specs, refs, strict=True)
         if progress:
             from tqdm import tqdm
@@ -248,7 +253,8 @@ def _run_chunk(name: str, env_config: EnvConfig, config: EvaluateConfig, specs: 
         assert config.checkpoint is not None  # validated before the workers start
         policy = load_policy(config.checkpoint)
     env = SkidSteerNavEnv(config=env_config)
-    controller = make_controller(name, env_config, policy, config.navigator, config.dwa, config.pure_pursuit)
+    controller = make_controller(name, env_config, policy, config.navigator, config.dwa, config.pure_pursuit,
+                                 config.shield)
     return [run_episode(env, controller, spec, config.scenario, ref) for spec, ref in zip(specs, refs, strict=True)]
 
 

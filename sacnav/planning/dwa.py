@@ -184,15 +184,7 @@ class DWAController:
 
     def rollout(self, pose, samples: np.ndarray) -> np.ndarray:
         """World poses (S, T, 3) of each (v, omega) sample held from ``pose`` (exact arcs)."""
-        x0, y0, th0 = (float(p) for p in pose[:3])
-        v, w = samples[:, :1], samples[:, 1:]
-        t = self.times[None]
-        th = th0 + w * t
-        small = np.abs(w) < 1e-6
-        safe_w = np.where(small, 1.0, w)
-        x = np.where(small, x0 + v * t * np.cos(th0 + 0.5 * w * t), x0 + v / safe_w * (np.sin(th) - math.sin(th0)))
-        y = np.where(small, y0 + v * t * np.sin(th0 + 0.5 * w * t), y0 - v / safe_w * (np.cos(th) - math.cos(th0)))
-        return np.stack([x, y, th], -1)
+        return arc_rollout(pose, samples, self.times)
 
     # ------------------------------------------------------------------ control
     def compute(self, pose, velocity, path, obstacle_points, costmap=None) -> tuple[float, float]:
@@ -312,6 +304,35 @@ class DWAController:
 _NEIGHBOURS = np.array([[-1, -1], [-1, 0], [-1, 1], [0, -1], [0, 1], [1, -1], [1, 0], [1, 1]])
 _NEIGHBOUR_STEP = np.hypot(_NEIGHBOURS[:, 0], _NEIGHBOURS[:, 1])
 _NEIGHBOUR_ANGLE = np.arctan2(_NEIGHBOURS[:, 0], _NEIGHBOURS[:, 1])  # rows are y
+
+
+def arc_rollout(pose, samples: np.ndarray, times: np.ndarray) -> np.ndarray:
+    """World poses (S, T, 3) of each (v m/s, omega rad/s) sample of ``samples`` (S, 2) held from
+    ``pose`` (x, y, heading) for each of ``times`` (T,) s: exact unicycle arcs."""
+    x0, y0, th0 = (float(p) for p in pose[:3])
+    v, w = samples[:, :1], samples[:, 1:]
+    t = np.asarray(times, float)[None]
+    th = th0 + w * t
+    small = np.abs(w) < 1e-6
+    safe_w = np.where(small, 1.0, w)
+    x = np.where(small, x0 + v * t * np.cos(th0 + 0.5 * w * t), x0 + v / safe_w * (np.sin(th) - math.sin(th0)))
+    y = np.where(small, y0 + v * t * np.sin(th0 + 0.5 * w * t), y0 - v / safe_w * (np.cos(th) - math.cos(th0)))
+    return np.stack([x, y, th], -1)
+
+
+def trajectory_clearance(traj: np.ndarray, points: np.ndarray, pose, robot: RobotConfig, footprint: str,
+                         cap: float) -> tuple[np.ndarray, float]:
+    """Smallest clearance (m) between the robot's footprint (``"circle"``: circumscribed, or
+    ``"rectangle"``: the chassis) along each rollout of ``traj`` (S, T, 3) and ``points`` (M, 2),
+    world frame, capped at ``cap``; and that of ``pose``. DWA's collision test, for other users."""
+    if footprint not in FOOTPRINTS:
+        raise ConfigError(f"unknown footprint {footprint!r}; valid choices: {', '.join(FOOTPRINTS)}")
+    half = np.array([0.5 * robot.length, 0.5 * robot.width])
+    clear, start = _clearance(np.ascontiguousarray(traj, dtype=np.float64),
+                              np.ascontiguousarray(np.asarray(points, np.float64).reshape(-1, 2)),
+                              np.asarray(pose, np.float64), robot.circumscribed_radius, half,
+                              footprint == "rectangle", float(cap))
+    return clear, float(start)
 
 
 def _field_lookup(field: np.ndarray, uv: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -1,0 +1,105 @@
+"""A safety filter for a learned policy: the least change to its wheel command that keeps the
+robot clear of what the lidar sees.
+
+Each control step the policy's command (left, right wheel speeds, rad/s) is held for ``horizon``
+s from the current pose, as an exact arc of its body velocity, and its footprint's clearance to
+the latest scan's end points (people included, where they are now) is checked along it, the
+test that :class:`~sacnav.planning.DWAController` applies to its own samples. A command whose
+clearance stays at or above ``safety_margin`` (or, where the robot is already closer than that,
+one that never gets closer) passes unchanged. Otherwise the filter takes, of a
+``wheel_samples`` x ``wheel_samples`` grid of wheel commands over the robot's limits, the
+admissible one nearest to the policy's in wheel-speed space (the policy still decides where to
+go; the filter only removes what would hit something within the horizon); standing still is
+always among them. This is action projection in the manner of a safety shield for
+RL, not a second planner: it never steers towards a goal of its own.
+
+Held arcs are a model: the policy changes its command every step, and the filter sees only the
+current scan (no people's velocities), so it removes imminent contacts, not every collision.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from sacnav.config import ConfigError, RobotConfig, check_positive
+from sacnav.navigation.state import NavState, ScanGeometry
+from sacnav.planning import scan_to_points
+from sacnav.planning.dwa import FOOTPRINTS, arc_rollout, trajectory_clearance
+from sacnav.sim.kinematics import body_velocity
+
+
+@dataclass
+class ShieldConfig:
+    """Options of :class:`SafetyShield` (m, s)."""
+
+    horizon: float = 1.0  # s a command is held for in the check
+    sim_dt: float = 0.1  # s between checked poses
+    safety_margin: float = 0.03  # m, least footprint clearance of an admissible command
+    footprint: str = "rectangle"  # rectangle (the chassis) | circle (circumscribed, conservative)
+    wheel_samples: int = 11  # per wheel: the grid of replacement commands, over [-max, max] rad/s
+
+    def validate(self) -> ShieldConfig:
+        """Check every value; raise :class:`~sacnav.config.ConfigError` naming the first bad one."""
+        for key in ("horizon", "sim_dt"):
+            check_positive(f"shield.{key}", getattr(self, key))
+        if not isinstance(self.safety_margin, (int, float)) or not (0 <= self.safety_margin < math.inf):
+            raise ConfigError(f"shield.safety_margin must be a finite number >= 0 (m), got {self.safety_margin!r}")
+        if self.sim_dt > self.horizon:
+            raise ConfigError(f"shield.sim_dt ({self.sim_dt}) must not exceed shield.horizon ({self.horizon})")
+        if self.footprint not in FOOTPRINTS:
+            raise ConfigError(f"unknown shield.footprint {self.footprint!r}; valid choices: {', '.join(FOOTPRINTS)}")
+        if not isinstance(self.wheel_samples, int) or isinstance(self.wheel_samples, bool) or self.wheel_samples < 2:
+            raise ConfigError(f"shield.wheel_samples must be an integer >= 2, got {self.wheel_samples!r}")
+        return self
+
+
+class SafetyShield:
+    """See the module docstring. :meth:`filter` returns the wheel speeds to send; ``interventions``
+    counts the steps since :meth:`reset` where they differ from the policy's."""
+
+    def __init__(self, config: ShieldConfig, robot: RobotConfig, scan: ScanGeometry):
+        self.config = config.validate()
+        self.robot, self.scan = robot, scan
+        self.times = np.arange(1, math.floor(config.horizon / config.sim_dt + 1e-9) + 1) * config.sim_dt
+        w = np.linspace(-robot.max_wheel_speed, robot.max_wheel_speed, config.wheel_samples)
+        left, right = np.meshgrid(w, w, indexing="ij")
+        # (K, 2) wheel speeds, rad/s; standing still is always among them (and always admissible:
+        # it never gets closer to anything).
+        grid = np.concatenate([np.stack([left.ravel(), right.ravel()], 1), np.zeros((1, 2))])
+        self.candidates = np.unique(grid, axis=0)
+        top = robot.wheel_radius * robot.max_wheel_speed  # m/s
+        # Only points a held command can reach within the horizon can change its clearance.
+        self.reach = top * config.horizon + robot.circumscribed_radius + config.safety_margin + 0.05
+        self.interventions = 0
+
+    def reset(self) -> None:
+        self.interventions = 0
+
+    def admissible(self, pose: np.ndarray, wheels: np.ndarray, points: np.ndarray) -> np.ndarray:
+        """Which of the wheel commands ``wheels`` (K, 2) rad/s, held from ``pose``, keep clear of
+        ``points`` (M, 2) world m: a boolean (K,)."""
+        wheels = np.asarray(wheels, np.float64).reshape(-1, 2)
+        if len(points) == 0:
+            return np.ones(len(wheels), bool)
+        v, omega = body_velocity(wheels[:, 0], wheels[:, 1], self.robot)
+        traj = arc_rollout(pose, np.stack([v, omega], 1), self.times)
+        cap = self.config.safety_margin + 0.05
+        clear, start = trajectory_clearance(traj, points, pose, self.robot, self.config.footprint, cap)
+        return clear >= min(self.config.safety_margin, start - 1e-9)
+
+    def filter(self, state: NavState, wheels: np.ndarray) -> np.ndarray:
+        """The policy's ``wheels`` (left, right) rad/s if they keep clear over the horizon, else the
+        nearest admissible command of the grid."""
+        wheels = np.asarray(wheels, np.float64)
+        pose = np.asarray(state.pose, np.float64)
+        points = scan_to_points(pose, state.ranges, self.scan.angles, self.scan.range_max)
+        d = points - pose[:2]
+        points = np.ascontiguousarray(points[(d * d).sum(1) < self.reach**2])
+        if self.admissible(pose, wheels, points)[0]:
+            return wheels
+        self.interventions += 1
+        options = self.candidates[self.admissible(pose, self.candidates, points)]
+        return options[int(np.argmin(((options - wheels) ** 2).sum(1)))].copy()
