@@ -1,6 +1,7 @@
 """The navigation benchmark: controllers, test sets, and the evaluation CLI end to end."""
 
 import csv
+import dataclasses
 import json
 import subprocess
 import sys
@@ -55,6 +56,41 @@ def test_sac_controller_builds_the_env_observation(checkpoint):
         state = NavState(info["robot_pose"], env.wheels.copy(), np.zeros(2), env.ranges.copy(), info["goal"])
         if terminated or truncated:
             break
+
+
+def test_the_shield_changes_sac_astar_only_where_it_intervenes(checkpoint):
+    """sac_astar_shield sends sac_astar's command on every step where its filter lets it pass, and
+    the policy sees the command actually sent; a shield without via-points is refused."""
+    policy = load_policy(checkpoint)
+    cfg = policy.env_config
+    env = SkidSteerNavEnv(config=dataclasses.replace(cfg, action=dataclasses.replace(cfg.action, mode="decoupled")))
+    plain = make_controller("sac_astar", policy.env_config, policy)
+    shielded = make_controller("sac_astar_shield", policy.env_config, policy)
+    assert shielded.name == "sac_astar_shield" and plain.interventions == 0
+    _, info = env.reset(seed=5)
+    state = NavState(info["robot_pose"], np.zeros(2), np.zeros(2), env.ranges.copy(), info["goal"])
+    plain.reset(state)
+    shielded.reset(state)
+    steps = 0
+    for _ in range(40):
+        before = shielded.interventions
+        want, got = plain.act(state), shielded.act(state)
+        if shielded.interventions == before:
+            np.testing.assert_array_equal(got, want)
+        else:
+            assert not np.array_equal(got, want)
+        # Both drive the shielded command, so both policies see the same history.
+        _, _, terminated, truncated, info = env.step(got.astype(np.float32))
+        np.testing.assert_array_equal(plain.observations.observation(), shielded.observations.observation())
+        state = NavState(info["robot_pose"], env.wheels.copy(), np.zeros(2), env.ranges.copy(), info["goal"])
+        steps += 1
+        if terminated or truncated:
+            break
+    assert steps >= 5
+    from sacnav.navigation.shield import SafetyShield, ShieldConfig
+
+    with pytest.raises(ConfigError, match="safety shield is built for sac_astar"):
+        SACController(policy, None, SafetyShield(ShieldConfig(), cfg.robot, shielded.shield.scan))
 
 
 def test_test_sets_are_fixed_and_long_range_crosses_the_door():
@@ -182,6 +218,9 @@ def test_cli_end_to_end_every_controller(checkpoint, tmp_path):
     (["controller=sac", "checkpoint=/no/such/file.pt"], "no checkpoint at /no/such/file.pt"),
     (["controller=dwa_astar", "episodes=0"], "episodes must be >= 1"),
     (["controller=dwa_astar", "scenario=marathon"], "unknown scenario 'marathon'"),
+    (["controller=sac_astar_shield"], "controller 'sac_astar_shield' needs a trained policy"),
+    (["controller=dwa_astar", "shield.horizon=0"], "shield.horizon"),
+    (["controller=dwa_astar", "shield.footprint=square"], "unknown shield.footprint 'square'"),
 ])
 def test_cli_bad_input_is_named(args, message, tmp_path):
     proc = evaluate_cli(*args, f"out={tmp_path}")

@@ -1,0 +1,91 @@
+"""The safety filter of sac_astar_shield against hand-worked geometry."""
+
+import numpy as np
+import pytest
+
+from sacnav.config import ConfigError, RobotConfig
+from sacnav.navigation.shield import SafetyShield, ShieldConfig
+from sacnav.navigation.state import NavState, ScanGeometry
+from sacnav.planning.dwa import arc_rollout, trajectory_clearance
+from sacnav.sim.kinematics import body_velocity
+
+ROBOT = RobotConfig()
+SCAN = ScanGeometry.uniform(360, 0.12, 8.0)
+
+
+def wall_scan(distance: float) -> np.ndarray:
+    """Ranges (m) of the sacnav lidar at the origin, heading +x, with a wall x = ``distance``
+    across the whole field of view ahead and nothing else in range."""
+    cos = np.cos(SCAN.angles)
+    with np.errstate(divide="ignore"):
+        ranges = np.where(cos > 1e-9, distance / cos, np.inf)
+    return np.minimum(ranges, SCAN.range_max)
+
+
+def state(ranges: np.ndarray) -> NavState:
+    zero = np.zeros(2)
+    return NavState(np.zeros(3), zero, zero, ranges, np.array([5.0, 0.0]))
+
+
+def test_full_speed_at_a_wall_is_cut_to_the_nearest_safe_command():
+    # Full ahead is 0.275 m/s (r w_max = 0.055 x 5): in the 1 s horizon the front face (0.133 m
+    # ahead of the centre) would reach 0.408 m, through a wall 0.3 m away.
+    shield = SafetyShield(ShieldConfig(), ROBOT, SCAN)
+    ranges = wall_scan(0.3)
+    wheels = shield.filter(state(ranges), np.array([5.0, 5.0]))
+    assert shield.interventions == 1
+    assert not np.allclose(wheels, [5.0, 5.0])
+    # What it sends stays clear over the horizon ...
+    v, omega = body_velocity(wheels[0], wheels[1], ROBOT)
+    traj = arc_rollout(np.zeros(3), np.array([[v, omega]]), shield.times)
+    points = np.stack([np.full(41, 0.3), np.linspace(-1.0, 1.0, 41)], 1)
+    clear, _ = trajectory_clearance(traj, points, np.zeros(3), ROBOT, "rectangle", 1.0)
+    assert clear[0] >= ShieldConfig().safety_margin - 1e-6
+    # ... and is the admissible grid command nearest to the policy's (brute force).
+    from sacnav.planning import scan_to_points
+
+    seen = scan_to_points(np.zeros(3), ranges, SCAN.angles, SCAN.range_max)
+    ok = shield.admissible(np.zeros(3), shield.candidates, seen)
+    nearest = shield.candidates[ok][np.argmin(((shield.candidates[ok] - [5.0, 5.0]) ** 2).sum(1))]
+    np.testing.assert_allclose(wheels, nearest)
+    # Straight ahead at 0.3 m a 1 s hold allows at most (0.3 - 0.133 - 0.03) m of travel.
+    assert v <= (0.3 - 0.5 * ROBOT.length - 0.03) / 1.0 + 1e-9
+
+
+def test_commands_that_keep_clear_pass_unchanged():
+    shield = SafetyShield(ShieldConfig(), ROBOT, SCAN)
+    ranges = wall_scan(0.3)
+    for wheels in ([-5.0, -5.0], [2.0, -2.0], [0.0, 0.0]):  # backing away, turning on the spot, standing
+        np.testing.assert_array_equal(shield.filter(state(ranges), np.array(wheels)), wheels)
+    # Nothing in range: full speed is fine.
+    np.testing.assert_array_equal(shield.filter(state(np.full(360, SCAN.range_max)), np.array([5.0, 5.0])),
+                                  [5.0, 5.0])
+    assert shield.interventions == 0
+    # Far enough for the whole horizon at full speed: 0.133 + 0.275 + 0.03 < 0.5.
+    np.testing.assert_array_equal(shield.filter(state(wall_scan(0.5)), np.array([5.0, 5.0])), [5.0, 5.0])
+    shield.filter(state(ranges), np.array([5.0, 5.0]))
+    assert shield.interventions == 1
+    shield.reset()
+    assert shield.interventions == 0
+
+
+def test_a_robot_already_too_close_may_still_back_off_and_not_go_closer():
+    # 0.14 m from the wall: the front face is 7 mm off it, inside the 3 cm margin.
+    shield = SafetyShield(ShieldConfig(), ROBOT, SCAN)
+    ranges = wall_scan(0.14)
+    np.testing.assert_array_equal(shield.filter(state(ranges), np.array([-3.0, -3.0])), [-3.0, -3.0])
+    wheels = shield.filter(state(ranges), np.array([1.0, 1.0]))
+    v, _ = body_velocity(wheels[0], wheels[1], ROBOT)
+    assert v <= 1e-9
+
+
+@pytest.mark.parametrize(("key", "value", "match"), [
+    ("horizon", 0.0, r"shield.horizon"),
+    ("sim_dt", 2.0, r"shield.sim_dt \(2.0\) must not exceed shield.horizon"),
+    ("safety_margin", -0.1, r"shield.safety_margin"),
+    ("footprint", "square", r"unknown shield.footprint 'square'"),
+    ("wheel_samples", 1, r"shield.wheel_samples must be an integer >= 2, got 1"),
+])
+def test_bad_shield_options_name_the_key(key, value, match):
+    with pytest.raises(ConfigError, match=match):
+        ShieldConfig(**{key: value}).validate()
