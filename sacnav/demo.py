@@ -34,7 +34,7 @@ from sacnav.sim.lidar import bin_center_angles
 class DemoConfig:
     """Options of ``python -m sacnav.demo`` (``conf/demo.yaml``)."""
 
-    controller: str = "sac_astar"  # sac | sac_astar | dwa_astar | pure_pursuit_astar
+    controller: str = "sac_astar"  # sac | sac_astar | sac_astar_shield | dwa_astar | pure_pursuit_astar
     policy: str | None = "policies/thesis_5hz_two_rooms.npz"  # for sac and sac_astar: .pt, .npz or .onnx
     scenario: str = "long_range"  # standard | same_room | long_range
     seed: int = 2_000_000  # the evaluation's test set: episode k resets with the k-th seed from here
