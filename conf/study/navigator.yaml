@@ -397,6 +397,7 @@ claims:
   # where the current scan says they would hit something within a second.
   bench_thesis_shield_via05:
     template: two_rooms_bench_via05
+    thesis: "sac_astar_shield at or above dwa_astar (the target, by a hybrid: the thesis policy behind a safety filter)"
     seeds: [0, 1, 2, 3, 4]  # the thesis policies of all five seeds
     title: the thesis's policy behind a safety filter, via-points 0.5 m apart, reached at 0.25 m
     world: two_rooms, via-points 0.5 m apart, safety filter
@@ -406,6 +407,7 @@ claims:
       - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar, metrics: [success_rate, collision_rate]}
   bench_restaurant_thesis_shield_via05:
     template: restaurant_bench
+    thesis: sac_astar_shield ahead of dwa_astar in success and in pedestrian collisions (the target, by a hybrid)
     seeds: [0, 1, 2, 3, 4]
     title: the thesis's restaurant policy behind a safety filter among random-walk people, via-points 0.5 m apart
     world: restaurant, random-walk people, via-points 0.5 m apart, safety filter
@@ -418,6 +420,7 @@ claims:
     overrides: [env=restaurant, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
   bench_restaurant_thesis_shield_sf_via05:
     template: restaurant_bench
+    thesis: sac_astar_shield ahead of dwa_astar in success and in pedestrian collisions (the target, by a hybrid)
     seeds: [0, 1, 2, 3, 4]
     title: the thesis's restaurant policy behind a safety filter among social-force people, via-points 0.5 m apart
     world: restaurant, social-force people, via-points 0.5 m apart, safety filter
