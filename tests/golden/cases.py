@@ -142,8 +142,9 @@ def evaluation_rows(checkpoint_dir: Path | None = None) -> dict[str, np.ndarray]
         ckpt = Workspace(config, tmp_path / "run").save("best")
         out = tmp_path / "eval"
         for world, scenario, episodes in EVAL_CASES:
-            ec = EvaluateConfig(controller="all", episodes=episodes, scenario=scenario, checkpoint=str(ckpt),
-                                out=str(out), figures=False)
+            # The controllers the golden rows were recorded with (sac_astar_shield came later).
+            ec = EvaluateConfig(controller=["sac", "sac_astar", "dwa_astar", "pure_pursuit_astar"], episodes=episodes,
+                                scenario=scenario, checkpoint=str(ckpt), out=str(out), figures=False)
             evaluate(ec, {"world": world}, progress=False)
         with (out / "episodes.csv").open(newline="") as f:
             rows = list(csv.DictReader(f))
