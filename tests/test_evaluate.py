@@ -17,6 +17,7 @@ from sacnav.envs.nav_env import SkidSteerNavEnv
 from sacnav.navigation.controllers import CONTROLLERS, SACController, make_controller
 from sacnav.navigation.evaluation import EvaluateConfig, evaluate, run_episode
 from sacnav.navigation.scenarios import EpisodeSpec, long_range_pair, make_test_set, reference_length
+from sacnav.navigation.shield import SafetyShield, ShieldConfig
 from sacnav.navigation.state import NavState
 from sacnav.policy import load_policy
 from sacnav.training import Workspace, run_config_from_hydra
@@ -87,8 +88,6 @@ def test_the_shield_changes_sac_astar_only_where_it_intervenes(checkpoint):
         if terminated or truncated:
             break
     assert steps >= 5
-    from sacnav.navigation.shield import SafetyShield, ShieldConfig
-
     with pytest.raises(ConfigError, match="safety shield is built for sac_astar"):
         SACController(policy, None, SafetyShield(ShieldConfig(), cfg.robot, shielded.shield.scan))
 
@@ -261,6 +260,7 @@ class _Wheels:
 
     name = "fixed"
     navigator = None
+    interventions = 0
 
     def __init__(self, wheels):
         self.wheels = np.asarray(wheels, np.float64)

@@ -156,8 +156,7 @@ def run_episode(env, controller: Controller, spec: EpisodeSpec, scenario: str, r
         final_distance=float(info["distance_to_goal"]), contact_steps=int(info.get("contact_steps", 0)),
         plan_failures=navigator.plan_failures if navigator else 0,
         plan_retries=navigator.plan_retries if navigator else 0, pedestrian_contacts_active=int(active_contacts),
-        # Controllers without a safety filter (any duck-typed one included) intervene nowhere.
-        shield_steps=int(getattr(controller, "interventions", 0)))
+        shield_steps=controller.interventions)
     return EpisodeRun(record, trajectory, np.asarray(vias).reshape(-1, 2))
 
 

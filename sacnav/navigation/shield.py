@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sacnav.config import ConfigError, RobotConfig, check_positive
+from sacnav.config import ConfigError, RobotConfig, check_non_negative, check_positive
 from sacnav.navigation.state import NavState, ScanGeometry
 from sacnav.planning import scan_to_points
 from sacnav.planning.dwa import FOOTPRINTS, arc_rollout, trajectory_clearance
@@ -45,8 +45,7 @@ class ShieldConfig:
         """Check every value; raise :class:`~sacnav.config.ConfigError` naming the first bad one."""
         for key in ("horizon", "sim_dt"):
             check_positive(f"shield.{key}", getattr(self, key))
-        if not isinstance(self.safety_margin, (int, float)) or not (0 <= self.safety_margin < math.inf):
-            raise ConfigError(f"shield.safety_margin must be a finite number >= 0 (m), got {self.safety_margin!r}")
+        check_non_negative("shield.safety_margin", self.safety_margin)
         if self.sim_dt > self.horizon:
             raise ConfigError(f"shield.sim_dt ({self.sim_dt}) must not exceed shield.horizon ({self.horizon})")
         if self.footprint not in FOOTPRINTS:
@@ -70,9 +69,11 @@ class SafetyShield:
         # it never gets closer to anything).
         grid = np.concatenate([np.stack([left.ravel(), right.ravel()], 1), np.zeros((1, 2))])
         self.candidates = np.unique(grid, axis=0)
+        # Clearances are computed up to this (m): enough to tell admissible from not.
+        self.cap = config.safety_margin + 0.05
         top = robot.wheel_radius * robot.max_wheel_speed  # m/s
         # Only points a held command can reach within the horizon can change its clearance.
-        self.reach = top * config.horizon + robot.circumscribed_radius + config.safety_margin + 0.05
+        self.reach = top * config.horizon + robot.circumscribed_radius + self.cap
         self.interventions = 0
 
     def reset(self) -> None:
@@ -86,8 +87,7 @@ class SafetyShield:
             return np.ones(len(wheels), bool)
         v, omega = body_velocity(wheels[:, 0], wheels[:, 1], self.robot)
         traj = arc_rollout(pose, np.stack([v, omega], 1), self.times)
-        cap = self.config.safety_margin + 0.05
-        clear, start = trajectory_clearance(traj, points, pose, self.robot, self.config.footprint, cap)
+        clear, start = trajectory_clearance(traj, points, pose, self.robot, self.config.footprint, self.cap)
         return clear >= min(self.config.safety_margin, start - 1e-9)
 
     def filter(self, state: NavState, wheels: np.ndarray) -> np.ndarray:
