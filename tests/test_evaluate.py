@@ -261,6 +261,7 @@ class _Wheels:
     name = "fixed"
     navigator = None
     interventions = 0
+    fallback_steps = 0
 
     def __init__(self, wheels):
         self.wheels = np.asarray(wheels, np.float64)

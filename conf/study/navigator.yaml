@@ -25,7 +25,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         bench_restaurant_thesis_via05, bench_restaurant_thesis_sf_via05, bench_planner_in_loop_1m_via05,
         bench_collision_discounted_via05, bench_goal_4m_via05, bench_budget_500k_via05,
         restaurant_goal_4m, bench_restaurant_goal_4m_via05, bench_restaurant_goal_4m_sf_via05,
-        bench_thesis_shield_via05, bench_restaurant_thesis_shield_via05, bench_restaurant_thesis_shield_sf_via05]
+        bench_thesis_shield_via05, bench_restaurant_thesis_shield_via05, bench_restaurant_thesis_shield_sf_via05,
+        bench_thesis_shield_recovery_via05]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -403,6 +404,20 @@ claims:
     world: two_rooms, via-points 0.5 m apart, safety filter
     policies: thesis:claim3/action_freq_5hz
     controllers: [sac_astar_shield]
+    contrasts:
+      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar, metrics: [success_rate, collision_rate]}
+  # The same hybrid with a recovery (docs/evaluation.md): when the A* path left to the goal has not
+  # shrunk by 0.5 m in 10 s (Nav2's progress checker defaults, fixed before any result), DWA drives
+  # for 5 s. Aimed at the door-frame deadlocks of the filtered policy (docs/benchmarks.md).
+  bench_thesis_shield_recovery_via05:
+    template: two_rooms_bench_via05
+    thesis: "sac_astar_shield with a DWA recovery at or above dwa_astar (the target, by a hybrid)"
+    seeds: [0, 1, 2, 3, 4]
+    title: the thesis's policy behind a safety filter with a DWA recovery when stuck, via-points 0.5 m apart
+    world: two_rooms, via-points 0.5 m apart, safety filter, recovery
+    policies: thesis:claim3/action_freq_5hz
+    controllers: [sac_astar_shield]
+    controller_overrides: [recovery.patience=10.0, recovery.min_progress=0.5, recovery.handover=5.0]
     contrasts:
       - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar, metrics: [success_rate, collision_rate]}
   bench_restaurant_thesis_shield_via05:

@@ -10,6 +10,9 @@ them sees the map or the people directly: the planners build their map from the 
 - ``sac_astar_shield``: ``sac_astar`` with a safety filter
   (:class:`~sacnav.navigation.shield.SafetyShield`): the least change to the policy's wheel
   command that keeps the robot clear of the current scan for a second. A hybrid, reported apart.
+  Either SAC controller with a navigator can also take a recovery
+  (:class:`~sacnav.navigation.recovery.RecoveryConfig`, off by default): when the path left to the
+  goal stops shrinking, DWA drives for a few seconds (``fallback_steps`` counts those steps).
 - ``dwa_astar``: the same A* and via-points with a Dynamic Window Approach local controller that
   avoids the obstacles in the current scan.
 - ``pure_pursuit_astar``: the same A* followed by pure pursuit, which ignores anything not yet in
@@ -25,6 +28,7 @@ import numpy as np
 from sacnav.config import ConfigError, EnvConfig, RobotConfig
 from sacnav.envs.observation import ObservationBuilder
 from sacnav.navigation.navigator import NavigatorConfig, ViaPointNavigator
+from sacnav.navigation.recovery import ProgressMonitor, RecoveryConfig
 from sacnav.navigation.shield import SafetyShield, ShieldConfig
 from sacnav.navigation.state import NavState, ScanGeometry
 from sacnav.planning import DWAConfig, DWAController, PurePursuit, PurePursuitConfig, scan_to_points
@@ -44,6 +48,11 @@ class Controller(ABC):
     @property
     def interventions(self) -> int:
         """Steps of this episode where a safety shield changed the command (none here)."""
+        return 0
+
+    @property
+    def fallback_steps(self) -> int:
+        """Steps of this episode driven by a recovery controller instead (none here)."""
         return 0
 
     @abstractmethod
@@ -69,17 +78,24 @@ class SACController(Controller):
     with the policy's observation and lidar settings, from the state's pose, the previous wheel
     command (the thesis's encoder stand-in) and the scan, so with the final goal it is exactly what
     the policy saw in training.
+
+    With a ``recovery`` (a progress monitor and a DWA on the navigator's path), the steps the
+    monitor calls stuck are driven by the DWA; the policy's observation stack still takes every
+    step, so it resumes from what the robot actually did.
     """
 
     def __init__(self, policy: Policy, navigator: ViaPointNavigator | None = None,
-                 shield: SafetyShield | None = None):
+                 shield: SafetyShield | None = None,
+                 recovery: tuple[ProgressMonitor, DWAController] | None = None):
         if policy.env_config is None:
             raise ConfigError(f"checkpoint {policy.path} was trained on a Gymnasium env, not a sacnav world")
         if shield is not None and navigator is None:
             raise ConfigError("the safety shield is built for sac_astar (a policy with A* via-points)")
+        if recovery is not None and navigator is None:
+            raise ConfigError("the recovery follows the A* path: it needs sac_astar or sac_astar_shield, not sac")
         cfg = policy.env_config
         self.name = "sac" if navigator is None else "sac_astar_shield" if shield is not None else "sac_astar"
-        self.policy, self.navigator, self.shield = policy, navigator, shield
+        self.policy, self.navigator, self.shield, self.recovery = policy, navigator, shield, recovery
         limit = cfg.robot.max_wheel_speed
         self.observations = ObservationBuilder.from_env_config(cfg)
         if self.observations.size != policy.obs_dim:
@@ -89,6 +105,8 @@ class SACController(Controller):
             raise ConfigError("SAC controllers need a policy trained with observation.encoders=previous_action "
                               f"(the planner passes the previous command), got {cfg.observation.encoders!r}")
         self.action_mode, self.limit = cfg.action.mode, limit
+        self.robot = cfg.robot
+        self.scan = ScanGeometry.uniform(cfg.lidar.n_rays, cfg.lidar.range_min, cfg.lidar.range_max)
 
     def _frame(self, state: NavState, target: np.ndarray) -> np.ndarray:
         return self.observations.frame(state.pose, target, state.wheels, state.ranges)
@@ -98,16 +116,30 @@ class SACController(Controller):
         """Steps of this episode where the shield changed the policy's command (0 without one)."""
         return self.shield.interventions if self.shield is not None else 0
 
+    @property
+    def fallback_steps(self) -> int:
+        """Steps of this episode driven by the recovery's DWA (0 without one)."""
+        return self.recovery[0].fallback_steps if self.recovery is not None else 0
+
     def reset(self, state: NavState) -> None:
         self.observations.reset(self._frame(state, self._target(state, first=True)))
         if self.shield is not None:
             self.shield.reset()
+        if self.recovery is not None:
+            assert self.navigator is not None
+            self.recovery[0].reset(self.navigator.remaining_length(state.pose), self.navigator.replans)
         self._started = True
 
     def act(self, state: NavState) -> np.ndarray:
         if not self._started:
             self.observations.push(self._frame(state, self._target(state, first=False)))
         self._started = False
+        if self.recovery is not None:
+            assert self.navigator is not None
+            monitor, dwa = self.recovery
+            if monitor.step(self.navigator.remaining_length(state.pose), self.navigator.replans):
+                wheels = _dwa_wheels(dwa, self.navigator, state, self.robot, self.scan)
+                return wheels if self.shield is None else self.shield.filter(state, wheels, count=False)
         action = self.policy(self.observations.observation())
         wheels = action_to_wheels(action, self.action_mode, self.limit)
         # The observation's encoder stand-in is the command actually sent (state.wheels), so the
@@ -132,20 +164,27 @@ class LocalPlannerController(Controller):
         if not self._started:
             self._target(state, first=False)
         self._started = False
-        path = self.navigator.remaining_path(state.pose)
         if isinstance(self.local, DWAController):
-            points = scan_to_points(state.pose, state.ranges, self.scan.angles, self.scan.range_max)
-            v, omega = self.local.compute(state.pose, state.velocity, path, points)
-        else:
-            v, omega = self.local.compute(state.pose, path)
+            return _dwa_wheels(self.local, self.navigator, state, self.robot, self.scan)
+        v, omega = self.local.compute(state.pose, self.navigator.remaining_path(state.pose))
         return np.array(command_to_wheels(v, omega, self.robot), dtype=np.float64)
+
+
+def _dwa_wheels(dwa: DWAController, navigator: ViaPointNavigator, state: NavState, robot: RobotConfig,
+                scan: ScanGeometry) -> np.ndarray:
+    """DWA's wheel speeds (left, right) rad/s along the navigator's path, avoiding the current scan."""
+    points = scan_to_points(state.pose, state.ranges, scan.angles, scan.range_max)
+    v, omega = dwa.compute(state.pose, state.velocity, navigator.remaining_path(state.pose), points)
+    return np.array(command_to_wheels(v, omega, robot), dtype=np.float64)
 
 
 def make_controller(name: str, env_config: EnvConfig, policy: Policy | None = None,
                     navigator: NavigatorConfig | None = None, dwa: DWAConfig | None = None,
-                    pure_pursuit: PurePursuitConfig | None = None, shield: ShieldConfig | None = None) -> Controller:
+                    pure_pursuit: PurePursuitConfig | None = None, shield: ShieldConfig | None = None,
+                    recovery: RecoveryConfig | None = None) -> Controller:
     """The controller called ``name`` (one of :data:`CONTROLLERS`) for the env described by
-    ``env_config``; SAC controllers need ``policy``."""
+    ``env_config``; SAC controllers need ``policy``. An enabled ``recovery`` applies to
+    ``sac_astar`` and ``sac_astar_shield`` (with ``dwa`` as its fallback), never to the others."""
     if name not in CONTROLLERS:
         raise ConfigError(f"unknown controller {name!r}; valid choices: {', '.join(CONTROLLERS)}")
     robot, lidar = env_config.robot, env_config.lidar
@@ -155,7 +194,11 @@ def make_controller(name: str, env_config: EnvConfig, policy: Policy | None = No
         if policy is None:
             raise ConfigError(f"controller {name!r} needs a trained policy: pass checkpoint=PATH")
         safety = SafetyShield(shield or ShieldConfig(), robot, scan) if name == "sac_astar_shield" else None
-        return SACController(policy, nav, safety)
+        dt = 1.0 / env_config.control_hz
+        rescue = None
+        if recovery is not None and recovery.enabled and nav is not None:
+            rescue = (ProgressMonitor(recovery, dt), DWAController(dwa or DWAConfig(), robot, dt))
+        return SACController(policy, nav, safety, rescue)
     assert nav is not None  # only "sac" has none
     if name == "dwa_astar":
         return LocalPlannerController(name, nav, robot, scan, DWAController(dwa or DWAConfig(), robot,

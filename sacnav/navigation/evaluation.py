@@ -34,6 +34,7 @@ from sacnav.navigation.metrics import (
     summary_json,
 )
 from sacnav.navigation.navigator import NavigatorConfig
+from sacnav.navigation.recovery import RecoveryConfig
 from sacnav.navigation.scenarios import SCENARIOS, EpisodeSpec, make_test_set, reference_length
 from sacnav.navigation.shield import ShieldConfig
 from sacnav.navigation.state import NavState
@@ -61,6 +62,7 @@ class EvaluateConfig:
     dwa: DWAConfig = field(default_factory=DWAConfig)
     pure_pursuit: PurePursuitConfig = field(default_factory=PurePursuitConfig)
     shield: ShieldConfig = field(default_factory=ShieldConfig)  # sac_astar_shield's safety filter
+    recovery: RecoveryConfig = field(default_factory=RecoveryConfig)  # DWA when sac_astar(_shield) is stuck
 
     def validate(self) -> EvaluateConfig:
         if isinstance(self.controller, str):
@@ -85,6 +87,7 @@ class EvaluateConfig:
         self.dwa.validate()
         self.pure_pursuit.validate()
         self.shield.validate()
+        self.recovery.validate()
         return self
 
 
@@ -156,7 +159,7 @@ def run_episode(env, controller: Controller, spec: EpisodeSpec, scenario: str, r
         final_distance=float(info["distance_to_goal"]), contact_steps=int(info.get("contact_steps", 0)),
         plan_failures=navigator.plan_failures if navigator else 0,
         plan_retries=navigator.plan_retries if navigator else 0, pedestrian_contacts_active=int(active_contacts),
-        shield_steps=controller.interventions)
+        shield_steps=controller.interventions, fallback_steps=controller.fallback_steps)
     return EpisodeRun(record, trajectory, np.asarray(vias).reshape(-1, 2))
 
 
@@ -207,7 +210,7 @@ def evaluate(config: EvaluateConfig, env_raw: dict[str, Any], progress: bool = T
         if name in runs:
             continue
         controller = make_controller(name, env_config, policy, config.navigator, config.dwa, config.pure_pursuit,
-                                 config.shield)
+                                 config.shield, config.recovery)
         iterator = zip(specs, refs, strict=True)
         if progress:
             from tqdm import tqdm
@@ -254,7 +257,7 @@ def _run_chunk(name: str, env_config: EnvConfig, config: EvaluateConfig, specs: 
         policy = load_policy(config.checkpoint)
     env = SkidSteerNavEnv(config=env_config)
     controller = make_controller(name, env_config, policy, config.navigator, config.dwa, config.pure_pursuit,
-                                 config.shield)
+                                 config.shield, config.recovery)
     return [run_episode(env, controller, spec, config.scenario, ref) for spec, ref in zip(specs, refs, strict=True)]
 
 

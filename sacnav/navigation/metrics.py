@@ -48,7 +48,8 @@ from scipy.special import stdtrit
 
 from sacnav.envs.rollout import OUTCOMES
 
-LATER_FIELDS = ("contact_steps", "plan_failures", "plan_retries", "pedestrian_contacts_active", "shield_steps")
+LATER_FIELDS = ("contact_steps", "plan_failures", "plan_retries", "pedestrian_contacts_active", "shield_steps",
+                "fallback_steps")
 DISCOMFORT_DISTANCE = 0.25  # m
 ACTIVE_CLOSING = 1e-3  # m: the commanded approach over a step that makes a contact with a person the robot's doing
 Z95 = 1.959963984540054
@@ -79,6 +80,7 @@ class EpisodeRecord:
     plan_retries: int = 0  # global plans made to retry after a failed one
     pedestrian_contacts_active: int = 0  # steps touching a person that the robot's commanded motion closed in on
     shield_steps: int = 0  # steps where a safety shield changed the policy's command (sac_astar_shield)
+    fallback_steps: int = 0  # steps a recovery controller (DWA) drove instead of the policy (recovery.patience > 0)
 
     @property
     def active_pedestrian_collision(self) -> bool:

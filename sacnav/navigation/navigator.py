@@ -149,6 +149,11 @@ class ViaPointNavigator:
         i = int(np.argmin(np.hypot(*(self.path - pose[:2]).T)))
         return self.path[i:]
 
+    def remaining_length(self, pose: np.ndarray) -> float:
+        """Path left to the goal from ``pose`` (m): to the path's nearest point, then along it."""
+        s, off, _ = project(self.path, np.asarray(pose, np.float64)[:2], self._along)
+        return float(self._along[-1] - s + off)
+
     def update(self, pose: np.ndarray, ranges: np.ndarray, t: float = 0.0) -> np.ndarray:
         """Fold in a scan taken at ``pose``; replan if a via-point was reached or the path is
         blocked. Returns the current target."""

@@ -90,9 +90,10 @@ class SafetyShield:
         clear, start = trajectory_clearance(traj, points, pose, self.robot, self.config.footprint, self.cap)
         return clear >= min(self.config.safety_margin, start - 1e-9)
 
-    def filter(self, state: NavState, wheels: np.ndarray) -> np.ndarray:
+    def filter(self, state: NavState, wheels: np.ndarray, count: bool = True) -> np.ndarray:
         """The policy's ``wheels`` (left, right) rad/s if they keep clear over the horizon, else the
-        nearest admissible command of the grid."""
+        nearest admissible command of the grid. ``count`` False: a change is not counted in
+        ``interventions`` (the command was not the policy's)."""
         wheels = np.asarray(wheels, np.float64)
         pose = np.asarray(state.pose, np.float64)
         points = scan_to_points(pose, state.ranges, self.scan.angles, self.scan.range_max)
@@ -100,6 +101,6 @@ class SafetyShield:
         points = np.ascontiguousarray(points[(d * d).sum(1) < self.reach**2])
         if self.admissible(pose, wheels, points)[0]:
             return wheels
-        self.interventions += 1
+        self.interventions += int(count)
         options = self.candidates[self.admissible(pose, self.candidates, points)]
         return options[int(np.argmin(((options - wheels) ** 2).sum(1)))].copy()

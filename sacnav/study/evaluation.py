@@ -57,8 +57,8 @@ def evaluation_status(results: Path, study: Study, claim: Claim, seeds: list[int
 
 def evaluate_command(claim: Claim, status: EvaluationStatus, scenario: str, workers: int) -> list[str]:
     cmd = [sys.executable, "-m", "sacnav.evaluate", f"controller=[{','.join(status.controllers)}]",
-           *claim.overrides, f"scenario={scenario}", f"out={status.path.resolve()}", "figures=false",
-           f"workers={workers}"]
+           *claim.overrides, *claim.controller_overrides, f"scenario={scenario}", f"out={status.path.resolve()}",
+           "figures=false", f"workers={workers}"]
     if status.policy is not None:
         cmd.append(f"checkpoint={status.policy.resolve()}")
     return cmd

@@ -39,6 +39,11 @@ class Contrast:
     metrics: tuple[str, ...] = ("final", "mean")
 
 
+# Evaluation options read only by the SAC controllers: a claim may change them and still read the
+# references (DWA, pure pursuit) of another claim.
+CONTROLLER_ONLY_KEYS = ("shield.", "recovery.")
+
+
 @dataclass
 class Claim:
     key: str
@@ -59,6 +64,9 @@ class Claim:
     references_from: str = ""  # or read another evaluation claim's references (same test sets)
     scenarios: list[str] = field(default_factory=lambda: ["standard"])  # test sets, each evaluated
     overrides: list[str] = field(default_factory=list)
+    # Options of this claim's own controllers only (shield.*, recovery.*): they leave the episodes
+    # and the policy-free references unchanged, so references_from still holds.
+    controller_overrides: list[str] = field(default_factory=list)
     # The seeds this claim runs and judges (a subset of the study's; empty: all of them), for a
     # claim too costly for every seed, such as a long-budget curve.
     seeds: list[int] = field(default_factory=list)
@@ -192,6 +200,11 @@ def _check(study: Study, conf: Path, path: Path) -> None:
             names = {x for k in c.contrasts for x in (k.better, k.worse)}
             names = {n.split("/", 1)[1] for n in names}
             refs = list(c.references)
+            bad = [o for o in c.controller_overrides if not o.startswith(CONTROLLER_ONLY_KEYS)]
+            if bad:
+                raise ConfigError(f"{path}: claims.{c.key}.controller_overrides {bad} must set only "
+                                  f"{', '.join(k + '*' for k in CONTROLLER_ONLY_KEYS)} (options the "
+                                  f"references do not read)")
             if c.references_from:
                 other = study.claims.get(c.references_from)
                 if other is None or other.kind != "evaluate" or other.scenarios != c.scenarios:
