@@ -6,6 +6,7 @@ import pytest
 from sacnav.config import ConfigError, RobotConfig
 from sacnav.navigation.shield import SafetyShield, ShieldConfig
 from sacnav.navigation.state import NavState, ScanGeometry
+from sacnav.navigation.tracking import ClusterTracker, TrackingConfig, split_clusters
 from sacnav.planning.dwa import arc_rollout, trajectory_clearance
 from sacnav.sim.kinematics import body_velocity
 
@@ -89,3 +90,62 @@ def test_a_robot_already_too_close_may_still_back_off_and_not_go_closer():
 def test_bad_shield_options_name_the_key(key, value, match):
     with pytest.raises(ConfigError, match=match):
         ShieldConfig(**{key: value}).validate()
+
+
+def disc_scan(centre, radius: float = 0.2) -> np.ndarray:
+    """Ranges (m) of the sacnav lidar at the origin, heading +x, seeing only a disc (a person)."""
+    c = np.asarray(centre, float)
+    u = np.stack([np.cos(SCAN.angles), np.sin(SCAN.angles)], 1)
+    along = u @ c
+    miss2 = (c @ c) - along**2
+    with np.errstate(invalid="ignore"):
+        hit = along - np.sqrt(radius**2 - miss2)
+    return np.where((miss2 <= radius**2) & (along > 0), hit, SCAN.range_max)
+
+
+def test_split_clusters_breaks_at_gaps_and_closes_the_turn():
+    pts = np.array([[1.0, 0.0], [1.0, 0.1], [3.0, 0.0], [3.0, 0.1], [1.0, -0.1]])
+    runs = split_clusters(pts, 0.15)
+    # The last point is next to the first: they are one cluster across the turn.
+    assert sorted(map(sorted, (r.tolist() for r in runs))) == [[0, 1, 4], [2, 3]]
+    assert split_clusters(np.zeros((0, 2)), 0.15) == []
+
+
+def test_the_tracker_finds_a_walker_and_leaves_walls_and_still_things():
+    from sacnav.planning import scan_to_points
+
+    tracker = ClusterTracker(TrackingConfig())
+    wall = np.minimum(wall_scan(2.0), SCAN.range_max)  # a wall 2 m ahead, wider than any person
+
+    def scene(x):
+        ranges = np.minimum(wall, disc_scan([x, 0.8]))
+        ranges = np.minimum(ranges, disc_scan([-1.0, -1.0], 0.03))  # a table leg, still
+        return scan_to_points(np.zeros(3), ranges, SCAN.angles, SCAN.range_max)
+    moving, static = tracker.update(scene(1.2), 0.0)
+    assert moving == [] and static.all()  # one scan: no velocities yet
+    moving, static = tracker.update(scene(1.1), 0.2)
+    assert len(moving) == 1
+    np.testing.assert_allclose(moving[0].velocity, [-0.5, 0.0], atol=0.05)  # the walker, 0.5 m/s towards -x
+    assert (~static).sum() == len(moving[0].points)
+    tracker.reset()
+    assert tracker.update(scene(1.0), 0.4)[0] == []
+    with pytest.raises(ConfigError, match=r"tracking\.min_speed"):
+        TrackingConfig(min_speed=3.0).validate()
+
+
+def test_with_prediction_the_shield_moves_out_of_a_walkers_way():
+    # A person 0.9 m ahead walking at the robot at 0.8 m/s: standing still passes the plain filter
+    # (nothing moves closer), but within the 1 s horizon the person would reach the chassis.
+    plain = SafetyShield(ShieldConfig(), ROBOT, SCAN)
+    predicting = SafetyShield(ShieldConfig(predict_moving=True), ROBOT, SCAN)
+    still = zero = np.zeros(2)
+    for t, x in ((0.0, 1.06), (0.2, 0.9)):
+        scan = disc_scan([x, 0.0])
+        s = NavState(np.zeros(3), zero, zero, scan, np.array([5.0, 0.0]), t)
+        np.testing.assert_array_equal(plain.filter(s, still), still)
+        sent = predicting.filter(s, still)
+    assert predicting.interventions == 1 and plain.interventions == 0
+    v, _ = body_velocity(sent[0], sent[1], ROBOT)
+    assert v < 0  # it backs away from the walker
+    with pytest.raises(ConfigError, match=r"shield\.tracking\.gap"):
+        ShieldConfig(tracking=TrackingConfig(gap=0)).validate()

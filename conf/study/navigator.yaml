@@ -26,7 +26,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         bench_collision_discounted_via05, bench_goal_4m_via05, bench_budget_500k_via05,
         restaurant_goal_4m, bench_restaurant_goal_4m_via05, bench_restaurant_goal_4m_sf_via05,
         bench_thesis_shield_via05, bench_restaurant_thesis_shield_via05, bench_restaurant_thesis_shield_sf_via05,
-        bench_thesis_shield_recovery_via05]
+        bench_thesis_shield_recovery_via05, bench_restaurant_thesis_predict_via05, bench_restaurant_thesis_predict_sf_via05,
+        bench_restaurant_thesis_hybrid_via05, bench_restaurant_thesis_hybrid_sf_via05, bench_thesis_hybrid_via05]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -420,6 +421,83 @@ claims:
     controller_overrides: [recovery.patience=10.0, recovery.min_progress=0.5, recovery.handover=5.0]
     contrasts:
       - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar, metrics: [success_rate, collision_rate]}
+  bench_thesis_hybrid_via05:
+    template: two_rooms_bench_via05
+    thesis: "the hybrid (filter predicting people, DWA recovery) at or above dwa_astar (the target, by a hybrid)"
+    seeds: [0, 1, 2, 3, 4]
+    title: the thesis's policy in the hybrid (filter predicting people over 2 s, DWA recovery), via-points 0.5 m apart
+    world: two_rooms, via-points 0.5 m apart, hybrid
+    policies: thesis:claim3/action_freq_5hz
+    controllers: [sac_astar_shield]
+    controller_overrides: [shield.predict_moving=true, shield.horizon=2.0, recovery.patience=10.0,
+                           recovery.min_progress=0.5, recovery.handover=5.0]
+    contrasts:
+      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar, metrics: [success_rate, collision_rate]}
+  # The filter with people's motion (shield.predict_moving: scan clusters tracked from one scan to
+  # the next, checked where their velocity takes them) and a 2 s horizon, both chosen on 40
+  # validation episodes (seed 3,000,000, policy seed 0), not on these test sets.
+  bench_restaurant_thesis_predict_via05:
+    template: restaurant_bench
+    thesis: sac_astar_shield (people's motion predicted) ahead of dwa_astar in success and in pedestrian collisions
+    seeds: [0, 1, 2, 3, 4]
+    title: the thesis's restaurant policy behind a safety filter that predicts people's motion, random-walk people
+    world: restaurant, random-walk people, via-points 0.5 m apart, safety filter predicting people
+    policies: thesis:claim4/transfer_from_5hz
+    controllers: [sac_astar_shield]
+    controller_overrides: [shield.predict_moving=true, shield.horizon=2.0]
+    contrasts:
+      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar,
+         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
+    references_from: bench_restaurant_thesis_via05
+    overrides: [env=restaurant, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
+  bench_restaurant_thesis_predict_sf_via05:
+    template: restaurant_bench
+    thesis: sac_astar_shield (people's motion predicted) ahead of dwa_astar in success and in pedestrian collisions
+    seeds: [0, 1, 2, 3, 4]
+    title: the thesis's restaurant policy behind a safety filter that predicts people's motion, social-force people
+    world: restaurant, social-force people, via-points 0.5 m apart, safety filter predicting people
+    policies: thesis:claim4/transfer_from_5hz
+    controllers: [sac_astar_shield]
+    controller_overrides: [shield.predict_moving=true, shield.horizon=2.0]
+    contrasts:
+      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar,
+         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
+    references_from: bench_restaurant_thesis_sf_via05
+    overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100, navigator.via_spacing=0.5,
+                navigator.reach_radius=0.25]
+  # The whole hybrid, one configuration for every world: the filter predicting people (2 s) and
+  # the DWA recovery when stuck.
+  bench_restaurant_thesis_hybrid_via05:
+    template: restaurant_bench
+    thesis: the hybrid (filter predicting people, DWA recovery) ahead of dwa_astar in success and in pedestrian collisions
+    seeds: [0, 1, 2, 3, 4]
+    title: the thesis's restaurant policy in the hybrid (filter predicting people, DWA recovery), random-walk people
+    world: restaurant, random-walk people, via-points 0.5 m apart, hybrid
+    policies: thesis:claim4/transfer_from_5hz
+    controllers: [sac_astar_shield]
+    controller_overrides: [shield.predict_moving=true, shield.horizon=2.0, recovery.patience=10.0,
+                           recovery.min_progress=0.5, recovery.handover=5.0]
+    contrasts:
+      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar,
+         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
+    references_from: bench_restaurant_thesis_via05
+    overrides: [env=restaurant, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
+  bench_restaurant_thesis_hybrid_sf_via05:
+    template: restaurant_bench
+    thesis: the hybrid (filter predicting people, DWA recovery) ahead of dwa_astar in success and in pedestrian collisions
+    seeds: [0, 1, 2, 3, 4]
+    title: the thesis's restaurant policy in the hybrid (filter predicting people, DWA recovery), social-force people
+    world: restaurant, social-force people, via-points 0.5 m apart, hybrid
+    policies: thesis:claim4/transfer_from_5hz
+    controllers: [sac_astar_shield]
+    controller_overrides: [shield.predict_moving=true, shield.horizon=2.0, recovery.patience=10.0,
+                           recovery.min_progress=0.5, recovery.handover=5.0]
+    contrasts:
+      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar,
+         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
+    references_from: bench_restaurant_thesis_sf_via05
+    overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100, navigator.via_spacing=0.5,
+                navigator.reach_radius=0.25]
   bench_restaurant_thesis_shield_via05:
     template: restaurant_bench
     thesis: sac_astar_shield ahead of dwa_astar in success and in pedestrian collisions (the target, by a hybrid)

@@ -13,19 +13,26 @@ go; the filter only removes what would hit something within the horizon); standi
 always among them. This is action projection in the manner of a safety shield for
 RL, not a second planner: it never steers towards a goal of its own.
 
-Held arcs are a model: the policy changes its command every step, and the filter sees only the
-current scan (no people's velocities), so it removes imminent contacts, not every collision.
+Held arcs are a model: the policy changes its command every step, and by default the filter
+sees only the current scan, with everything held where it is, so it removes imminent contacts,
+not every collision. With ``predict_moving`` it also tracks small clusters of the scan from one
+scan to the next (:class:`~sacnav.navigation.tracking.ClusterTracker`) and checks each command
+against where the moving ones will be if they keep their velocity (a person walking at the robot
+is checked where it will be, not where it is). Then standing still need not be admissible; if no
+command is, the one that keeps the most clearance is sent, which may drive the robot out of a
+walker's way.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from sacnav.config import ConfigError, RobotConfig, check_non_negative, check_positive
 from sacnav.navigation.state import NavState, ScanGeometry
+from sacnav.navigation.tracking import ClusterTracker, MovingCluster, TrackingConfig
 from sacnav.planning import scan_to_points
 from sacnav.planning.dwa import FOOTPRINTS, arc_rollout, trajectory_clearance
 from sacnav.sim.kinematics import body_velocity
@@ -40,6 +47,8 @@ class ShieldConfig:
     safety_margin: float = 0.03  # m, least footprint clearance of an admissible command
     footprint: str = "rectangle"  # rectangle (the chassis) | circle (circumscribed, conservative)
     wheel_samples: int = 11  # per wheel: the grid of replacement commands, over [-max, max] rad/s
+    predict_moving: bool = False  # check commands against moving scan clusters at constant velocity
+    tracking: TrackingConfig = field(default_factory=TrackingConfig)  # how moving clusters are found
 
     def validate(self) -> ShieldConfig:
         """Check every value; raise :class:`~sacnav.config.ConfigError` naming the first bad one."""
@@ -52,6 +61,12 @@ class ShieldConfig:
             raise ConfigError(f"unknown shield.footprint {self.footprint!r}; valid choices: {', '.join(FOOTPRINTS)}")
         if not isinstance(self.wheel_samples, int) or isinstance(self.wheel_samples, bool) or self.wheel_samples < 2:
             raise ConfigError(f"shield.wheel_samples must be an integer >= 2, got {self.wheel_samples!r}")
+        if not isinstance(self.predict_moving, bool):
+            raise ConfigError(f"shield.predict_moving must be true or false, got {self.predict_moving!r}")
+        try:
+            self.tracking.validate()
+        except ConfigError as e:
+            raise ConfigError(f"shield.{e}") from None
         return self
 
 
@@ -65,8 +80,8 @@ class SafetyShield:
         self.times = np.arange(1, math.floor(config.horizon / config.sim_dt + 1e-9) + 1) * config.sim_dt
         w = np.linspace(-robot.max_wheel_speed, robot.max_wheel_speed, config.wheel_samples)
         left, right = np.meshgrid(w, w, indexing="ij")
-        # (K, 2) wheel speeds, rad/s; standing still is always among them (and always admissible:
-        # it never gets closer to anything).
+        # (K, 2) wheel speeds, rad/s; standing still is always among them (and always admissible
+        # among static points: it never gets closer to anything).
         grid = np.concatenate([np.stack([left.ravel(), right.ravel()], 1), np.zeros((1, 2))])
         self.candidates = np.unique(grid, axis=0)
         # Clearances are computed up to this (m): enough to tell admissible from not.
@@ -74,33 +89,65 @@ class SafetyShield:
         top = robot.wheel_radius * robot.max_wheel_speed  # m/s
         # Only points a held command can reach within the horizon can change its clearance.
         self.reach = top * config.horizon + robot.circumscribed_radius + self.cap
+        self.tracker = ClusterTracker(config.tracking) if config.predict_moving else None
         self.interventions = 0
 
     def reset(self) -> None:
         self.interventions = 0
+        if self.tracker is not None:
+            self.tracker.reset()
 
-    def admissible(self, pose: np.ndarray, wheels: np.ndarray, points: np.ndarray) -> np.ndarray:
-        """Which of the wheel commands ``wheels`` (K, 2) rad/s, held from ``pose``, keep clear of
-        ``points`` (M, 2) world m: a boolean (K,)."""
+    def clearances(self, pose: np.ndarray, wheels: np.ndarray, points: np.ndarray,
+                   moving: list[MovingCluster] | tuple = ()) -> tuple[np.ndarray, float]:
+        """Least footprint clearance (K,) m, capped, of each of the wheel commands ``wheels`` (K, 2)
+        rad/s held from ``pose`` over the horizon, to the static ``points`` (M, 2) world m and to
+        each of the ``moving`` clusters where its velocity takes it; and the clearance at ``pose``."""
         wheels = np.asarray(wheels, np.float64).reshape(-1, 2)
-        if len(points) == 0:
-            return np.ones(len(wheels), bool)
         v, omega = body_velocity(wheels[:, 0], wheels[:, 1], self.robot)
         traj = arc_rollout(pose, np.stack([v, omega], 1), self.times)
-        clear, start = trajectory_clearance(traj, points, pose, self.robot, self.config.footprint, self.cap)
+        fp, cap = self.config.footprint, self.cap
+        clear, start = trajectory_clearance(traj, points, pose, self.robot, fp, cap)
+        for cluster in moving:
+            # A cluster moving at u against a robot at p(t) is a still one against p(t) - u t.
+            shifted = traj.copy()
+            shifted[..., :2] -= cluster.velocity * self.times[None, :, None]
+            c, s = trajectory_clearance(shifted, cluster.points, pose, self.robot, fp, cap)
+            clear, start = np.minimum(clear, c), min(start, s)
+        return clear, start
+
+    def admissible(self, pose: np.ndarray, wheels: np.ndarray, points: np.ndarray,
+                   moving: list[MovingCluster] | tuple = ()) -> np.ndarray:
+        """Which of the wheel commands ``wheels`` (K, 2) rad/s, held from ``pose``, keep clear of
+        ``points`` (M, 2) world m (and of the ``moving`` clusters): a boolean (K,)."""
+        clear, start = self.clearances(pose, wheels, points, moving)
         return clear >= min(self.config.safety_margin, start - 1e-9)
 
     def filter(self, state: NavState, wheels: np.ndarray, count: bool = True) -> np.ndarray:
         """The policy's ``wheels`` (left, right) rad/s if they keep clear over the horizon, else the
-        nearest admissible command of the grid. ``count`` False: a change is not counted in
-        ``interventions`` (the command was not the policy's)."""
+        nearest admissible command of the grid (the clearest one if none is). ``count`` False: a
+        change is not counted in ``interventions`` (the command was not the policy's)."""
         wheels = np.asarray(wheels, np.float64)
         pose = np.asarray(state.pose, np.float64)
         points = scan_to_points(pose, state.ranges, self.scan.angles, self.scan.range_max)
+        moving: list[MovingCluster] = []
+        if self.tracker is not None:
+            found, static = self.tracker.update(points, float(state.time))
+            points = points[static]
+            for cluster in found:
+                # It can matter only if it and the robot can meet within the horizon.
+                speed = float(np.hypot(*cluster.velocity))
+                near = self.reach + speed * self.config.horizon
+                if (np.hypot(*(cluster.points - pose[:2]).T) < near).any():
+                    moving.append(cluster)
         d = points - pose[:2]
         points = np.ascontiguousarray(points[(d * d).sum(1) < self.reach**2])
-        if self.admissible(pose, wheels, points)[0]:
+        if self.admissible(pose, wheels, points, moving)[0]:
             return wheels
         self.interventions += int(count)
-        options = self.candidates[self.admissible(pose, self.candidates, points)]
-        return options[int(np.argmin(((options - wheels) ** 2).sum(1)))].copy()
+        clear, start = self.clearances(pose, self.candidates, points, moving)
+        ok = clear >= min(self.config.safety_margin, start - 1e-9)
+        change = ((self.candidates - wheels) ** 2).sum(1)
+        if ok.any():
+            return self.candidates[int(np.argmin(np.where(ok, change, np.inf)))].copy()
+        best = clear >= clear.max() - 1e-9  # nothing keeps clear: the clearest, nearest the policy's
+        return self.candidates[int(np.argmin(np.where(best, change, np.inf)))].copy()
