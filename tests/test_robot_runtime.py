@@ -95,7 +95,7 @@ def episode():
 
 
 def make_loop(recording, calibration, tmp_path=None, policy=None, faults=None, safety=None, max_steps=0,
-              goal=None):
+              goal=None, shield=None):
     clock = FakeClock()
     motors, bus = MotorDriver.fake(MotorConfig(pwm_limit=max(calibration.limits)), clock.now)
     scans = ReplayScanSource(recording, clock.now, faults)
@@ -103,7 +103,7 @@ def make_loop(recording, calibration, tmp_path=None, policy=None, faults=None, s
     policy = policy or random_policy(cls=SpyPolicy, gain=0.5, forward=FORWARD)
     log = StepLog(tmp_path, _frame_names(), {"test": True}) if tmp_path else None
     loop = ControlLoop(policy, calibration, motors, scans, pose, recording.goal if goal is None else goal,
-                       recording.mount(), safety or SafetyConfig(), clock, log, max_steps)
+                       recording.mount(), safety or SafetyConfig(), clock, log, max_steps, shield=shield)
     return loop, bus, policy
 
 
@@ -247,6 +247,38 @@ def test_loop_reproduces_the_simulators_observations_and_commands(episode, calib
     assert all((p, p) in sent[0] for p in logged_pwm[:, 0]) and all((p, p) in sent[1] for p in logged_pwm[:, 1])
     assert bus.last_pwm(LEFT) == (0, 0) and bus.last_pwm(RIGHT) == (0, 0)
     assert result.motors_stopped
+
+
+def test_the_safety_filter_changes_only_the_commands_it_flags(episode, calibration, tmp_path):
+    """With filter_commands, every logged command is the policy's mapped action except on the
+    steps flagged ``shielded``; a margin larger than the room (no command may get closer to
+    anything) flags the forward-driving policy's steps."""
+    from sacnav.navigation.shield import ShieldConfig
+    from sacnav.sim.kinematics import action_to_wheels
+
+    recording, _ = episode
+    loop, _, _ = make_loop(recording, calibration, tmp_path, shield=ShieldConfig(safety_margin=10.0))
+    assert loop.run().status == "end_of_recording"
+    with open(tmp_path / "steps.csv") as f:
+        rows = [r for r in csv.DictReader(f) if r["status"] == "drive"]
+    flagged = 0
+    for r in rows:
+        wanted = action_to_wheels(np.array([float(r["action_0"]), float(r["action_1"])]), ENV.action.mode,
+                                  ENV.robot.max_wheel_speed)
+        sent = np.array([float(r["wheel_left"]), float(r["wheel_right"])])
+        if r["shielded"] == "1":
+            flagged += 1
+            assert not np.allclose(sent, wanted, atol=1e-4)
+        else:
+            assert r["shielded"] == "0"
+            np.testing.assert_allclose(sent, wanted, atol=1e-4)
+    assert flagged >= len(rows) // 2
+    # Without the filter the column stays empty.
+    plain_dir = tmp_path / "plain"
+    loop, _, _ = make_loop(recording, calibration, plain_dir)
+    loop.run()
+    with open(plain_dir / "steps.csv") as f:
+        assert {r["shielded"] for r in csv.DictReader(f)} == {""}
 
 
 def _logged(directory, *columns):
@@ -397,3 +429,12 @@ def test_dry_run_cli_on_the_committed_recording(episode, tmp_path, capsys):
     assert capsys.readouterr().err.startswith("sacnav.robot: error: no exported policy")
     built = build(RuntimeConfig(policy=str(path), dry_run=True, log_dir=str(tmp_path / "l2"), quiet=True))
     assert built.bus is not None and built.loop.period == pytest.approx(0.2)
+    assert built.loop.shield is None
+    built.close()
+    built = build(RuntimeConfig(policy=str(path), dry_run=True, log_dir=str(tmp_path / "l3"), quiet=True,
+                                filter_commands=True))
+    assert built.loop.shield is not None
+    built.close()
+    with pytest.raises(SystemExit):
+        main([f"policy={path}", "dry_run=true", "filter_commands=true", "shield.horizon=-1"])
+    assert "shield.horizon" in capsys.readouterr().err

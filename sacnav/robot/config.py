@@ -10,6 +10,7 @@ import math
 from dataclasses import dataclass, field
 
 from sacnav.config import ConfigError
+from sacnav.navigation.shield import ShieldConfig
 from sacnav.robot.lidar import RplidarConfig
 from sacnav.robot.motors import MotorConfig
 
@@ -62,6 +63,9 @@ class RuntimeConfig:
     lidar: RplidarConfig = field(default_factory=RplidarConfig)
     motors: MotorConfig = field(default_factory=MotorConfig)
     safety: SafetyConfig = field(default_factory=SafetyConfig)
+    # Each command through the simulator's safety filter (sac_astar_shield's; docs/evaluation.md).
+    filter_commands: bool = False
+    shield: ShieldConfig = field(default_factory=ShieldConfig)
 
     def validate(self) -> RuntimeConfig:
         if not self.policy:
@@ -87,4 +91,7 @@ class RuntimeConfig:
         self.lidar.validate()
         self.motors.validate()
         self.safety.validate()
+        if not isinstance(self.filter_commands, bool):
+            raise ConfigError(f"filter_commands must be true or false, got {self.filter_commands!r}")
+        self.shield.validate()
         return self

@@ -9,7 +9,9 @@ Each step (every ``1 / control_hz`` s, 0.2 s for the thesis's 5 Hz policies):
    :class:`~sacnav.envs.observation.ObservationBuilder` (18 min-pooled bins, relative goal, the
    previous wheel command, 4 frames newest first);
 4. run the exported policy and map its action to (left, right) wheel speeds with the simulator's
-   :func:`~sacnav.sim.kinematics.action_to_wheels`;
+   :func:`~sacnav.sim.kinematics.action_to_wheels`; with ``filter_commands=true``, pass them
+   through the simulator's safety filter (:class:`~sacnav.navigation.shield.SafetyShield`, as
+   ``sac_astar_shield``), which replaces a command that would hit the scan within its horizon;
 5. convert the wheel speeds to PWM with the calibration and send them to the Nanos;
 6. write one row to the step log.
 
@@ -39,6 +41,8 @@ import numpy as np
 
 from sacnav.config import ConfigError, EnvConfig
 from sacnav.envs.observation import ObservationBuilder
+from sacnav.navigation.shield import SafetyShield, ShieldConfig
+from sacnav.navigation.state import NavState, ScanGeometry
 from sacnav.robot.calibration import PwmCalibration
 from sacnav.robot.clock import Clock, RealClock
 from sacnav.robot.config import SafetyConfig
@@ -87,7 +91,8 @@ class ControlLoop:
     def __init__(self, policy: ExportedPolicy, calibration: PwmCalibration, motors: MotorDriver, scans: ScanSource,
                  pose: PoseEstimator, goal: Sequence[float] | np.ndarray, mount: LidarMount,
                  safety: SafetyConfig | None = None, clock: Clock | None = None, log: StepLog | None = None,
-                 max_steps: int = 0, echo: Callable[[str], None] | None = None):
+                 max_steps: int = 0, echo: Callable[[str], None] | None = None,
+                 shield: ShieldConfig | None = None):
         env = policy.env_config
         if env is None:
             raise ConfigError(f"policy {policy.path} was trained on a Gymnasium env "
@@ -114,6 +119,12 @@ class ControlLoop:
         self.max_steps = max_steps
         self.echo = echo
         self.period = 1.0 / env.control_hz
+        # The simulator's safety filter (sac_astar_shield's), on the same ranges and pose.
+        self.shield = None
+        if shield is not None:
+            lidar = env.lidar
+            self.shield = SafetyShield(shield, env.robot, ScanGeometry.uniform(lidar.n_rays, lidar.range_min,
+                                                                               lidar.range_max))
         self.wheels = np.zeros(2)  # the last wheel command (rad/s): the observation's e1..e4
         self.steps = self.driven = self.stopped = self.overruns = 0
         self._started = False
@@ -159,6 +170,11 @@ class ControlLoop:
             raise RuntimeError(f"policy returned {action.tolist()} for a finite observation")
         limit = self.env.robot.max_wheel_speed
         wheels = action_to_wheels(action, self.env.action.mode, limit)
+        if self.shield is not None:
+            before = self.shield.interventions
+            state = NavState(pose, self.wheels, np.zeros(2), ranges, self.goal, now - self._t0)
+            wheels = self.shield.filter(state, wheels)
+            row["shielded"] = int(self.shield.interventions > before)
         pwm = self.calibration.pwm(wheels)
         self._send(int(pwm[0]), int(pwm[1]), now)
         self.wheels = wheels  # the command, as the simulator's previous_action encoders see it

@@ -115,7 +115,7 @@ def build(config: RuntimeConfig, echo: Callable[[str], None] | None = None) -> A
               "started": time.strftime("%Y-%m-%dT%H:%M:%S%z")}
     log = StepLog(directory, ObservationBuilder.from_env_config(env).frame_names(), header)
     loop = ControlLoop(policy, calibration, motors, scans, pose, goal, mount, config.safety, clock, log,
-                       config.max_steps, echo)
+                       config.max_steps, echo, config.shield if config.filter_commands else None)
     return Assembly(loop, bus, recording)
 
 

@@ -22,7 +22,8 @@ class StepLog:
         self.directory = Path(directory)
         self.directory.mkdir(parents=True, exist_ok=True)
         self.columns = ["step", "time_s", "status", "reason", "scan_age_s", "returns", "x", "y", "heading",
-                        "goal_distance", "action_0", "action_1", "wheel_left", "wheel_right", "pwm_left", "pwm_right",
+                        "goal_distance", "action_0", "action_1", "wheel_left", "wheel_right", "shielded", "pwm_left",
+                        "pwm_right",
                         "model_left", "model_right", "compute_ms", "late_ms", *(f"obs_{n}" for n in frame_names)]
         self._file = (self.directory / "steps.csv").open("w", newline="", buffering=1)
         self._writer = csv.DictWriter(self._file, self.columns, restval="", extrasaction="raise")
