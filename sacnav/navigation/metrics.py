@@ -33,7 +33,9 @@ intervals and means with Student-t intervals:
 - ``contact_steps``, ``pedestrian_contacts_active``, ``plan_failures`` and ``plan_retries``:
   per-episode means of the steps with contact, of those with a person the robot drove towards,
   of the A* calls that found no path, and of the calls made to retry after one (see
-  :class:`~sacnav.navigation.navigator.ViaPointNavigator`).
+  :class:`~sacnav.navigation.navigator.ViaPointNavigator`);
+- ``shield_steps`` and ``fallback_steps``: per-episode means of the steps where the safety filter
+  changed the policy's command, and of those the recovery's DWA drove (``summary.json``).
 """
 
 from __future__ import annotations
