@@ -110,3 +110,26 @@ def test_the_recovery_drives_dwa_when_the_policy_stalls():
     assert controller.fallback_steps == 4
     assert any(np.abs(w).max() > 0 for w in sent[patience - 1:])  # DWA moves the robot
     assert make_controller("sac_astar", cfg, policy).fallback_steps == 0
+
+
+def test_the_hybrid_deployment_preset_composes_into_the_benchmarked_options():
+    """+deploy=hybrid sets exactly what the hybrid benchmark claims pass as overrides."""
+    from hydra import compose, initialize_config_dir
+
+    from sacnav.conf_store import register_configs
+    from sacnav.evaluate import config_from_hydra
+    from sacnav.study.spec import load_study
+
+    register_configs()
+    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+        cfg = compose(config_name="evaluate", overrides=["+deploy=hybrid", "checkpoint=x.npz"])
+    config, env_raw = config_from_hydra(cfg)
+    config.validate()
+    assert config.controller == ["sac_astar_shield"] and env_raw["world"] == "two_rooms"
+    claim = load_study("navigator", ROOT / "conf").claims["bench_thesis_hybrid_via05"]
+    for override in [*claim.overrides, *claim.controller_overrides]:
+        key, value = override.split("=")
+        if key == "env" or key == "episodes":
+            continue
+        section, name = key.split(".")
+        assert getattr(getattr(config, section), name) == pytest.approx(float(value) if value != "true" else True)
