@@ -7,6 +7,7 @@ from sacnav.config import ConfigError, RobotConfig
 from sacnav.navigation.shield import SafetyShield, ShieldConfig
 from sacnav.navigation.state import NavState, ScanGeometry
 from sacnav.navigation.tracking import ClusterTracker, TrackingConfig, split_clusters
+from sacnav.planning import scan_to_points
 from sacnav.planning.dwa import arc_rollout, trajectory_clearance
 from sacnav.sim.kinematics import body_velocity
 
@@ -43,8 +44,6 @@ def test_full_speed_at_a_wall_is_cut_to_the_nearest_safe_command():
     clear, _ = trajectory_clearance(traj, points, np.zeros(3), ROBOT, "rectangle", 1.0)
     assert clear[0] >= ShieldConfig().safety_margin - 1e-6
     # ... and is the admissible grid command nearest to the policy's (brute force).
-    from sacnav.planning import scan_to_points
-
     seen = scan_to_points(np.zeros(3), ranges, SCAN.angles, SCAN.range_max)
     ok = shield.admissible(np.zeros(3), shield.candidates, seen)
     nearest = shield.candidates[ok][np.argmin(((shield.candidates[ok] - [5.0, 5.0]) ** 2).sum(1))]
@@ -112,8 +111,6 @@ def test_split_clusters_breaks_at_gaps_and_closes_the_turn():
 
 
 def test_the_tracker_finds_a_walker_and_leaves_walls_and_still_things():
-    from sacnav.planning import scan_to_points
-
     tracker = ClusterTracker(TrackingConfig())
     wall = np.minimum(wall_scan(2.0), SCAN.range_max)  # a wall 2 m ahead, wider than any person
 
@@ -149,3 +146,32 @@ def test_with_prediction_the_shield_moves_out_of_a_walkers_way():
     assert v < 0  # it backs away from the walker
     with pytest.raises(ConfigError, match=r"shield\.tracking\.gap"):
         ShieldConfig(tracking=TrackingConfig(gap=0)).validate()
+
+
+def test_when_nothing_keeps_clear_it_keeps_clear_the_longest():
+    # A person 0.55 m ahead walking at the robot at 0.8 m/s: within the 2 s horizon no command
+    # escapes, but backing away at full speed keeps the chassis clear for longer than anything else.
+    shield = SafetyShield(ShieldConfig(predict_moving=True, horizon=2.0), ROBOT, SCAN)
+    zero = np.zeros(2)
+    for t, x in ((0.0, 0.71), (0.2, 0.55)):
+        sent = shield.filter(NavState(np.zeros(3), zero, zero, disc_scan([x, 0.0]), np.array([5.0, 0.0]), t),
+                             np.array([5.0, 5.0]))
+    # What the filter saw at t = 0.2 s: the same two scans through a tracker of its own.
+    pose, tracker = np.zeros(3), ClusterTracker(TrackingConfig())
+    for t, x in ((0.0, 0.71), (0.2, 0.55)):
+        points = scan_to_points(pose, disc_scan([x, 0.0]), SCAN.angles, SCAN.range_max)
+        moving, static = tracker.update(points, t)
+    assert len(moving) == 1 and not static.any()
+    full, _ = shield.clearances(pose, shield.candidates, points[static], moving)
+    assert (full < ShieldConfig().safety_margin).all()  # nothing is admissible over 2 s
+    # What it sent keeps clear for as many checked poses as any command does.
+    def first_contact(wheels):
+        for k in range(1, len(shield.times) + 1):
+            clear, start = shield.clearances(pose, wheels, points[static], moving, k)
+            if clear[0] < min(ShieldConfig().safety_margin, start - 1e-9):
+                return k
+        return len(shield.times) + 1
+    best = max(first_contact(w) for w in shield.candidates)
+    assert first_contact(sent) == best
+    v, _ = body_velocity(sent[0], sent[1], ROBOT)
+    assert v < 0

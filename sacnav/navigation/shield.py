@@ -19,7 +19,8 @@ not every collision. With ``predict_moving`` it also tracks small clusters of th
 scan to the next (:class:`~sacnav.navigation.tracking.ClusterTracker`) and checks each command
 against where the moving ones will be if they keep their velocity (a person walking at the robot
 is checked where it will be, not where it is). Then standing still need not be admissible; if no
-command is, the one that keeps the most clearance is sent, which may drive the robot out of a
+command is, the commands that keep clear the longest (the most checked poses of the horizon) are
+the options, and the nearest to the policy's is sent, which may drive the robot out of a
 walker's way.
 """
 
@@ -98,19 +99,21 @@ class SafetyShield:
             self.tracker.reset()
 
     def clearances(self, pose: np.ndarray, wheels: np.ndarray, points: np.ndarray,
-                   moving: list[MovingCluster] | tuple = ()) -> tuple[np.ndarray, float]:
+                   moving: list[MovingCluster] | tuple = (), steps: int | None = None) -> tuple[np.ndarray, float]:
         """Least footprint clearance (K,) m, capped, of each of the wheel commands ``wheels`` (K, 2)
-        rad/s held from ``pose`` over the horizon, to the static ``points`` (M, 2) world m and to
-        each of the ``moving`` clusters where its velocity takes it; and the clearance at ``pose``."""
+        rad/s held from ``pose`` over the horizon (its first ``steps`` checked poses), to the static
+        ``points`` (M, 2) world m and to each of the ``moving`` clusters where its velocity takes
+        it; and the clearance at ``pose``."""
         wheels = np.asarray(wheels, np.float64).reshape(-1, 2)
+        times = self.times[:steps]
         v, omega = body_velocity(wheels[:, 0], wheels[:, 1], self.robot)
-        traj = arc_rollout(pose, np.stack([v, omega], 1), self.times)
+        traj = arc_rollout(pose, np.stack([v, omega], 1), times)
         fp, cap = self.config.footprint, self.cap
         clear, start = trajectory_clearance(traj, points, pose, self.robot, fp, cap)
         for cluster in moving:
             # A cluster moving at u against a robot at p(t) is a still one against p(t) - u t.
             shifted = traj.copy()
-            shifted[..., :2] -= cluster.velocity * self.times[None, :, None]
+            shifted[..., :2] -= cluster.velocity * times[None, :, None]
             c, s = trajectory_clearance(shifted, cluster.points, pose, self.robot, fp, cap)
             clear, start = np.minimum(clear, c), min(start, s)
         return clear, start
@@ -124,7 +127,8 @@ class SafetyShield:
 
     def filter(self, state: NavState, wheels: np.ndarray, count: bool = True) -> np.ndarray:
         """The policy's ``wheels`` (left, right) rad/s if they keep clear over the horizon, else the
-        nearest admissible command of the grid (the clearest one if none is). ``count`` False: a
+        nearest admissible command of the grid (of those that keep clear the longest if none does
+        for the whole horizon). ``count`` False: a
         change is not counted in ``interventions`` (the command was not the policy's)."""
         wheels = np.asarray(wheels, np.float64)
         pose = np.asarray(state.pose, np.float64)
@@ -147,7 +151,13 @@ class SafetyShield:
         clear, start = self.clearances(pose, self.candidates, points, moving)
         ok = clear >= min(self.config.safety_margin, start - 1e-9)
         change = ((self.candidates - wheels) ** 2).sum(1)
-        if ok.any():
-            return self.candidates[int(np.argmin(np.where(ok, change, np.inf)))].copy()
-        best = clear >= clear.max() - 1e-9  # nothing keeps clear: the clearest, nearest the policy's
-        return self.candidates[int(np.argmin(np.where(best, change, np.inf)))].copy()
+        # Nothing keeps clear for the whole horizon (someone walking at the robot): the commands
+        # that keep clear the longest, and of those the nearest to the policy's.
+        steps = len(self.times)
+        while not ok.any() and steps > 1:
+            steps -= 1
+            clear, start = self.clearances(pose, self.candidates, points, moving, steps)
+            ok = clear >= min(self.config.safety_margin, start - 1e-9)
+        if not ok.any():  # not even for one step: the clearest
+            ok = clear >= clear.max() - 1e-9
+        return self.candidates[int(np.argmin(np.where(ok, change, np.inf)))].copy()
