@@ -5,6 +5,7 @@
     python -m sacnav.demo policy=<run>/checkpoints/best.pt episode=3 scenario=standard
     python -m sacnav.demo env=restaurant policy=policies/<restaurant policy>.npz
     python -m sacnav.demo navigator.via_spacing=1.0  # via-points 1 m apart instead of the thesis's 4 m
+    python -m sacnav.demo +deploy=hybrid             # the policy behind the filter, with the DWA recovery
 
 The episode is episode ``episode`` of the evaluation's seeded test set (``sacnav.evaluate``'s
 ``seed`` and ``scenario``), driven through the evaluation's own rollout, so what the GIF shows is
@@ -26,6 +27,8 @@ from omegaconf import DictConfig, OmegaConf
 
 from sacnav.config import ConfigError, EnvConfig, from_dict, plain_dict
 from sacnav.navigation.navigator import NavigatorConfig
+from sacnav.navigation.recovery import RecoveryConfig
+from sacnav.navigation.shield import ShieldConfig
 from sacnav.sim.kinematics import command_to_wheels
 from sacnav.sim.lidar import bin_center_angles
 
@@ -43,6 +46,8 @@ class DemoConfig:
     video: str = "demo.gif"
     # map, A* and via-points of the *_astar controllers (navigator.via_spacing=1.0: docs/training.md)
     navigator: NavigatorConfig = field(default_factory=NavigatorConfig)
+    shield: ShieldConfig = field(default_factory=ShieldConfig)  # sac_astar_shield's safety filter
+    recovery: RecoveryConfig = field(default_factory=RecoveryConfig)  # DWA when the policy is stuck
     env: Any = None  # the world's group
 
 
@@ -122,7 +127,9 @@ def demo(cfg: DictConfig) -> None:
     env_config = evaluation_env_config(env_raw, policy)
     env = SkidSteerNavEnv(config=env_config, render_mode="rgb_array")
     navigator = from_dict(NavigatorConfig, plain_dict(cfg.navigator))
-    controller = make_controller(cfg.controller, env_config, policy, navigator)
+    controller = make_controller(cfg.controller, env_config, policy, navigator,
+                                 shield=from_dict(ShieldConfig, plain_dict(cfg.shield)),
+                                 recovery=from_dict(RecoveryConfig, plain_dict(cfg.recovery)))
     if cfg.episode < 0:
         raise ConfigError(f"episode must be >= 0, got {cfg.episode}")
     spec = make_test_set(env, cfg.scenario, cfg.episode + 1, cfg.seed)[cfg.episode]

@@ -52,6 +52,7 @@ def test_hydra_rejects_unknown_keys():
 @pytest.mark.parametrize("overrides,frames", [
     ([], 6),  # the default: the shipped 5 Hz policy with A* via-points on two_rooms
     (["env=restaurant", "controller=dwa_astar", "scenario=standard"], 6),
+    (["+deploy=hybrid"], 6),  # the hybrid preset composes for the demo as for the evaluation
 ])
 def test_demo_job_writes_a_gif(tmp_path, overrides, frames):
     import subprocess
