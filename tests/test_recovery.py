@@ -112,24 +112,32 @@ def test_the_recovery_drives_dwa_when_the_policy_stalls():
     assert make_controller("sac_astar", cfg, policy).fallback_steps == 0
 
 
-def test_the_hybrid_deployment_preset_composes_into_the_benchmarked_options():
-    """+deploy=hybrid sets exactly what the hybrid benchmark claims pass as overrides."""
+@pytest.mark.parametrize("preset,claim", [("hybrid", "bench_thesis_hybrid_via05"),
+                                          ("hybrid_static", "bench_thesis_shield_recovery_via05")])
+def test_the_deployment_presets_compose_into_the_benchmarked_options(preset, claim):
+    """+deploy=<preset> sets exactly what its benchmark claim passes as overrides, and leaves the
+    rest of the filter and the recovery at their defaults."""
     from hydra import compose, initialize_config_dir
 
     from sacnav.conf_store import register_configs
     from sacnav.evaluate import config_from_hydra
+    from sacnav.navigation.evaluation import EvaluateConfig
     from sacnav.study.spec import load_study
 
     register_configs()
     with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
-        cfg = compose(config_name="evaluate", overrides=["+deploy=hybrid", "checkpoint=x.npz"])
+        cfg = compose(config_name="evaluate", overrides=[f"+deploy={preset}", "checkpoint=x.npz"])
     config, env_raw = config_from_hydra(cfg)
     config.validate()
     assert config.controller == ["sac_astar_shield"] and env_raw["world"] == "two_rooms"
-    claim = load_study("navigator", ROOT / "conf").claims["bench_thesis_hybrid_via05"]
-    for override in [*claim.overrides, *claim.controller_overrides]:
+    spec = load_study("navigator", ROOT / "conf").claims[claim]
+    expected = {"navigator.via_spacing": 0.5, "navigator.reach_radius": 0.25}
+    for override in [*spec.overrides, *spec.controller_overrides]:
         key, value = override.split("=")
-        if key == "env" or key == "episodes":
-            continue
-        section, name = key.split(".")
-        assert getattr(getattr(config, section), name) == pytest.approx(float(value) if value != "true" else True)
+        if key not in ("env", "episodes"):
+            expected[key] = True if value == "true" else float(value)
+    default = EvaluateConfig()
+    for section in ("navigator", "shield", "recovery"):
+        for name, value in vars(getattr(config, section)).items():
+            want = expected.get(f"{section}.{name}", getattr(getattr(default, section), name))
+            assert value == want, f"{section}.{name}"
