@@ -5,7 +5,7 @@
     python -m sacnav.demo policy=<run>/checkpoints/best.pt episode=3 scenario=standard
     python -m sacnav.demo env=restaurant policy=policies/<restaurant policy>.npz
     python -m sacnav.demo navigator.via_spacing=1.0  # via-points 1 m apart instead of the thesis's 4 m
-    python -m sacnav.demo +deploy=hybrid             # the policy behind the filter, with the DWA recovery
+    python -m sacnav.demo +deploy=hybrid_static      # the policy behind the filter, with the DWA recovery
 
 The episode is episode ``episode`` of the evaluation's seeded test set (``sacnav.evaluate``'s
 ``seed`` and ``scenario``), driven through the evaluation's own rollout, so what the GIF shows is

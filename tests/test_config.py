@@ -52,7 +52,8 @@ def test_hydra_rejects_unknown_keys():
 @pytest.mark.parametrize("overrides,frames", [
     ([], 6),  # the default: the shipped 5 Hz policy with A* via-points on two_rooms
     (["env=restaurant", "controller=dwa_astar", "scenario=standard"], 6),
-    (["+deploy=hybrid"], 6),  # the hybrid preset composes for the demo as for the evaluation
+    (["+deploy=hybrid_static"], 6),  # the hybrid presets compose for the demo as for the evaluation
+    (["+deploy=hybrid", "env=restaurant", "policy=policies/thesis_5hz_restaurant.npz", "scenario=standard"], 6),
 ])
 def test_demo_job_writes_a_gif(tmp_path, overrides, frames):
     import subprocess

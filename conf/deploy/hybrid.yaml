@@ -4,7 +4,7 @@
 # predicts the motion of people in the scan over 2 s; DWA drives when the A* path left to the goal
 # has not shrunk by 0.5 m in 10 s. A hybrid: the learned policy chooses every command the filter
 # lets through and drives whenever the robot makes progress.
-#   python -m sacnav.evaluate +deploy=hybrid checkpoint=policies/thesis_5hz_two_rooms.npz
+#   python -m sacnav.evaluate +deploy=hybrid env=restaurant checkpoint=policies/thesis_5hz_restaurant.npz
 controller: sac_astar_shield
 navigator:
   via_spacing: 0.5
