@@ -29,6 +29,7 @@ from sacnav.config import ConfigError, EnvConfig, from_dict, plain_dict
 from sacnav.navigation.navigator import NavigatorConfig
 from sacnav.navigation.recovery import RecoveryConfig
 from sacnav.navigation.shield import ShieldConfig
+from sacnav.planning.dwa import DWAConfig
 from sacnav.sim.kinematics import command_to_wheels
 from sacnav.sim.lidar import bin_center_angles
 
@@ -48,6 +49,7 @@ class DemoConfig:
     navigator: NavigatorConfig = field(default_factory=NavigatorConfig)
     shield: ShieldConfig = field(default_factory=ShieldConfig)  # sac_astar_shield's safety filter
     recovery: RecoveryConfig = field(default_factory=RecoveryConfig)  # DWA when the policy is stuck
+    dwa: DWAConfig = field(default_factory=DWAConfig)  # dwa_astar's, and the recovery's fallback
     env: Any = None  # the world's group
 
 
@@ -127,9 +129,13 @@ def demo(cfg: DictConfig) -> None:
     env_config = evaluation_env_config(env_raw, policy)
     env = SkidSteerNavEnv(config=env_config, render_mode="rgb_array")
     navigator = from_dict(NavigatorConfig, plain_dict(cfg.navigator))
+    recovery = from_dict(RecoveryConfig, plain_dict(cfg.recovery)).validate()
+    if recovery.enabled and cfg.controller not in ("sac_astar", "sac_astar_shield"):
+        raise ConfigError(f"recovery.patience={recovery.patience} turns on the recovery of sac_astar and "
+                          f"sac_astar_shield; controller={cfg.controller} has none (set recovery.patience=0)")
     controller = make_controller(cfg.controller, env_config, policy, navigator,
-                                 shield=from_dict(ShieldConfig, plain_dict(cfg.shield)),
-                                 recovery=from_dict(RecoveryConfig, plain_dict(cfg.recovery)))
+                                 dwa=from_dict(DWAConfig, plain_dict(cfg.dwa)),
+                                 shield=from_dict(ShieldConfig, plain_dict(cfg.shield)), recovery=recovery)
     if cfg.episode < 0:
         raise ConfigError(f"episode must be >= 0, got {cfg.episode}")
     spec = make_test_set(env, cfg.scenario, cfg.episode + 1, cfg.seed)[cfg.episode]

@@ -35,6 +35,10 @@ BAD_INPUT = [
     (["sacnav.demo", "episode=abc"], "sacnav.demo: error: episode: Value 'abc'"),
     (["sacnav.demo", "policy=nope.npz"], "sacnav.demo: error: no exported policy at nope.npz"),
     (["sacnav.demo", "navigator.via_spacing=-1"], "sacnav.demo: error: navigator.via_spacing must be > 0, got -1.0"),
+    (["sacnav.demo", "recovery.patience=-1"], "sacnav.demo: error: recovery.patience must be a number >= 0, got -1.0"),
+    (["sacnav.demo", "controller=dwa_astar", "recovery.patience=10"],
+     "sacnav.demo: error: recovery.patience=10.0 turns on the recovery of sac_astar and sac_astar_shield; "
+     "controller=dwa_astar has none"),
     (["sacnav.study", "thesis", "--claims", "9", "--dry-run"], "sacnav.study: error: unknown claims 9"),
 ]
 

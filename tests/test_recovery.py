@@ -31,9 +31,10 @@ def test_a_stall_hands_over_after_patience_for_handover_then_gives_back():
     # patience 2 s = 10 steps at 5 Hz, handover 1 s = 5 steps.
     monitor = ProgressMonitor(RecoveryConfig(patience=2.0, min_progress=0.5, handover=1.0), dt=0.2)
     monitor.reset(6.0)
-    stalled = drive(monitor, [6.0] * 9)
-    assert not any(stalled)  # 9 steps without progress: still the policy's
-    assert drive(monitor, [6.0] * 5) == [True] * 5  # the 10th calls it stuck; 5 steps of fallback
+    # The first step is the reset's own moment (t = 0); the next 9 (to t = 1.8 s) stay the policy's.
+    stalled = drive(monitor, [6.0] * 10)
+    assert not any(stalled)
+    assert drive(monitor, [6.0] * 5) == [True] * 5  # at t = 2 s it is stuck; 5 steps of fallback
     assert monitor.fallback_steps == 5
     # The policy drives again with a fresh allowance from where the handover left the robot.
     assert not any(drive(monitor, [5.9] * 9))
@@ -54,7 +55,7 @@ def test_progress_just_short_of_min_progress_does_not_count():
 def test_a_detour_that_lengthens_the_path_is_not_progress():
     monitor = ProgressMonitor(RecoveryConfig(patience=0.6, min_progress=0.5, handover=0.2), dt=0.2)
     monitor.reset(5.0)
-    assert drive(monitor, [5.5, 6.0, 6.5]) == [False, False, True]
+    assert drive(monitor, [5.5, 6.0, 6.5, 7.0]) == [False, False, False, True]
 
 
 @pytest.mark.parametrize("key,value", [("patience", -1.0), ("min_progress", 0.0), ("handover", -0.1)])
@@ -78,9 +79,26 @@ def test_remaining_length_follows_the_path_not_the_straight_line():
     assert nav.remaining_length(np.array([0.5, 1.5, 0.0])) == pytest.approx(7.0)
 
 
+def test_remaining_length_does_not_jump_to_a_leg_that_folds_back():
+    """Round a wall end the path comes back 0.6 m from where it left: a robot nudged 0.31 m sideways
+    near the start is nearer the return leg, but has made no progress along the path."""
+    nav = ViaPointNavigator(NavigatorConfig(), RobotConfig(), ScanGeometry.uniform(36, 0.12, 8.0))
+    nav.reset(np.zeros(3), np.array([0.6, 0.0]), np.full(36, 8.0))
+    nav._take_path(np.array([[0.0, 0.0], [0.0, 3.0], [0.6, 3.0], [0.6, 0.0]]))  # a hairpin, 6.6 m
+    assert nav.remaining_length(np.array([0.29, 0.1, 0.0])) == pytest.approx(6.6 - 0.1 + 0.29)
+    assert nav.remaining_length(np.array([0.31, 0.1, 0.0])) == pytest.approx(6.6 - 0.1 + 0.31)
+    # Driven up the first leg and round the end, progress is read along the path as it goes.
+    for y in np.arange(0.5, 3.0, 0.5):
+        assert nav.remaining_length(np.array([0.0, y, 0.0])) == pytest.approx(6.6 - y)
+    assert nav.remaining_length(np.array([0.3, 3.0, 0.0])) == pytest.approx(3.3)
+    assert nav.remaining_length(np.array([0.6, 1.0, 0.0])) == pytest.approx(1.0)
+
+
 def test_the_recovery_drives_dwa_when_the_policy_stalls():
     """With a policy that never moves (a stall by construction), sac_astar with a recovery sends
-    DWA's command once patience has run out, and counts it; without one it never does."""
+    DWA's command once patience has run out (at t = patience, the step after the reset's being
+    t = 0), and counts it; without one the robot stays still; a reset in the middle of the
+    handover gives the next step back to the policy."""
     from sacnav.envs import SkidSteerNavEnv
     from sacnav.policy import load_policy
 
@@ -93,23 +111,32 @@ def test_the_recovery_drives_dwa_when_the_policy_stalls():
         from sacnav.planning import DWAConfig, DWAController
 
         SACController(policy, None, None, (ProgressMonitor(rescue, 0.2), DWAController(DWAConfig(), cfg.robot, 0.2)))
-    controller = make_controller("sac_astar", cfg, policy, recovery=rescue)
-    controller.policy = lambda obs: np.zeros(2, np.float32)  # (A1, A2) = 0: both wheels still
-    _, info = env.reset(seed=3)
-    state = NavState(info["robot_pose"], np.zeros(2), np.zeros(2), env.ranges.copy(), info["goal"])
-    controller.reset(state)
     patience = round(rescue.patience * cfg.control_hz)
-    sent = []
-    for _ in range(patience + 3):
-        wheels = controller.act(state)
-        sent.append(wheels)
-        _, _, terminated, truncated, info = env.step(wheels.astype(np.float32))
-        state = NavState(info["robot_pose"], env.wheels.copy(), np.zeros(2), env.ranges.copy(), info["goal"])
-        assert not (terminated or truncated)
-    assert all(np.array_equal(w, [0.0, 0.0]) for w in sent[: patience - 1])
-    assert controller.fallback_steps == 4
-    assert any(np.abs(w).max() > 0 for w in sent[patience - 1:])  # DWA moves the robot
-    assert make_controller("sac_astar", cfg, policy).fallback_steps == 0
+
+    def run(controller, steps: int) -> list[np.ndarray]:
+        controller.policy = lambda obs: np.zeros(2, np.float32)  # (A1, A2) = 0: both wheels still
+        _, info = env.reset(seed=3)
+        state = NavState(info["robot_pose"], np.zeros(2), np.zeros(2), env.ranges.copy(), info["goal"])
+        controller.reset(state)
+        sent = []
+        for _ in range(steps):
+            wheels = controller.act(state)
+            sent.append(wheels)
+            _, _, terminated, truncated, info = env.step(wheels.astype(np.float32))
+            state = NavState(info["robot_pose"], env.wheels.copy(), np.zeros(2), env.ranges.copy(), info["goal"])
+            assert not (terminated or truncated)
+        return sent
+
+    controller = make_controller("sac_astar", cfg, policy, recovery=rescue)
+    sent = run(controller, patience + 3)
+    assert all(np.array_equal(w, [0.0, 0.0]) for w in sent[:patience])  # t = 0 to 0.8 s
+    assert controller.fallback_steps == 3
+    assert any(np.abs(w).max() > 0 for w in sent[patience:])  # DWA moves the robot
+    # Reset mid-handover: a new episode starts with the policy and a count of 0.
+    assert np.array_equal(run(controller, 1)[0], [0.0, 0.0]) and controller.fallback_steps == 0
+    without = make_controller("sac_astar", cfg, policy)
+    assert all(np.array_equal(w, [0.0, 0.0]) for w in run(without, patience + 3))
+    assert without.fallback_steps == 0
 
 
 @pytest.mark.parametrize("preset,claim", [("hybrid", "bench_thesis_hybrid_via05"),
@@ -141,3 +168,11 @@ def test_the_deployment_presets_compose_into_the_benchmarked_options(preset, cla
         for name, value in vars(getattr(config, section)).items():
             want = expected.get(f"{section}.{name}", getattr(getattr(default, section), name))
             assert value == want, f"{section}.{name}"
+
+
+def test_make_controller_refuses_a_bad_recovery_instead_of_turning_it_off():
+    from sacnav.policy import load_policy
+
+    policy = load_policy(ROOT / "policies" / "thesis_5hz_two_rooms.npz")
+    with pytest.raises(ConfigError, match="recovery.patience"):
+        make_controller("sac_astar", policy.env_config, policy, recovery=RecoveryConfig(patience=-1.0))

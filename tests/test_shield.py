@@ -50,6 +50,9 @@ def test_full_speed_at_a_wall_is_cut_to_the_nearest_safe_command():
     np.testing.assert_allclose(wheels, nearest)
     # Straight ahead at 0.3 m a 1 s hold allows at most (0.3 - 0.133 - 0.03) m of travel.
     assert v <= (0.3 - 0.5 * ROBOT.length - 0.03) / 1.0 + 1e-9
+    # A command that is not the policy's (the recovery's DWA) is filtered alike but not counted.
+    np.testing.assert_array_equal(shield.filter(state(ranges), np.array([5.0, 5.0]), count=False), wheels)
+    assert shield.interventions == 1
 
 
 def test_commands_that_keep_clear_pass_unchanged():
@@ -175,3 +178,29 @@ def test_when_nothing_keeps_clear_it_keeps_clear_the_longest():
     assert first_contact(sent) == best
     v, _ = body_velocity(sent[0], sent[1], ROBOT)
     assert v < 0
+    # A policy already backing away at full speed keeps clear as long as anything: it is sent
+    # unchanged, and an unchanged command is not an intervention.
+    reverse = np.array([-5.0, -5.0])
+    assert first_contact(reverse) == best
+    shield.reset()
+    for t, x in ((0.0, 0.71), (0.2, 0.55)):
+        sent = shield.filter(NavState(pose, zero, zero, disc_scan([x, 0.0]), np.array([5.0, 0.0]), t), reverse)
+    np.testing.assert_array_equal(sent, reverse)
+    assert shield.interventions == 0
+
+
+def test_a_lone_return_is_not_tracked_however_it_moves():
+    # One end point alone (a wall seen edge-on far away), sliding 0.1 m per 0.2 s: too few points
+    # to be a person; three close together moving the same way are tracked.
+    tracker = ClusterTracker(TrackingConfig())
+    lone = [np.array([[3.0, 0.0]]), np.array([[3.0, 0.1]])]
+    for t, points in zip((0.0, 0.2), lone, strict=True):
+        moving, static = tracker.update(points, t)
+    assert moving == [] and static.all()
+    tracker.reset()
+    trio = np.array([[3.0, -0.05], [3.0, 0.0], [3.0, 0.05]])
+    for t, shift in ((0.0, 0.0), (0.2, 0.1)):
+        moving, static = tracker.update(trio + np.array([0.0, shift]), t)
+    assert len(moving) == 1 and not static.any()
+    with pytest.raises(ConfigError, match=r"tracking\.min_points"):
+        TrackingConfig(min_points=0).validate()

@@ -106,7 +106,7 @@ class SACController(Controller):
                               f"(the planner passes the previous command), got {cfg.observation.encoders!r}")
         self.action_mode, self.limit = cfg.action.mode, limit
         self.robot = cfg.robot
-        self.scan = ScanGeometry.uniform(cfg.lidar.n_rays, cfg.lidar.range_min, cfg.lidar.range_max)
+        self.scan = ScanGeometry.of(cfg.lidar)
 
     def _frame(self, state: NavState, target: np.ndarray) -> np.ndarray:
         return self.observations.frame(state.pose, target, state.wheels, state.ranges)
@@ -127,7 +127,7 @@ class SACController(Controller):
             self.shield.reset()
         if self.recovery is not None:
             assert self.navigator is not None
-            self.recovery[0].reset(self.navigator.remaining_length(state.pose), self.navigator.replans)
+            self.recovery[0].reset(self.navigator.remaining_length(state.pose), self.navigator.paths_found)
         self._started = True
 
     def act(self, state: NavState) -> np.ndarray:
@@ -137,7 +137,7 @@ class SACController(Controller):
         if self.recovery is not None:
             assert self.navigator is not None
             monitor, dwa = self.recovery
-            if monitor.step(self.navigator.remaining_length(state.pose), self.navigator.replans):
+            if monitor.step(self.navigator.remaining_length(state.pose), self.navigator.paths_found):
                 wheels = _dwa_wheels(dwa, self.navigator, state, self.robot, self.scan)
                 return wheels if self.shield is None else self.shield.filter(state, wheels, count=False)
         action = self.policy(self.observations.observation())
@@ -187,8 +187,10 @@ def make_controller(name: str, env_config: EnvConfig, policy: Policy | None = No
     ``sac_astar`` and ``sac_astar_shield`` (with ``dwa`` as its fallback), never to the others."""
     if name not in CONTROLLERS:
         raise ConfigError(f"unknown controller {name!r}; valid choices: {', '.join(CONTROLLERS)}")
+    if recovery is not None:
+        recovery.validate()  # before .enabled is read: a bad patience must not turn it off silently
     robot, lidar = env_config.robot, env_config.lidar
-    scan = ScanGeometry.uniform(lidar.n_rays, lidar.range_min, lidar.range_max)
+    scan = ScanGeometry.of(lidar)
     nav = None if name == "sac" else ViaPointNavigator(navigator or NavigatorConfig(), robot, scan)
     if name in SAC_CONTROLLERS:
         if policy is None:

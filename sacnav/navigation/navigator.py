@@ -113,7 +113,7 @@ class ViaPointNavigator:
         self.events: list[PlanEvent] = []
         self.path = np.zeros((1, 2))
         self._along = np.zeros(1)  # m of arc length at each path point
-        self._progress = 0.0  # m along the path the robot has reached (lookahead mode)
+        self._progress = 0.0  # m along the path the robot has reached (see _take_path)
 
     # ------------------------------------------------------------------ episode
     def reset(self, pose: np.ndarray, goal: np.ndarray, ranges: np.ndarray, t: float = 0.0) -> np.ndarray:
@@ -142,7 +142,13 @@ class ViaPointNavigator:
 
     @property
     def replans(self) -> int:
+        """A* calls this episode, failed ones included."""
         return len(self.events)
+
+    @property
+    def paths_found(self) -> int:
+        """A* calls this episode that found a path (each replaced the path followed)."""
+        return self.replans - self.plan_failures
 
     def remaining_path(self, pose: np.ndarray) -> np.ndarray:
         """The path (N, 2) from its point nearest the robot on."""
@@ -150,8 +156,11 @@ class ViaPointNavigator:
         return self.path[i:]
 
     def remaining_length(self, pose: np.ndarray) -> float:
-        """Path left to the goal from ``pose`` (m): to the path's nearest point, then along it."""
-        s, off, _ = project(self.path, np.asarray(pose, np.float64)[:2], self._along)
+        """Path left to the goal from ``pose`` (m): to the nearest point of the stretch of path the
+        robot has reached (see :meth:`_project`), then along it. The whole path's nearest point
+        would not do: where the path folds back past the robot (round a wall end), a step sideways
+        would land on the return leg and read as metres of progress."""
+        s, off = self._advance(np.asarray(pose, np.float64))
         return float(self._along[-1] - s + off)
 
     def update(self, pose: np.ndarray, ranges: np.ndarray, t: float = 0.0) -> np.ndarray:
@@ -191,12 +200,17 @@ class ViaPointNavigator:
         """Move the robot's progress along the path (m of arc length) to its nearest point, never
         back and at most a lookahead plus a metre at a time, so a path that folds back past the
         robot is not skipped; the robot's distance (m) from that stretch of the path."""
+        return self._advance(pose)[1]
+
+    def _advance(self, pose: np.ndarray) -> tuple[float, float]:
+        """:meth:`_project`'s step: the arc length (m) of the robot's nearest point on the stretch
+        of path from its progress to a lookahead plus a metre beyond, and its distance (m) from it."""
         along = self._along
         first = max(int(np.searchsorted(along, self._progress, side="right")) - 1, 0)
         last = int(np.searchsorted(along, self._progress + self.config.lookahead + 1.0, side="right")) + 1
         s, distance, _ = project(self.path[first:last], pose[:2], along[first:last])
         self._progress = max(self._progress, s)
-        return distance
+        return s, distance
 
     def _place_carrot(self) -> None:
         s = self._progress + self.config.lookahead
@@ -208,7 +222,9 @@ class ViaPointNavigator:
     def _take_path(self, path: np.ndarray) -> None:
         self.path = path
         self._along = cumulative_length(path)
-        self._progress = 0.0  # m of arc length from the path's start (lookahead mode; never decreases)
+        # m of arc length from the path's start that the robot has reached; never decreases (the
+        # carrot's base in lookahead mode, the start of the remaining path in both modes)
+        self._progress = 0.0
 
     # ------------------------------------------------------------------ planning
     def _grid(self) -> OccupancyGrid:

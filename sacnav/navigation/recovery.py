@@ -61,16 +61,19 @@ class ProgressMonitor:
         self.reset(math.inf)
 
     def reset(self, remaining: float, plans: int = 0) -> None:
-        """Start an episode with ``remaining`` m of path to the goal, ``plans`` plans made so far."""
+        """Start an episode with ``remaining`` m of path to the goal, ``plans`` paths found so far."""
         self.fallback_steps = 0  # steps of this episode driven by the fallback
         self._baseline, self._plans = remaining, plans
-        self._idle = 0  # steps since the last progress
+        # Steps since the last progress. The first step of an episode sees the reset's own state,
+        # so it starts at -1: the fallback takes over after ``patience`` s, not one step sooner.
+        self._idle = -1
         self._left = 0  # steps of the current handover still to drive
 
     def step(self, remaining: float, plans: int = 0) -> bool:
         """Whether the fallback drives this step, given ``remaining`` m of path to the goal and the
-        number of plans made so far (a new plan that is longer, around what the scan has just
-        shown, moves the baseline up to it; the clock keeps running)."""
+        number of paths the planner has found so far (a new path that is longer, around what the
+        scan has just shown, moves the baseline up to it; the clock keeps running; a failed plan
+        leaves the path, and so the baseline, as it was)."""
         if plans != self._plans:
             self._plans = plans
             self._baseline = max(self._baseline, remaining)

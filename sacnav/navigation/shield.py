@@ -122,7 +122,11 @@ class SafetyShield:
                    moving: list[MovingCluster] | tuple = ()) -> np.ndarray:
         """Which of the wheel commands ``wheels`` (K, 2) rad/s, held from ``pose``, keep clear of
         ``points`` (M, 2) world m (and of the ``moving`` clusters): a boolean (K,)."""
-        clear, start = self.clearances(pose, wheels, points, moving)
+        return self._keeps_clear(*self.clearances(pose, wheels, points, moving))
+
+    def _keeps_clear(self, clear: np.ndarray, start: float) -> np.ndarray:
+        """Admissible: clearance ``clear`` (K,) m at or above the margin, or, where the robot
+        already starts closer than that (``start`` m), never closer than it is."""
         return clear >= min(self.config.safety_margin, start - 1e-9)
 
     def filter(self, state: NavState, wheels: np.ndarray, count: bool = True) -> np.ndarray:
@@ -147,17 +151,20 @@ class SafetyShield:
         points = np.ascontiguousarray(points[(d * d).sum(1) < self.reach**2])
         if self.admissible(pose, wheels, points, moving)[0]:
             return wheels
-        self.interventions += int(count)
-        clear, start = self.clearances(pose, self.candidates, points, moving)
-        ok = clear >= min(self.config.safety_margin, start - 1e-9)
-        change = ((self.candidates - wheels) ** 2).sum(1)
-        # Nothing keeps clear for the whole horizon (someone walking at the robot): the commands
-        # that keep clear the longest, and of those the nearest to the policy's.
+        # The policy's own command stays a candidate: when nothing keeps clear for the whole
+        # horizon (someone walking at the robot), it may be among those that keep clear the longest.
+        candidates = np.concatenate([wheels[None], self.candidates])
+        clear, start = self.clearances(pose, candidates, points, moving)
+        ok = self._keeps_clear(clear, start)
+        change = ((candidates - wheels) ** 2).sum(1)
         steps = len(self.times)
-        while not ok.any() and steps > 1:
+        while not ok.any() and steps > 1:  # the commands that keep clear the longest
             steps -= 1
-            clear, start = self.clearances(pose, self.candidates, points, moving, steps)
-            ok = clear >= min(self.config.safety_margin, start - 1e-9)
+            clear, start = self.clearances(pose, candidates, points, moving, steps)
+            ok = self._keeps_clear(clear, start)
         if not ok.any():  # not even for one step: the clearest
             ok = clear >= clear.max() - 1e-9
-        return self.candidates[int(np.argmin(np.where(ok, change, np.inf)))].copy()
+        sent = candidates[int(np.argmin(np.where(ok, change, np.inf)))].copy()
+        if count and not np.array_equal(sent, wheels):
+            self.interventions += 1
+        return sent

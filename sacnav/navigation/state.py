@@ -3,8 +3,12 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from sacnav.config import LidarConfig
 
 
 @dataclass
@@ -41,3 +45,8 @@ class ScanGeometry:
     def uniform(cls, n_rays: int, range_min: float, range_max: float) -> ScanGeometry:
         """``n_rays`` rays evenly over 360 degrees, ray 0 straight ahead (the sacnav lidar)."""
         return cls(2 * np.pi * np.arange(n_rays) / n_rays, range_min, range_max)
+
+    @classmethod
+    def of(cls, lidar: LidarConfig) -> ScanGeometry:
+        """The geometry of a simulated lidar (``env.lidar``)."""
+        return cls.uniform(lidar.n_rays, lidar.range_min, lidar.range_max)

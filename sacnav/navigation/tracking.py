@@ -2,8 +2,9 @@
 clusters of end points.
 
 The scan's end points (world frame, in ray order) are split into clusters where consecutive
-points are more than ``gap`` m apart. A cluster no wider than ``max_width`` m can be a person (a
-0.2 m disc shows as an arc at most 0.4 m wide); longer ones are walls and furniture edges. Each
+points are more than ``gap`` m apart. A cluster of ``min_points`` or more no wider than
+``max_width`` m can be a person (a 0.2 m disc shows as an arc at most 0.4 m wide); longer ones
+are walls and furniture edges. Each
 such cluster's centroid is matched to the nearest centroid of the previous scan within
 ``max_speed`` x dt, and the displacement over dt is its velocity; clusters slower than
 ``min_speed`` (table legs, seen from a moving robot) stay static. This is the classic
@@ -28,14 +29,19 @@ class TrackingConfig:
     max_width: float = 0.6  # m, the widest cluster that may be a person
     min_speed: float = 0.1  # m/s; slower clusters are static
     max_speed: float = 2.0  # m/s; a farther centroid in the previous scan is not the same thing
+    # Fewer end points are not tracked: a lone return (a wall seen at a grazing angle) slides along
+    # the wall as the robot moves and would read as a moving thing; a person within the filter's
+    # reach shows as ten or more.
+    min_points: int = 3
 
     def validate(self) -> TrackingConfig:
         """Check every value; raise :class:`~sacnav.config.ConfigError` naming the first bad one."""
         for key in ("gap", "max_width", "min_speed", "max_speed"):
             check_positive(f"tracking.{key}", getattr(self, key))
         if self.min_speed >= self.max_speed:
-            raise ConfigError(f"tracking.min_speed ({self.min_speed}) must be below tracking.max_speed "
-                              f"({self.max_speed})")
+            raise ConfigError(f"tracking.min_speed ({self.min_speed}) must be below max_speed ({self.max_speed})")
+        if not isinstance(self.min_points, int) or isinstance(self.min_points, bool) or self.min_points < 1:
+            raise ConfigError(f"tracking.min_points must be an integer >= 1, got {self.min_points!r}")
         return self
 
 
@@ -73,14 +79,18 @@ class ClusterTracker:
     def reset(self) -> None:
         self._centroids = np.zeros((0, 2))
         self._time: float | None = None
+        self._last: tuple[list[MovingCluster], np.ndarray] | None = None
 
     def update(self, points: np.ndarray, time: float) -> tuple[list[MovingCluster], np.ndarray]:
         """Moving clusters among ``points`` (M, 2) world m in ray order, seen at ``time`` s, and a
-        boolean (M,) mask of the static points."""
+        boolean (M,) mask of the static points. The same ``time`` again (a scan seen twice, the
+        lidar slower than the control loop) gives the same answer as before."""
+        if self._last is not None and time == self._time and len(points) == len(self._last[1]):
+            return self._last
         c = self.config
         points = np.asarray(points, np.float64).reshape(-1, 2)
         static = np.ones(len(points), bool)
-        runs = [r for r in split_clusters(points, c.gap) if _width(points[r]) <= c.max_width]
+        runs = [r for r in split_clusters(points, c.gap) if len(r) >= c.min_points and _width(points[r]) <= c.max_width]
         centroids = np.array([points[r].mean(0) for r in runs]).reshape(-1, 2)
         moving: list[MovingCluster] = []
         dt = None if self._time is None else time - self._time
@@ -96,6 +106,7 @@ class ClusterTracker:
                     moving.append(MovingCluster(points[run], velocity))
                     static[run] = False
         self._centroids, self._time = centroids, time
+        self._last = (moving, static)
         return moving, static
 
 

@@ -122,9 +122,7 @@ class ControlLoop:
         # The simulator's safety filter (sac_astar_shield's), on the same ranges and pose.
         self.shield = None
         if shield is not None:
-            lidar = env.lidar
-            self.shield = SafetyShield(shield, env.robot, ScanGeometry.uniform(lidar.n_rays, lidar.range_min,
-                                                                               lidar.range_max))
+            self.shield = SafetyShield(shield, env.robot, ScanGeometry.of(env.lidar))
         self.wheels = np.zeros(2)  # the last wheel command (rad/s): the observation's e1..e4
         self.steps = self.driven = self.stopped = self.overruns = 0
         self._started = False
@@ -172,7 +170,10 @@ class ControlLoop:
         wheels = action_to_wheels(action, self.env.action.mode, limit)
         if self.shield is not None:
             before = self.shield.interventions
-            state = NavState(pose, self.wheels, np.zeros(2), ranges, self.goal, now - self._t0)
+            # The scan's own time, not the step's: people's speeds come from the time between scans,
+            # and a scan seen again (the lidar slower than the loop) is not a second look.
+            assert isinstance(scan, Scan)  # _inputs() passed it
+            state = NavState(pose, self.wheels, np.zeros(2), ranges, self.goal, scan.stamp - self._t0)
             wheels = self.shield.filter(state, wheels)
             row["shielded"] = int(self.shield.interventions > before)
         pwm = self.calibration.pwm(wheels)
