@@ -174,5 +174,5 @@ def test_make_controller_refuses_a_bad_recovery_instead_of_turning_it_off():
     from sacnav.policy import load_policy
 
     policy = load_policy(ROOT / "policies" / "thesis_5hz_two_rooms.npz")
-    with pytest.raises(ConfigError, match="recovery.patience"):
+    with pytest.raises(ConfigError, match=r"recovery\.patience"):
         make_controller("sac_astar", policy.env_config, policy, recovery=RecoveryConfig(patience=-1.0))
