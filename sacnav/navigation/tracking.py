@@ -31,7 +31,7 @@ class TrackingConfig:
     max_speed: float = 2.0  # m/s; a farther centroid in the previous scan is not the same thing
     # Fewer end points are not tracked: a lone return (a wall seen at a grazing angle) slides along
     # the wall as the robot moves and would read as a moving thing; a person within the filter's
-    # reach shows as ten or more.
+    # reach (2.4 m at most, for a walker at 0.8 m/s over 2 s) shows as nine or more of 360 rays.
     min_points: int = 3
 
     def validate(self) -> TrackingConfig:
