@@ -112,7 +112,7 @@ def record(env, controller, spec, scenario: str, path: Path) -> tuple:
 
 def demo(cfg: DictConfig) -> None:
     from sacnav.envs.nav_env import SkidSteerNavEnv
-    from sacnav.navigation.controllers import SAC_CONTROLLERS, make_controller
+    from sacnav.navigation.controllers import RECOVERY_CONTROLLERS, SAC_CONTROLLERS, make_controller
     from sacnav.navigation.evaluation import evaluation_env_config
     from sacnav.navigation.scenarios import make_test_set
 
@@ -130,9 +130,10 @@ def demo(cfg: DictConfig) -> None:
     env = SkidSteerNavEnv(config=env_config, render_mode="rgb_array")
     navigator = from_dict(NavigatorConfig, plain_dict(cfg.navigator))
     recovery = from_dict(RecoveryConfig, plain_dict(cfg.recovery)).validate()
-    if recovery.enabled and cfg.controller not in ("sac_astar", "sac_astar_shield"):
-        raise ConfigError(f"recovery.patience={recovery.patience} turns on the recovery of sac_astar and "
-                          f"sac_astar_shield; controller={cfg.controller} has none (set recovery.patience=0)")
+    if recovery.enabled and cfg.controller not in RECOVERY_CONTROLLERS:
+        raise ConfigError(f"recovery.patience={recovery.patience} turns on the recovery of "
+                          f"{' and '.join(RECOVERY_CONTROLLERS)}; controller={cfg.controller} has none "
+                          "(set recovery.patience=0)")
     controller = make_controller(cfg.controller, env_config, policy, navigator,
                                  dwa=from_dict(DWAConfig, plain_dict(cfg.dwa)),
                                  shield=from_dict(ShieldConfig, plain_dict(cfg.shield)), recovery=recovery)

@@ -204,3 +204,15 @@ def test_a_lone_return_is_not_tracked_however_it_moves():
     assert len(moving) == 1 and not static.any()
     with pytest.raises(ConfigError, match=r"tracking\.min_points"):
         TrackingConfig(min_points=0).validate()
+
+
+def test_a_scan_seen_twice_gives_the_tracker_the_same_answer():
+    # On the robot the lidar can be slower than the loop: a scan stamped as before is no second
+    # look (dt = 0 has no velocity), so the walker found on it stays found.
+    tracker = ClusterTracker(TrackingConfig())
+    trio = np.array([[3.0, -0.05], [3.0, 0.0], [3.0, 0.05]])
+    tracker.update(trio, 0.0)
+    first = tracker.update(trio + np.array([0.0, 0.1]), 0.2)
+    again = tracker.update(trio + np.array([0.0, 0.1]), 0.2)
+    assert len(first[0]) == 1 and again[0] is first[0]
+    np.testing.assert_allclose(again[0][0].velocity, [0.0, 0.5])

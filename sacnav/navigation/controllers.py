@@ -37,6 +37,7 @@ from sacnav.sim.kinematics import action_to_wheels, command_to_wheels
 
 CONTROLLERS = ("sac", "sac_astar", "sac_astar_shield", "dwa_astar", "pure_pursuit_astar")
 SAC_CONTROLLERS = ("sac", "sac_astar", "sac_astar_shield")
+RECOVERY_CONTROLLERS = ("sac_astar", "sac_astar_shield")  # those a recovery (recovery.*) applies to
 
 
 class Controller(ABC):
@@ -198,7 +199,7 @@ def make_controller(name: str, env_config: EnvConfig, policy: Policy | None = No
         safety = SafetyShield(shield or ShieldConfig(), robot, scan) if name == "sac_astar_shield" else None
         dt = 1.0 / env_config.control_hz
         rescue = None
-        if recovery is not None and recovery.enabled and nav is not None:
+        if recovery is not None and recovery.enabled and name in RECOVERY_CONTROLLERS:
             rescue = (ProgressMonitor(recovery, dt), DWAController(dwa or DWAConfig(), robot, dt))
         return SACController(policy, nav, safety, rescue)
     assert nav is not None  # only "sac" has none

@@ -157,7 +157,7 @@ class ViaPointNavigator:
 
     def remaining_length(self, pose: np.ndarray) -> float:
         """Path left to the goal from ``pose`` (m): to the nearest point of the stretch of path the
-        robot has reached (see :meth:`_project`), then along it. The whole path's nearest point
+        robot has reached (see :meth:`_advance`), then along it. The whole path's nearest point
         would not do: where the path folds back past the robot (round a wall end), a step sideways
         would land on the return leg and read as metres of progress."""
         s, off = self._advance(np.asarray(pose, np.float64))
@@ -185,7 +185,7 @@ class ViaPointNavigator:
     # ------------------------------------------------------------------ carrot following
     def _follow_carrot(self, pose: np.ndarray, t: float) -> np.ndarray:
         c = self.config
-        off = self._project(pose)
+        _, off = self._advance(pose)
         if self._steps >= self._retry_at:
             if self._progress >= c.via_spacing:
                 self._replan(pose, "reached", t)
@@ -196,15 +196,11 @@ class ViaPointNavigator:
         self._place_carrot()
         return self.target
 
-    def _project(self, pose: np.ndarray) -> float:
+    def _advance(self, pose: np.ndarray) -> tuple[float, float]:
         """Move the robot's progress along the path (m of arc length) to its nearest point, never
         back and at most a lookahead plus a metre at a time, so a path that folds back past the
-        robot is not skipped; the robot's distance (m) from that stretch of the path."""
-        return self._advance(pose)[1]
-
-    def _advance(self, pose: np.ndarray) -> tuple[float, float]:
-        """:meth:`_project`'s step: the arc length (m) of the robot's nearest point on the stretch
-        of path from its progress to a lookahead plus a metre beyond, and its distance (m) from it."""
+        robot is not skipped. Returns that point's arc length (m) and the robot's distance (m) from
+        that stretch of the path."""
         along = self._along
         first = max(int(np.searchsorted(along, self._progress, side="right")) - 1, 0)
         last = int(np.searchsorted(along, self._progress + self.config.lookahead + 1.0, side="right")) + 1
