@@ -65,8 +65,9 @@ def main() -> None:
     controller.policy = recorder
     outcomes = Counter(run_episode(env, controller, spec, "standard", 1.0).record.outcome
                        for spec in make_test_set(env, "standard", args.episodes, args.seed))
-    actions, nearest = np.array(recorder.actions), np.array(recorder.nearest)
     limit = config.robot.max_wheel_speed
+    # Clipped as the env clips them: with action.headroom > 1 an action beyond the limit drives as it.
+    actions, nearest = np.clip(np.array(recorder.actions), -limit, limit), np.array(recorder.nearest)
     print(f"{args.checkpoint}, {config.world}, {args.episodes} episodes from seed {args.seed}: "
           f"{dict(outcomes)}; {len(actions)} policy steps")
     print("| nearest range (m) | steps | median abs(A1) / limit | mean abs(A1) / limit | share at the limit (>= 0.98) "

@@ -114,11 +114,18 @@ class ActionConfig:
     """How the two policy outputs become wheel speeds (thesis section 4.3.2).
 
     ``decoupled``: (left, right) wheel speeds. ``coupled``: left = A1 + A2, right = A1 - A2. The
-    action space is [-max_wheel_speed, max_wheel_speed]^2 in both; out-of-range actions and
-    coupled sums are clipped to the wheel speed limit.
+    action space is [-h, h]^2 x ``max_wheel_speed`` with ``h = headroom``; each action is clipped
+    to ``+-max_wheel_speed``, and coupled sums to the same limit.
+
+    ``headroom`` (ours, >= 1; the thesis's is 1): with ``h > 1`` the top wheel speed lies inside
+    the box, at ``1 / h`` of the squashed Gaussian's range instead of at its edge, where
+    ``tanh``'s log-Jacobian makes a policy pay entropy for staying (docs/training.md). The mapping
+    to wheel speeds is the thesis's for every action within the limit; beyond it an action drives,
+    and costs in the reward, as the limit does.
     """
 
     mode: str = "coupled"
+    headroom: float = 1.0
 
 
 @dataclass
@@ -266,6 +273,9 @@ class EnvConfig:
         _choice("observation.encoders", self.observation.encoders, ENCODER_SOURCES)
         _choice("observation.goal_frame", self.observation.goal_frame, GOAL_FRAMES)
         _choice("action.mode", self.action.mode, ACTION_MODES)
+        if not (isinstance(self.action.headroom, (int, float)) and 1.0 <= self.action.headroom < float("inf")):
+            raise ConfigError(f"action.headroom must be a finite number >= 1 (the action box over the wheel "
+                              f"speed limit), got {self.action.headroom!r}")
         _choice("reward.mode", self.reward.mode, REWARD_MODES)
         _choice("reward.collision_mode", self.reward.collision_mode, COLLISION_MODES)
         if not 0.0 < self.reward.discount < 1.0:

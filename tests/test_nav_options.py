@@ -191,3 +191,51 @@ def test_bad_eval_goal_distance_names_the_key(value):
 
     with pytest.raises(ConfigError, match=r"eval.goal_distance must be \[min, max\]"):
         run_config_from_hydra(compose_run([f"eval.goal_distance={value}"]))
+
+
+def test_headroom_widens_the_box_and_drives_as_the_limit_beyond_it():
+    """action.headroom=1.5: the box is +-7.5 rad/s; an action beyond the 5 rad/s limit drives,
+    and is charged by the reward, exactly as the limit does; within it, as without headroom."""
+    plain = SkidSteerNavEnv(world="two_rooms", reward={"mode": "eq4_7"})
+    wide = SkidSteerNavEnv(world="two_rooms", reward={"mode": "eq4_7"}, action={"headroom": 1.5})
+    assert wide.action_space.high.tolist() == [7.5, 7.5] and wide.action_space.low.tolist() == [-7.5, -7.5]
+    assert plain.action_space.high.tolist() == [5.0, 5.0]
+    for actions in ([[7.5, -6.0], [6.0, 7.0]], [[2.0, -1.0], [-3.0, 0.5]]):
+        plain.reset(seed=4)
+        wide.reset(seed=4)
+        for a in actions:
+            within = np.clip(a, -5.0, 5.0)
+            _, r_plain, *_, i_plain = plain.step(np.asarray(within, np.float32))
+            _, r_wide, *_, i_wide = wide.step(np.asarray(a, np.float32))
+            np.testing.assert_allclose(wide.wheels, plain.wheels)
+            np.testing.assert_allclose(i_wide["robot_pose"], i_plain["robot_pose"])
+            assert r_wide == pytest.approx(r_plain)
+    check_env(wide, skip_render_check=True)
+
+
+@pytest.mark.parametrize("value,message", [
+    (0.5, "action.headroom must be a finite number >= 1"), (float("nan"), "action.headroom must be a finite number"),
+    (float("inf"), "action.headroom must be a finite number"), ("wide", "action.headroom must be float"),
+])
+def test_bad_headroom_names_the_key(value, message):
+    with pytest.raises(ConfigError, match=message):
+        env_config_from_dict({"world": "two_rooms", "action": {"headroom": value}})
+
+
+def test_headroom_presets_compose_and_transfer_refuses_another_box(tmp_path):
+    from test_train import compose_run
+
+    from sacnav.training import Workspace, run_config_from_hydra
+    from sacnav.training.checkpoint import CheckpointError
+
+    two_rooms = run_config_from_hydra(compose_run(["+experiment=nav_headroom"])).env
+    restaurant = run_config_from_hydra(compose_run(["+experiment=nav_restaurant_headroom"])).env
+    assert (two_rooms.world, two_rooms.control_hz, two_rooms.action.headroom) == ("two_rooms", 5, 1.5)
+    assert (restaurant.world, restaurant.action.headroom) == ("restaurant", 1.5)
+    small = ["agent.hidden=[16,16]", "agent.buffer_size=1000", "eval.episodes=1", "logging.progress=false",
+             "logging.tensorboard=false", "threads=1"]
+    source = Workspace(run_config_from_hydra(compose_run(["+experiment=action_freq_5hz", *small])), tmp_path / "src")
+    src = source.save()
+    config = run_config_from_hydra(compose_run(["+experiment=nav_headroom", *small, f"init_from={src}"]))
+    with pytest.raises(CheckpointError, match=r"action box is \+-\[5.0, 5.0\], this run's \+-\[7.5, 7.5\]"):
+        Workspace(config, tmp_path / "dst")

@@ -15,7 +15,7 @@ from sacnav.config import ConfigError
 from sacnav.study.__main__ import main as study_main
 from sacnav.study.report import collect, write_report
 from sacnav.study.runs import clean_partial, estimated_run_seconds, makespan, run_dir, run_status, sweeps
-from sacnav.study.spec import CONF, load_study, parse_selection
+from sacnav.study.spec import CONF, load_study, parse_selection, split_arm
 from sacnav.study.stats import (
     StudyError,
     paired_difference,
@@ -218,6 +218,8 @@ def test_claim_template_fills_keys_the_claim_leaves_out(tmp_path):
 THESIS_ARMS = [a for c in load_study("thesis").claims.values() for a in c.own_arms]
 NAVIGATOR_ARMS = [a for c in load_study("navigator").claims.values() for a in c.own_arms]
 SWEEP_WEIGHTS = "${hydra:sweep.dir}/thesis/claim3/action_freq_5hz/seed${seed}/weights.pt"
+# Navigator arm -> the arm (study:claim/arm) whose same-seed weights it starts from.
+NAVIGATOR_STARTS = {a: b for c in load_study("navigator").claims.values() for a, b in c.starts_from.items()}
 
 
 def _compose(*overrides: str):
@@ -261,8 +263,15 @@ def test_every_navigator_arm_composes_into_its_preset(arm):
 
     cfg, init = _compose(f"+arm=navigator/{arm}", "seed=2")
     preset, _ = _compose(f"+experiment={arm.split('/')[1]}", "seed=2")
-    # The restaurant levers start from the thesis's two_rooms weights, as its claim 4 does.
-    assert init == (SWEEP_WEIGHTS if arm.startswith("restaurant") else None)
+    # The restaurant levers start from two_rooms weights (the thesis's, or for restaurant_headroom
+    # the headroom lever's, trained with the same action box), as the thesis's claim 4 does.
+    assert arm.startswith("restaurant") == (arm in NAVIGATOR_STARTS)
+    if arm in NAVIGATOR_STARTS:
+        study, source = split_arm(NAVIGATOR_STARTS[arm], "navigator")
+        assert init == f"${{hydra:sweep.dir}}/{study}/{source}/seed${{seed}}/weights.pt"
+    else:
+        assert init is None
+    assert NAVIGATOR_STARTS.get("restaurant_social/nav_restaurant_social") == "thesis:claim3/action_freq_5hz"
     config = run_config_from_hydra(cfg)
     # The study's arm is the documented preset, nothing added.
     assert config == run_config_from_hydra(preset)
@@ -270,6 +279,13 @@ def test_every_navigator_arm_composes_into_its_preset(arm):
     if arm.startswith("restaurant"):
         expected = "social_force" if arm.startswith("restaurant_social") else "random_walk"
         assert config.env.pedestrians.model == expected
+    if arm in ("headroom/nav_headroom", "restaurant_headroom/nav_restaurant_headroom"):
+        # One factor changed from the thesis's arm: the action box.
+        base = "claim3/action_freq_5hz" if arm.startswith("headroom") else "claim4/transfer_from_5hz"
+        thesis = run_config_from_hydra(_compose(f"+arm=thesis/{base}", "seed=2")[0])
+        assert config.env.action.headroom == 1.5 and thesis.env.action.headroom == 1.0
+        assert dataclasses.replace(config.env, action=thesis.env.action) == thesis.env
+        assert config.agent == thesis.agent and config.train.total_steps == thesis.train.total_steps
     if arm == "restaurant_goal_4m/nav_restaurant_goal_4m":
         # One factor changed from the thesis's transfer: the training goals.
         thesis, _ = _compose("+arm=thesis/claim4/transfer_from_5hz", "seed=2")

@@ -27,7 +27,10 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         restaurant_goal_4m, bench_restaurant_goal_4m_via05, bench_restaurant_goal_4m_sf_via05,
         bench_thesis_shield_via05, bench_restaurant_thesis_shield_via05, bench_restaurant_thesis_shield_sf_via05,
         bench_thesis_shield_recovery_via05, bench_restaurant_thesis_predict_via05, bench_restaurant_thesis_predict_sf_via05,
-        bench_restaurant_thesis_hybrid_via05, bench_restaurant_thesis_hybrid_sf_via05, bench_thesis_hybrid_via05]
+        bench_restaurant_thesis_hybrid_via05, bench_restaurant_thesis_hybrid_sf_via05, bench_thesis_hybrid_via05,
+        bench_restaurant_social_hybrid_via05, bench_restaurant_social_hybrid_sf_via05,
+        headroom, restaurant_headroom, bench_headroom_via05,
+        bench_restaurant_headroom_hybrid_via05, bench_restaurant_headroom_hybrid_sf_via05]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -282,6 +285,31 @@ claims:
     contrasts:
       # Each arm's held-out episodes have its own kind of people: no verdict from this one.
       - {better: nav_restaurant_social, worse: thesis:claim4/transfer_from_5hz, label: social-force - random-walk people, direction: none}
+  # The speed lever (docs/training.md, "headroom"): the hybrid in the restaurant is walked into
+  # 2.3x as often as dwa_astar, half of it from cruising slower (benchmarks/pedestrian_exposure.py),
+  # and the policy asks for 0.72 of top speed (benchmarks/policy_actions.py). Chosen from those
+  # diagnostics (committed episodes and validation seeds), before any headroom run.
+  headroom:
+    title: top speed inside the action box (headroom 1.5), not at tanh's edge
+    thesis: ours (SAC's entropy term keeps a squashed Gaussian off the edge of its box)
+    world: two_rooms, 5 Hz
+    budget: 80000
+    seeds: [0, 1, 2]
+    milestones: 4
+    arms: [thesis:claim3/action_freq_5hz, nav_headroom]
+    contrasts:
+      - {better: nav_headroom, worse: thesis:claim3/action_freq_5hz, label: headroom 1.5 - 1}
+  restaurant_headroom:
+    title: the restaurant transfer with headroom 1.5, from the headroom two_rooms policies
+    thesis: ours (the same box from start to end; init_from refuses weights trained with another box)
+    world: restaurant, 5 Hz
+    budget: 56000
+    seeds: [0, 1, 2]
+    milestones: 4
+    arms: [thesis:claim4/transfer_from_5hz, nav_restaurant_headroom]
+    starts_from: {nav_restaurant_headroom: headroom/nav_headroom}
+    contrasts:
+      - {better: nav_restaurant_headroom, worse: thesis:claim4/transfer_from_5hz, label: headroom 1.5 - 1}
   restaurant_goal_4m:
     title: the restaurant trained on goals 1 to 4 m away, as the via-points
     thesis: >-
@@ -498,6 +526,70 @@ claims:
     references_from: bench_restaurant_thesis_sf_via05
     overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100, navigator.via_spacing=0.5,
                 navigator.reach_radius=0.25]
+  # The levers' restaurant policies in the hybrid, the deployment that did most for the thesis's
+  # (bench_restaurant_thesis_hybrid_via05), against the same references.
+  bench_restaurant_social_hybrid_via05:
+    template: restaurant_bench
+    thesis: the hybrid (filter predicting people, DWA recovery) ahead of dwa_astar in success and in pedestrian collisions
+    title: the social-force-trained restaurant policy in the hybrid, random-walk people
+    world: restaurant, random-walk people, via-points 0.5 m apart, hybrid
+    policies: restaurant_social/nav_restaurant_social
+    controllers: [sac_astar_shield]
+    controller_overrides: [shield.predict_moving=true, shield.horizon=2.0, recovery.patience=10.0,
+                           recovery.min_progress=0.5, recovery.handover=5.0]
+    contrasts:
+      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar,
+         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
+    references_from: bench_restaurant_thesis_via05
+    overrides: [env=restaurant, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
+  bench_restaurant_social_hybrid_sf_via05:
+    template: restaurant_bench
+    thesis: the hybrid (filter predicting people, DWA recovery) ahead of dwa_astar in success and in pedestrian collisions
+    title: the social-force-trained restaurant policy in the hybrid, social-force people
+    world: restaurant, social-force people, via-points 0.5 m apart, hybrid
+    policies: restaurant_social/nav_restaurant_social
+    controllers: [sac_astar_shield]
+    controller_overrides: [shield.predict_moving=true, shield.horizon=2.0, recovery.patience=10.0,
+                           recovery.min_progress=0.5, recovery.handover=5.0]
+    contrasts:
+      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar,
+         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
+    references_from: bench_restaurant_thesis_sf_via05
+    overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100, navigator.via_spacing=0.5,
+                navigator.reach_radius=0.25]
+  bench_restaurant_headroom_hybrid_via05:
+    template: restaurant_bench
+    thesis: the hybrid (filter predicting people, DWA recovery) ahead of dwa_astar in success and in pedestrian collisions
+    title: the headroom restaurant policy in the hybrid, random-walk people
+    world: restaurant, random-walk people, via-points 0.5 m apart, hybrid
+    policies: restaurant_headroom/nav_restaurant_headroom
+    controllers: [sac_astar_shield]
+    controller_overrides: [shield.predict_moving=true, shield.horizon=2.0, recovery.patience=10.0,
+                           recovery.min_progress=0.5, recovery.handover=5.0]
+    contrasts:
+      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar,
+         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
+    references_from: bench_restaurant_thesis_via05
+    overrides: [env=restaurant, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
+  bench_restaurant_headroom_hybrid_sf_via05:
+    template: restaurant_bench
+    thesis: the hybrid (filter predicting people, DWA recovery) ahead of dwa_astar in success and in pedestrian collisions
+    title: the headroom restaurant policy in the hybrid, social-force people
+    world: restaurant, social-force people, via-points 0.5 m apart, hybrid
+    policies: restaurant_headroom/nav_restaurant_headroom
+    controllers: [sac_astar_shield]
+    controller_overrides: [shield.predict_moving=true, shield.horizon=2.0, recovery.patience=10.0,
+                           recovery.min_progress=0.5, recovery.handover=5.0]
+    contrasts:
+      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar,
+         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
+    references_from: bench_restaurant_thesis_sf_via05
+    overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100, navigator.via_spacing=0.5,
+                navigator.reach_radius=0.25]
+  bench_headroom_via05:
+    template: two_rooms_bench_via05
+    title: the headroom policy with via-points 0.5 m apart, reached at 0.25 m
+    policies: headroom/nav_headroom
   bench_restaurant_thesis_shield_via05:
     template: restaurant_bench
     thesis: sac_astar_shield ahead of dwa_astar in success and in pedestrian collisions (the target, by a hybrid)

@@ -49,9 +49,11 @@ class SkidSteerNavEnv(gym.Env):
             fields, nested groups as mappings, e.g.
             ``gymnasium.make("sacnav/TwoRooms-v0", control_hz=20, reward={"mode": "eq4_6"})``.
 
-    Action: two wheel speeds in rad/s, ``Box(-max_wheel_speed, max_wheel_speed, (2,))``,
-    ``decoupled`` (left, right) or ``coupled`` (A1, A2) as configured; values outside the box are
-    clipped, NaN or a wrong shape raise ``ValueError``.
+    Action: two wheel speeds in rad/s, ``Box(-h, h, (2,))`` with ``h = max_wheel_speed *
+    action.headroom`` (1 by default), ``decoupled`` (left, right) or ``coupled`` (A1, A2) as
+    configured; each value is clipped to ``+-max_wheel_speed`` before the mapping to wheel speeds
+    (so actions beyond it, inside the box, act as the limit); NaN or a wrong shape raise
+    ``ValueError``.
 
     ``info`` keys: ``distance_to_goal`` (m), ``is_success``, ``collision`` (contact during this
     step, in either mode), ``collision_with`` (``"none"``, ``"static"`` or ``"pedestrian"``),
@@ -79,8 +81,8 @@ class SkidSteerNavEnv(gym.Env):
         self.render_mode = render_mode
         self.metadata = {**self.metadata, "render_fps": cfg.control_hz}
 
-        limit = cfg.robot.max_wheel_speed
-        self.action_space = spaces.Box(-limit, limit, shape=(2,), dtype=np.float32)
+        box = cfg.robot.max_wheel_speed * cfg.action.headroom
+        self.action_space = spaces.Box(-box, box, shape=(2,), dtype=np.float32)
         self.generator = WorldGenerator(cfg)
         self.observations = ObservationBuilder.from_env_config(cfg, goal_bound=float(np.hypot(*self.generator.size)))
         self.observation_space = self.observations.space()
@@ -142,6 +144,8 @@ class SkidSteerNavEnv(gym.Env):
             raise ValueError(f"action must be finite, got {action.tolist()}")
         cfg = self.config
         limit = cfg.robot.max_wheel_speed
+        # Clipped to the wheel limit, not to the box: with action.headroom > 1 an action beyond
+        # the limit drives (and costs in the reward) as the limit does.
         action = np.minimum(np.maximum(action, -limit), limit)
         self.wheels = action_to_wheels(action, cfg.action.mode, limit)
         v, omega = body_velocity(self.wheels[0], self.wheels[1], cfg.robot)

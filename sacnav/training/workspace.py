@@ -262,7 +262,14 @@ class Workspace:
         state = load_checkpoint(path)
         meta = {k: v for k, v in self._meta().items() if k != "buffer_size"}
         check_compatible(state, meta, path)
-        self.agent.load_state_dict(state["agent"]["model"])
+        model = state["agent"]["model"]
+        # The actor's tanh output means an action only through the action box (action.headroom):
+        # weights from another box would drive at other speeds, so they are refused.
+        theirs, ours = model.get("action_scale"), torch.as_tensor(self.agent.state_dict()["action_scale"])
+        if theirs is not None and not torch.equal(theirs.cpu(), ours.cpu()):
+            raise CheckpointError(f"checkpoint {path} does not fit this run: its action box is "
+                                  f"+-{theirs.tolist()}, this run's +-{ours.tolist()} (action.headroom)")
+        self.agent.load_state_dict(model)
 
     # ------------------------------------------------------------------ loop
     def train(self) -> dict[str, float]:
