@@ -95,8 +95,9 @@ class ObservationConfig:
     goal ``alpha`` in [0, 2 pi) (``angle``, eq. 4.1, with its wrap-around discontinuity) or
     ``(sin alpha, cos alpha)`` (``sincos``, eq. 4.2); four encoder values (rad/s) for the wheels
     front-left, rear-left, front-right, rear-right, either the previous command (eq. 4.3) or the
-    wheel speeds implied by the chassis's measured motion; then the pooled lidar bins (m).
-    The last ``frame_stack`` frames are concatenated newest first.
+    wheel speeds implied by the chassis's measured motion; then the pooled lidar bins (m), and
+    with ``motion`` (ours) one closing speed (m/s) per bin. The last ``frame_stack`` frames are
+    concatenated newest first.
     """
 
     orientation: str = "sincos"
@@ -105,8 +106,12 @@ class ObservationConfig:
     lidar: bool = True
     frame_stack: int = 4
     # Divide the metre- and rad/s-valued entries (goal offset and lidar bins by lidar.range_max,
-    # encoders by robot.max_wheel_speed) so that every input is of order one, next to sin and cos.
+    # encoders by robot.max_wheel_speed, motion by the tracker's 2 m/s) so that every input is of
+    # order one, next to sin and cos.
     scale: bool = False
+    # Ours: after the bins, one closing speed (m/s) per bin, of the nearest moving thing the scan
+    # tracker finds there (sacnav.envs.motion; 0 where none).
+    motion: bool = False
 
 
 @dataclass
@@ -272,6 +277,9 @@ class EnvConfig:
         _choice("observation.orientation", self.observation.orientation, ORIENTATIONS)
         _choice("observation.encoders", self.observation.encoders, ENCODER_SOURCES)
         _choice("observation.goal_frame", self.observation.goal_frame, GOAL_FRAMES)
+        if self.observation.motion and not self.observation.lidar:
+            raise ConfigError("observation.motion=true needs observation.lidar=true: the motion entries come from the "
+                              "scan")
         _choice("action.mode", self.action.mode, ACTION_MODES)
         if not (isinstance(self.action.headroom, (int, float)) and 1.0 <= self.action.headroom < float("inf")):
             raise ConfigError(f"action.headroom must be a finite number >= 1 (the action box over the wheel "

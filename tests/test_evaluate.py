@@ -59,6 +59,39 @@ def test_sac_controller_builds_the_env_observation(checkpoint):
             break
 
 
+def test_sac_controller_builds_the_env_observation_with_motion_and_headroom(tmp_path):
+    """The same with people's closing speeds in the observation (their tracker runs on the
+    state's scan and time) and a wider action box, in the restaurant."""
+    register_configs()
+    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+        cfg = compose(config_name="config", overrides=[
+            "+experiment=nav_restaurant_motion", "env.action.headroom=1.5", "agent.hidden=[16,16]",
+            "agent.learning_starts=40", "agent.batch_size=16", "agent.buffer_size=400", "total_steps=60",
+            "eval.episodes=1", "eval.every=0", "logging.progress=false", "logging.tensorboard=false", "threads=1",
+            "env.task.max_episode_steps=30"])
+    Workspace(run_config_from_hydra(cfg), tmp_path).train()
+    policy = load_policy(tmp_path / "checkpoints" / "last.pt")
+    assert policy.env_config.observation.motion and policy.action_high.tolist() == [7.5, 7.5]
+    env = SkidSteerNavEnv(config=policy.env_config)
+    controller = SACController(policy)
+    obs, info = env.reset(seed=2)
+    state = NavState(info["robot_pose"], np.zeros(2), np.zeros(2), env.ranges.copy(), info["goal"], info["time"])
+    controller.reset(state)
+    n = env.observations.frame_size
+    seen = 0
+    for _ in range(25):
+        wheels = controller.act(state)
+        np.testing.assert_array_equal(controller.observations.observation(), obs)
+        seen += np.count_nonzero(obs[n - 18:n])
+        obs, _, terminated, truncated, info = env.step(policy(obs))
+        np.testing.assert_allclose(env.wheels, wheels)
+        state = NavState(info["robot_pose"], env.wheels.copy(), np.zeros(2), env.ranges.copy(), info["goal"],
+                         info["time"])
+        if terminated or truncated:
+            break
+    assert seen > 0  # people were seen moving
+
+
 def test_the_shield_changes_sac_astar_only_where_it_intervenes(checkpoint):
     """sac_astar_shield sends sac_astar's command on every step where its filter lets it pass, and
     the policy sees the command actually sent; a shield without via-points is refused."""

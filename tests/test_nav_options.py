@@ -239,3 +239,17 @@ def test_headroom_presets_compose_and_transfer_refuses_another_box(tmp_path):
     config = run_config_from_hydra(compose_run(["+experiment=nav_headroom", *small, f"init_from={src}"]))
     with pytest.raises(CheckpointError, match=r"action box is \+-\[5.0, 5.0\], this run's \+-\[7.5, 7.5\]"):
         Workspace(config, tmp_path / "dst")
+
+
+def test_motion_observation_env_passes_check_env_and_scales():
+    env = SkidSteerNavEnv(world="restaurant", observation={"motion": True})
+    assert env.observation_space.shape == (4 * (26 + 18),)
+    check_env(env, skip_render_check=True)
+    scaled = SkidSteerNavEnv(world="restaurant", observation={"motion": True, "scale": True})
+    plain_obs, _ = env.reset(seed=6)
+    scaled_obs, _ = scaled.reset(seed=6)
+    for _ in range(5):
+        plain_obs, *_ = env.step(np.array([3.0, 0.5], np.float32))
+        scaled_obs, *_ = scaled.step(np.array([3.0, 0.5], np.float32))
+    np.testing.assert_allclose(scaled_obs[26:44], plain_obs[26:44] / 2.0, rtol=1e-6)
+    assert scaled.observation_space.contains(scaled_obs)

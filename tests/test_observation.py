@@ -60,3 +60,71 @@ def test_wrong_scan_size_is_rejected():
     b = ObservationBuilder(ObservationConfig(), LIDAR, 5.0)
     with pytest.raises(ValueError, match="360"):
         b.frame(np.zeros(3), np.ones(2), np.zeros(2), np.ones(100))
+
+
+def _disc_scan(pose, centre, radius=0.2, walls=None, n_rays=360, range_max=8.0):
+    """Ranges (m) from ``pose`` to a disc of ``radius`` at ``centre`` (world m), ray 0 ahead,
+    counter-clockwise; ``range_max`` where a ray misses."""
+    angles = pose[2] + 2 * np.pi * np.arange(n_rays) / n_rays
+    d = np.stack([np.cos(angles), np.sin(angles)], 1)
+    rel = np.asarray(centre, float) - pose[:2]
+    along = d @ rel
+    disc = along**2 - (rel @ rel - radius**2)
+    hit = np.where((disc >= 0) & (along > 0), along - np.sqrt(np.maximum(disc, 0)), range_max)
+    return np.minimum(hit, range_max)
+
+
+@pytest.mark.parametrize("velocity,bearing_deg,closing", [
+    ((-0.5, 0.0), 0.0, 0.5),     # walking straight at the robot, dead ahead
+    ((0.4, 0.0), 0.0, -0.4),     # walking away
+    ((0.0, 0.6), 0.0, 0.0),      # crossing: no closing speed
+    ((0.0, -0.3), 90.0, 0.3),    # to the left, walking at the robot
+])
+def test_motion_bins_give_the_closing_speed_in_the_persons_bin(velocity, bearing_deg, closing):
+    from sacnav.envs.motion import MotionBins
+
+    motion = MotionBins(LIDAR)
+    pose = np.array([1.0, 1.0, 0.0])
+    b = np.radians(bearing_deg)
+    start = pose[:2] + 2.0 * np.array([np.cos(b), np.sin(b)])
+    first = motion(pose, _disc_scan(pose, start), 0.0)
+    np.testing.assert_array_equal(first, 0.0)  # one scan: nothing to compare with yet
+    moved = start + 0.2 * np.asarray(velocity)
+    out = motion(pose, _disc_scan(pose, moved), 0.2)
+    k = round(bearing_deg / 20) % 18
+    # The tracker follows the centroid of the disc's visible arc, which shifts a little less than
+    # the disc as the arc's shape changes with distance and bearing: within 0.1 m/s here.
+    assert out[k] == pytest.approx(closing, abs=0.1)
+    others = np.delete(out, [k, (k - 1) % 18, (k + 1) % 18])
+    np.testing.assert_array_equal(others, 0.0)
+    # A new episode's clock restarts: the last scan is forgotten, not compared with.
+    np.testing.assert_array_equal(motion(pose, _disc_scan(pose, start), 0.0), 0.0)
+
+
+def test_motion_bins_keep_a_static_scan_at_zero_and_the_frame_carries_them():
+    from sacnav.envs.motion import MotionBins
+
+    pose = np.array([0.0, 0.0, 0.3])
+    scan = _disc_scan(pose, (1.5, 0.5))
+    motion = MotionBins(LIDAR)
+    for t in (0.0, 0.2, 0.4):
+        np.testing.assert_array_equal(motion(pose, scan, t), 0.0)
+    b = ObservationBuilder(ObservationConfig(frame_stack=1, motion=True), LIDAR, 5.0)
+    assert b.frame_size == 26 + 18 and b.frame_names()[-1] == "motion_17"
+    goal, wheels = np.array([3.0, 0.0]), np.zeros(2)
+    ahead = np.zeros(3)
+    b.frame(ahead, goal, wheels, _disc_scan(ahead, (2.0, 0.0)), time=0.0)
+    frame = b.frame(ahead, goal, wheels, _disc_scan(ahead, (1.9, 0.0)), time=0.2)
+    assert frame[26] == pytest.approx(0.5, abs=0.1) and b.space().contains(frame)
+    np.testing.assert_array_equal(frame[28:-1], 0.0)
+    scaled = ObservationBuilder(ObservationConfig(frame_stack=1, motion=True, scale=True), LIDAR, 5.0)
+    assert scaled.divisor[26:].tolist() == [2.0] * 18  # the tracker's max_speed
+    with pytest.raises(ValueError, match=r"observation\.motion needs the scan's time"):
+        b.frame(pose, goal, wheels, scan)
+
+
+def test_motion_needs_the_lidar():
+    from sacnav.config import ConfigError, env_config_from_dict
+
+    with pytest.raises(ConfigError, match=r"observation\.motion=true needs observation\.lidar=true"):
+        env_config_from_dict({"world": "restaurant", "observation": {"motion": True, "lidar": False}})

@@ -63,8 +63,8 @@ def random_policy(env=ENV, hidden=(32, 16), seed=0, gain=1.0, cls=NumpyPolicy, f
     sizes = [obs_dim, *hidden]
     trunk = [(rng.normal(0, 1 / math.sqrt(a), (b, a)), rng.normal(0, 0.1, b)) for a, b in itertools.pairwise(sizes)]
     head = (gain * rng.normal(0, 1 / math.sqrt(sizes[-1]), (4, sizes[-1])), np.array([forward, 0.0, 0.0, 0.0]))
-    limit = env.robot.max_wheel_speed
-    meta = PolicyMetadata(obs_dim, 2, list(hidden), [-limit] * 2, [limit] * 2, env)
+    box = env.robot.max_wheel_speed * env.action.headroom
+    meta = PolicyMetadata(obs_dim, 2, list(hidden), [-box] * 2, [box] * 2, env)
     return cls(trunk, head, meta)
 
 
@@ -101,16 +101,16 @@ def make_loop(recording, calibration, tmp_path=None, policy=None, faults=None, s
     scans = ReplayScanSource(recording, clock.now, faults)
     pose = ReplayPose(recording.poses, lambda: scans.index)
     policy = policy or random_policy(cls=SpyPolicy, gain=0.5, forward=FORWARD)
-    log = StepLog(tmp_path, _frame_names(), {"test": True}) if tmp_path else None
+    log = StepLog(tmp_path, _frame_names(policy.metadata.env), {"test": True}) if tmp_path else None
     loop = ControlLoop(policy, calibration, motors, scans, pose, recording.goal if goal is None else goal,
                        recording.mount(), safety or SafetyConfig(), clock, log, max_steps, shield=shield)
     return loop, bus, policy
 
 
-def _frame_names():
+def _frame_names(env=ENV):
     from sacnav.envs.observation import ObservationBuilder
 
-    return ObservationBuilder.from_env_config(ENV).frame_names()
+    return ObservationBuilder.from_env_config(env).frame_names()
 
 
 # ---------------------------------------------------------------------- lidar conventions
@@ -247,6 +247,26 @@ def test_loop_reproduces_the_simulators_observations_and_commands(episode, calib
     assert all((p, p) in sent[0] for p in logged_pwm[:, 0]) and all((p, p) in sent[1] for p in logged_pwm[:, 1])
     assert bus.last_pwm(LEFT) == (0, 0) and bus.last_pwm(RIGHT) == (0, 0)
     assert result.motors_stopped
+
+
+def test_loop_reproduces_motion_entries_and_a_wider_action_box(calibration, tmp_path):
+    """observation.motion (people's closing speeds from the scan tracker) and action.headroom
+    through the robot runtime: the same observations as the simulator's, among walking people,
+    and the same wheel commands."""
+    env_cfg = env_config_from_dict({"world": "restaurant", "control_hz": 5, "observation": {"motion": True},
+                                    "action": {"headroom": 1.5}})
+    recording, observations = record_episode(SkidSteerNavEnv(config=env_cfg),
+                                             random_policy(env_cfg, gain=0.5, forward=FORWARD), seed=4,
+                                             max_steps=30, mount=LidarMount(yaw_deg=180.0), jitter_deg=0.3)
+    assert len(recording.scans) == 30, recording.metadata["outcome"]
+    motion = np.array(observations)[:, 26:44]  # the newest frame's closing speeds
+    assert np.count_nonzero(motion) > 10  # people were seen moving
+    policy = random_policy(env_cfg, cls=SpyPolicy, gain=0.5, forward=FORWARD)
+    loop, _, _ = make_loop(recording, calibration, tmp_path, policy=policy)
+    assert loop.run().status == "end_of_recording"
+    np.testing.assert_allclose(np.array(policy.seen), np.array(observations), atol=1e-3)
+    np.testing.assert_allclose(_logged(tmp_path, "wheel_left", "wheel_right"), recording.wheels, atol=1e-3)
+    assert np.abs(recording.wheels).max() <= 5.0 + 1e-9  # within the wheel limit, not the box
 
 
 def test_the_safety_filter_changes_only_the_commands_it_flags(episode, calibration, tmp_path):

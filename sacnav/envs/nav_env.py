@@ -276,7 +276,7 @@ class SkidSteerNavEnv(gym.Env):
             wheels = self.wheels
         else:
             wheels = np.array(wheel_speeds(*self._physics().body_velocity(), cfg.robot))
-        return self.observations.frame(pose, self.target, wheels, self.ranges)
+        return self.observations.frame(pose, self.target, wheels, self.ranges, time=self.steps / cfg.control_hz)
 
     def _info(self, pose: np.ndarray, collided: str | None, reached: bool, terms: dict[str, float]) -> dict[str, Any]:
         goal = self._layout().goal

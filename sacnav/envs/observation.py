@@ -7,10 +7,13 @@ One frame (see :class:`sacnav.config.ObservationConfig`)::
     alpha | sin, cos  bearing of the goal in the robot frame (rad), counter-clockwise from forward
     e1..e4          wheel speeds (rad/s): front-left, rear-left, front-right, rear-right
     X1..Xn          minimum lidar range per bin (m), bin 0 straight ahead, counter-clockwise
+    V1..Vn          with ``observation.motion``: per bin, the closing speed (m/s) of the nearest
+                    moving thing the scan tracker sees there, 0 where none (:mod:`sacnav.envs.motion`)
 
 The observation is the last ``frame_stack`` frames, newest first, flattened. With
 ``observation.scale`` the goal offset and the bins are divided by the lidar's ``range_max`` and
-the wheel speeds by ``max_wheel_speed``, so that every entry is of order one.
+the wheel speeds by ``max_wheel_speed`` and the closing speeds by the tracker's ``max_speed``,
+so that every entry is of order one.
 """
 
 from __future__ import annotations
@@ -22,6 +25,7 @@ import numpy.typing as npt
 from gymnasium import spaces
 
 from sacnav.config import EnvConfig, LidarConfig, ObservationConfig
+from sacnav.envs.motion import MotionBins
 from sacnav.sim.lidar import pool_min_bins
 
 
@@ -49,7 +53,9 @@ class ObservationBuilder:
         self.encoder_bound = encoder_bound if encoder_bound is not None else max_wheel_speed
         n_orient = 1 if config.orientation == "angle" else 2
         self.n_bins = lidar.n_bins if config.lidar else 0
-        self.frame_size = 2 + n_orient + 4 + self.n_bins
+        self.motion = MotionBins(lidar) if config.motion else None
+        self.n_motion = lidar.n_bins if self.motion is not None else 0
+        self.frame_size = 2 + n_orient + 4 + self.n_bins + self.n_motion
         self.size = self.frame_size * config.frame_stack
         self._stack: deque[np.ndarray] = deque(maxlen=config.frame_stack)
         # Per-entry divisor of one frame (ones unless observation.scale).
@@ -57,7 +63,9 @@ class ObservationBuilder:
         if config.scale:
             self.divisor[:2] = lidar.range_max
             self.divisor[2 + n_orient:6 + n_orient] = max_wheel_speed
-            self.divisor[6 + n_orient:] = lidar.range_max
+            self.divisor[6 + n_orient:6 + n_orient + self.n_bins] = lidar.range_max
+            if self.motion is not None:
+                self.divisor[6 + n_orient + self.n_bins:] = self.motion.bound
 
     @classmethod
     def from_env_config(cls, config: EnvConfig, goal_bound: float = 100.0) -> ObservationBuilder:
@@ -72,7 +80,8 @@ class ObservationBuilder:
     def frame_names(self) -> list[str]:
         """Names of the entries of one frame, in order (for logs)."""
         orient = ["alpha"] if self.config.orientation == "angle" else ["sin_alpha", "cos_alpha"]
-        return ["goal_x", "goal_y", *orient, "e_fl", "e_rl", "e_fr", "e_rr", *(f"bin_{k}" for k in range(self.n_bins))]
+        return ["goal_x", "goal_y", *orient, "e_fl", "e_rl", "e_fr", "e_rr", *(f"bin_{k}" for k in range(self.n_bins)),
+                *(f"motion_{k}" for k in range(self.n_motion))]
 
     def space(self) -> spaces.Box:
         """Observation space: goal offsets within ``goal_bound`` (m, the map's diagonal in
@@ -89,14 +98,19 @@ class ObservationBuilder:
         high += [self.encoder_bound] * 4
         low += [self.lidar.range_min] * self.n_bins
         high += [self.lidar.range_max] * self.n_bins
+        if self.motion is not None:
+            low += [-self.motion.bound] * self.n_motion
+            high += [self.motion.bound] * self.n_motion
         reps = self.config.frame_stack
         lo, hi = np.array(low) / self.divisor, np.array(high) / self.divisor
         return spaces.Box(np.tile(lo.astype(np.float32), reps), np.tile(hi.astype(np.float32), reps),
                           dtype=np.float32)
 
-    def frame(self, pose: np.ndarray, goal: np.ndarray, wheels: np.ndarray, ranges: np.ndarray | None) -> np.ndarray:
+    def frame(self, pose: np.ndarray, goal: np.ndarray, wheels: np.ndarray, ranges: np.ndarray | None,
+              time: float | None = None) -> np.ndarray:
         """One frame from the robot pose and the goal (world frame), the (left, right) wheel speeds
-        (rad/s) and a full scan (m, robot frame, counter-clockwise from straight ahead).
+        (rad/s) and a full scan (m, robot frame, counter-clockwise from straight ahead), seen at
+        ``time`` (s; needed with ``observation.motion``, whose tracker compares scans over time).
 
         The pooled bins are kept in :attr:`last_bins` for the reward."""
         offset, alpha = relative_goal(pose, goal, self.config.goal_frame)
@@ -109,6 +123,11 @@ class ObservationBuilder:
         parts: list[npt.ArrayLike] = [offset, orient, (wl, wl, wr, wr)]
         if self.n_bins:
             parts.append(self.pool(ranges))
+        if self.motion is not None:
+            if time is None:
+                raise ValueError("observation.motion needs the scan's time (s): pass frame(..., time=...)")
+            assert ranges is not None  # pool() checked it
+            parts.append(self.motion(pose, ranges, time))
         frame = np.concatenate(parts)
         if self.config.scale:
             frame = frame / self.divisor

@@ -110,7 +110,7 @@ class SACController(Controller):
         self.scan = ScanGeometry.of(cfg.lidar)
 
     def _frame(self, state: NavState, target: np.ndarray) -> np.ndarray:
-        return self.observations.frame(state.pose, target, state.wheels, state.ranges)
+        return self.observations.frame(state.pose, target, state.wheels, state.ranges, time=float(state.time))
 
     @property
     def interventions(self) -> int:

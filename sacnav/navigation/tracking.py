@@ -47,10 +47,12 @@ class TrackingConfig:
 
 @dataclass
 class MovingCluster:
-    """End points (N, 2) world m of one moving thing and its velocity (2,) m/s, world frame."""
+    """End points (N, 2) world m of one moving thing and its velocity (2,) m/s, world frame;
+    ``indices`` (N,) are the points' positions in the array given to :meth:`ClusterTracker.update`."""
 
     points: np.ndarray
     velocity: np.ndarray
+    indices: np.ndarray | None = None
 
 
 def split_clusters(points: np.ndarray, gap: float) -> list[np.ndarray]:
@@ -103,7 +105,7 @@ class ClusterTracker:
                     continue
                 velocity = (centroids[i] - self._centroids[j]) / dt
                 if np.hypot(*velocity) >= c.min_speed:
-                    moving.append(MovingCluster(points[run], velocity))
+                    moving.append(MovingCluster(points[run], velocity, run))
                     static[run] = False
         self._centroids, self._time = centroids, time
         self._last = (moving, static)

@@ -151,7 +151,9 @@ class ControlLoop:
         row.update(x=pose[0], y=pose[1], heading=pose[2])
         distance = float(np.hypot(*(self.goal - pose[:2])))
         row["goal_distance"] = distance
-        frame = self.builder.frame(pose, self.goal, self.wheels, ranges)
+        assert isinstance(scan, Scan)  # _inputs() passed it
+        # The scan's own time, as the filter's tracker takes it (observation.motion compares scans).
+        frame = self.builder.frame(pose, self.goal, self.wheels, ranges, time=scan.stamp - self._t0)
         obs = self.builder.push(frame) if self._started else self.builder.reset(frame)
         self._started = True
         row.update({f"obs_{n}": float(v) for n, v in zip(self.builder.frame_names(), frame, strict=True)})
@@ -172,7 +174,6 @@ class ControlLoop:
             before = self.shield.interventions
             # The scan's own time, not the step's: people's speeds come from the time between scans,
             # and a scan seen again (the lidar slower than the loop) is not a second look.
-            assert isinstance(scan, Scan)  # _inputs() passed it
             state = NavState(pose, self.wheels, np.zeros(2), ranges, self.goal, scan.stamp - self._t0)
             wheels = self.shield.filter(state, wheels)
             row["shielded"] = int(self.shield.interventions > before)

@@ -138,12 +138,12 @@ def pool_min_bins(ranges: np.ndarray, n_bins: int) -> np.ndarray:
     if n_rays % n_bins:
         raise ValueError(f"n_rays ({n_rays}) must be a multiple of n_bins ({n_bins})")
     per_bin = n_rays // n_bins
-    order = _bin_order(n_rays, n_bins)
+    order = bin_ray_order(n_rays, n_bins)
     return ranges[..., order].reshape(*ranges.shape[:-1], n_bins, per_bin).min(axis=-1)
 
 
 @functools.lru_cache(maxsize=16)
-def _bin_order(n_rays: int, n_bins: int) -> np.ndarray:
+def bin_ray_order(n_rays: int, n_bins: int) -> np.ndarray:
     """Ray indices grouped by bin: bin 0 starts half a bin clockwise of straight ahead."""
     return (np.arange(n_rays) - (n_rays // n_bins) // 2) % n_rays
 
