@@ -216,3 +216,24 @@ def test_a_scan_seen_twice_gives_the_tracker_the_same_answer():
     again = tracker.update(trio + np.array([0.0, 0.1]), 0.2)
     assert len(first[0]) == 1 and again[0] is first[0]
     np.testing.assert_allclose(again[0][0].velocity, [0.0, 0.5])
+
+
+def test_confirm_waits_for_agreeing_velocities_over_consecutive_pairs():
+    # A trio walking steadily at 0.5 m/s is moving from the second pair on with confirm=2; one that
+    # jumps back and forth (a static edge whose visible part changes with the viewpoint) never is.
+    trio = np.array([[3.0, -0.05], [3.0, 0.0], [3.0, 0.05]])
+    steady, jitter = ClusterTracker(TrackingConfig(confirm=2)), ClusterTracker(TrackingConfig(confirm=2))
+    found_steady, found_jitter = [], []
+    for k in range(5):
+        t = 0.2 * k
+        found_steady.append(len(steady.update(trio + np.array([0.0, 0.1 * k]), t)[0]))
+        found_jitter.append(len(jitter.update(trio + np.array([0.0, 0.06 * (k % 2)]), t)[0]))
+    assert found_steady == [0, 0, 1, 1, 1]
+    assert found_jitter == [0] * 5
+    # confirm=1 (the default) takes one pair, as before: the jitter is reported at once.
+    once = ClusterTracker(TrackingConfig())
+    assert [len(once.update(trio + np.array([0.0, 0.06 * (k % 2)]), 0.2 * k)[0]) for k in range(3)] == [0, 1, 1]
+    with pytest.raises(ConfigError, match=r"tracking\.confirm must be an integer >= 1"):
+        TrackingConfig(confirm=0).validate()
+    with pytest.raises(ConfigError, match=r"tracking\.agree"):
+        TrackingConfig(agree=0.0).validate()

@@ -8,8 +8,12 @@ are walls and furniture edges. Each
 such cluster's centroid is matched to the nearest centroid of the previous scan within
 ``max_speed`` x dt, and the displacement over dt is its velocity; clusters slower than
 ``min_speed`` (table legs, seen from a moving robot) stay static. This is the classic
-segment-and-associate front end of lidar people tracking, without a filter: one scan pair, no
-track history, so a person occluded for a scan is lost until the next pair.
+segment-and-associate front end of lidar people tracking, without a filter. By default one scan
+pair decides (``confirm=1``), so a person occluded for a scan is lost until the next pair. With
+``confirm=k`` a cluster counts as moving only once it has been matched over ``k`` consecutive
+pairs with velocities that agree within ``agree`` m/s: a person walking holds a velocity from one
+scan to the next, while the visible part of a static edge, which changes with the viewpoint,
+does not (``benchmarks/phantom_movers.py`` measures both).
 """
 
 from __future__ import annotations
@@ -33,6 +37,8 @@ class TrackingConfig:
     # the wall as the robot moves and would read as a moving thing; a person within the filter's
     # reach (2.4 m at most, for a walker at 0.8 m/s over 2 s) shows as nine or more of 360 rays.
     min_points: int = 3
+    confirm: int = 1  # consecutive scan pairs with agreeing velocities before a cluster is moving
+    agree: float = 0.3  # m/s, the largest velocity change between pairs that still agrees
 
     def validate(self) -> TrackingConfig:
         """Check every value; raise :class:`~sacnav.config.ConfigError` naming the first bad one."""
@@ -40,8 +46,11 @@ class TrackingConfig:
             check_positive(f"tracking.{key}", getattr(self, key))
         if self.min_speed >= self.max_speed:
             raise ConfigError(f"tracking.min_speed ({self.min_speed}) must be below max_speed ({self.max_speed})")
-        if not isinstance(self.min_points, int) or isinstance(self.min_points, bool) or self.min_points < 1:
-            raise ConfigError(f"tracking.min_points must be an integer >= 1, got {self.min_points!r}")
+        for key in ("min_points", "confirm"):
+            value = getattr(self, key)
+            if not isinstance(value, int) or isinstance(value, bool) or value < 1:
+                raise ConfigError(f"tracking.{key} must be an integer >= 1, got {value!r}")
+        check_positive("tracking.agree", self.agree)
         return self
 
 
@@ -80,6 +89,10 @@ class ClusterTracker:
 
     def reset(self) -> None:
         self._centroids = np.zeros((0, 2))
+        # Per centroid of the last scan: its velocity (NaN where it had none) and how many
+        # consecutive pairs, up to it, had agreeing velocities.
+        self._velocities = np.zeros((0, 2))
+        self._streaks = np.zeros(0, np.intp)
         self._time: float | None = None
         self._last: tuple[list[MovingCluster], np.ndarray] | None = None
 
@@ -95,6 +108,8 @@ class ClusterTracker:
         runs = [r for r in split_clusters(points, c.gap) if len(r) >= c.min_points and _width(points[r]) <= c.max_width]
         centroids = np.array([points[r].mean(0) for r in runs]).reshape(-1, 2)
         moving: list[MovingCluster] = []
+        velocities = np.full((len(runs), 2), np.nan)
+        streaks = np.zeros(len(runs), np.intp)
         dt = None if self._time is None else time - self._time
         if dt is not None and dt > 0 and len(self._centroids) and len(centroids):
             d = np.hypot(*(centroids[:, None] - self._centroids[None]).transpose(2, 0, 1))
@@ -104,10 +119,16 @@ class ClusterTracker:
                 if d[i, j] > c.max_speed * dt:
                     continue
                 velocity = (centroids[i] - self._centroids[j]) / dt
-                if np.hypot(*velocity) >= c.min_speed:
+                if np.hypot(*velocity) < c.min_speed:
+                    continue
+                before = self._velocities[j]
+                agrees = bool(np.isfinite(before).all() and np.hypot(*(velocity - before)) <= c.agree)
+                velocities[i], streaks[i] = velocity, self._streaks[j] + 1 if agrees else 1
+                if streaks[i] >= c.confirm:
                     moving.append(MovingCluster(points[run], velocity, run))
                     static[run] = False
         self._centroids, self._time = centroids, time
+        self._velocities, self._streaks = velocities, streaks
         self._last = (moving, static)
         return moving, static
 
