@@ -124,10 +124,14 @@ def test_missing_seed_is_refused_with_a_clear_message():
 
 def test_thesis_study_loads_with_every_claim():
     study = load_study("thesis")
-    assert set(study.claims) == {"claim1", "claim2", "claim3", "claim4", "claim5"}
+    assert set(study.claims) == {"claim1", "claim2", "claim3", "claim4", "claim5", "claim1_extended"}
     assert study.seeds == [0, 1, 2, 3, 4]
     assert study.claims["claim3"].budget == 80_000 and study.claims["claim4"].budget == 56_000
     assert study.claims["claim1"].budget == study.claims["claim2"].budget == 60_000
+    # Claim 1 extended once, every arm together (its arms had neither separated nor plateaued).
+    extended = study.claims["claim1_extended"]
+    assert extended.budget == 4 * 60_000 and [a.split("/")[1] for a in extended.arms] == [
+        a.split("/")[1] for a in study.claims["claim1"].arms]
     assert all(c.milestones >= 4 for c in study.claims.values() if c.kind == "train")
     # claim 4 starts from claim 3's 5 Hz weights; claim 5 evaluates them: both kept.
     assert study.kept_weights == {"claim3/action_freq_5hz"}
@@ -246,7 +250,8 @@ def test_every_thesis_arm_composes_into_a_valid_config(arm):
     assert init == (SWEEP_WEIGHTS if arm == "claim4/transfer_from_5hz" else None)
     config = run_config_from_hydra(cfg)
     assert config.train.seed == 3
-    expected = {"claim1": "empty", "claim2": "empty", "claim3": "two_rooms", "claim4": "restaurant"}
+    expected = {"claim1": "empty", "claim1_extended": "empty", "claim2": "empty", "claim3": "two_rooms",
+                "claim4": "restaurant"}
     assert config.env.world == expected[arm.split("/")[0]]
     if arm == "claim3/action_freq_20hz_matched_horizon":
         assert config.env.control_hz == 20 and config.env.task.max_episode_steps == 3200
@@ -425,7 +430,7 @@ def test_bad_command_line_exits_2(capsys):
         study_main(["thesis", "--claims", "9", "--dry-run"])
     assert exit_info.value.code == 2
     assert capsys.readouterr().err.strip() == ("sacnav.study: error: unknown claims 9; valid: claim3, claim4, claim5, "
-                                               "claim1, claim2")
+                                               "claim1, claim2, claim1_extended")
 
 
 # ---------------------------------------------------------------------- the report
@@ -482,7 +487,9 @@ def test_report_from_fixture_results(tmp_path):
     assert "| claim1: sin/cos removes the 0 / 2 pi instability | sin/cos - angle | 60,000 steps |" in text
     assert "**holds**" in text and "**pending**" in text
     assert "| claim5: " in text and "| long_range | +0.47 [" in text  # the evaluation summary's row
-    assert "Pending, no verdict yet: `claim4`, `claim2`" in text
+    assert "Pending, no verdict yet: `claim4`, `claim2`, `claim1_extended`" in text
+    # A claim's note is printed under its heading (why claim 1's budget was extended).
+    assert "## claim1_extended: " in text and study.claims["claim1_extended"].note in text
     assert (tmp_path / "docs" / "reproduction" / "claim1.png").stat().st_size > 10_000
     assert "![claim1](reproduction/claim1.png)" in text
     # sin/cos was at the angle's final success by its first milestone, the angle only at its last.

@@ -11,7 +11,7 @@ eval:
   episodes: 100      # the held-out set of benchmarks/learning.py
   seed: 1000000      # episode i resets with seed + i
 # Claims run in this order: claim 4 starts from claim 3's 5 Hz weights, claim 5 evaluates them.
-order: [claim3, claim4, claim5, claim1, claim2]
+order: [claim3, claim4, claim5, claim1, claim2, claim1_extended]
 claims:
   claim1:
     title: sin/cos removes the 0 / 2 pi instability
@@ -22,6 +22,27 @@ claims:
     world: empty, 20 Hz
     budget: 60000
     milestones: 4
+    arms: [setup1_angle_decoupled, setup2_sincos_decoupled]
+    contrasts:
+      - {better: setup2_sincos_decoupled, worse: setup1_angle_decoupled, label: sin/cos - angle, metrics: [final, mean, spread, drop]}
+  # Claim 1 extended once, by the issue's rule, every arm together. At 60,000 steps its arms had
+  # neither separated nor plateaued: both stayed at 0.00-0.04 success at every milestone, after
+  # 77-82 episodes. That is before the ~170 episodes at which the thesis saw sin/cos start.
+  claim1_extended:
+    title: sin/cos removes the 0 / 2 pi instability (budget extended once, 4x)
+    thesis: >-
+      Section 4.4, Fig. 4.4 against Fig. 4.6: with the goal bearing as one angle in [0, 2 pi)
+      learning started after ~500 of 2,000 episodes and stayed unstable, which the thesis put down
+      to the jump at 0 / 2 pi; with (sin, cos) it started after ~170.
+    note: >-
+      Extended from claim1's 60,000 steps, at which neither arm had separated from the other or
+      plateaued (both 0.00-0.04 at every milestone, 77-82 episodes, before the thesis's ~170 for
+      sin/cos). The extension is fixed before any extended run: 4x, 240,000 steps, every arm
+      together, once. That is about 330 episodes, past the thesis's sin/cos onset and short of
+      its ~500 for the angle. claim1 keeps the 60,000-step runs.
+    world: empty, 20 Hz
+    budget: 240000
+    milestones: 8
     arms: [setup1_angle_decoupled, setup2_sincos_decoupled]
     contrasts:
       - {better: setup2_sincos_decoupled, worse: setup1_angle_decoupled, label: sin/cos - angle, metrics: [final, mean, spread, drop]}

@@ -379,6 +379,8 @@ def render(results: Path, study: Study, figures: Path, report: Path) -> str:
                      f"{c.eval_every:,} steps)." if c.kind == "train" else "evaluation of trained policies.")
                   + (f" Seeds: {', '.join(map(str, c.seeds))} only." if c.seeds != study.seeds else "")
                   + f" Command: `{claim_command(study, c)}`."]
+        if c.note:
+            lines += ["", c.note]
         if r.pending:
             lines += ["", f"Pending ({len(r.pending)}): " + ", ".join(r.pending) + "."]
         if c.kind == "train":

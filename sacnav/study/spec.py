@@ -70,6 +70,8 @@ class Claim:
     # The seeds this claim runs and judges (a subset of the study's; empty: all of them), for a
     # claim too costly for every seed, such as a long-budget curve.
     seeds: list[int] = field(default_factory=list)
+    # Printed under the claim's heading in the report (e.g. why its budget was extended).
+    note: str = ""
 
     @property
     def own_arms(self) -> list[str]:
