@@ -27,6 +27,23 @@ def cpu_model() -> str:
     return platform.processor() or "unknown"
 
 
+def cpu_id() -> str:
+    """``"family F model M"`` from ``/proc/cpuinfo`` (empty elsewhere): model names such as "AMD
+    EPYC" cover generations 1.5x apart (Zen 2 is family 23, Zen 3 family 25)."""
+    fields: dict[str, str] = {}
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            key, _, value = line.partition(":")
+            key = key.strip()
+            if key in ("cpu family", "model") and key not in fields:
+                fields[key] = value.strip()
+            if not line.strip() and fields:
+                break  # the first processor's block is enough
+    except OSError:
+        return ""
+    return f"family {fields['cpu family']} model {fields['model']}" if len(fields) == 2 else ""
+
+
 def code_commit(root: Path = ROOT) -> dict[str, Any]:
     """``{"commit": sha or None, "dirty": bool or None}`` of the git checkout holding the code."""
     def git(*args: str) -> str | None:
@@ -43,8 +60,8 @@ def code_commit(root: Path = ROOT) -> dict[str, Any]:
 
 def machine() -> dict[str, Any]:
     """CPU model, core count, OS and the versions that change numbers (Python, numpy, torch)."""
-    info: dict[str, Any] = {"cpu": cpu_model(), "cores": os.cpu_count(), "platform": platform.platform(),
-                            "python": sys.version.split()[0]}
+    info: dict[str, Any] = {"cpu": cpu_model(), "cpu_id": cpu_id(), "cores": os.cpu_count(),
+                            "platform": platform.platform(), "python": sys.version.split()[0]}
     for name in ("numpy", "torch", "pymunk"):
         module = sys.modules.get(name)
         if module is not None:

@@ -205,3 +205,16 @@ def test_multirun_sweep_writes_one_run_per_job(tmp_path):
     assert out.returncode == 0, out.stderr
     runs = sorted(p.parent.name for p in tmp_path.glob("*/train.csv"))
     assert len(runs) == 4 and any("agent.batch_size=16" in r for r in runs)
+
+
+def test_run_provenance_names_the_cpu_generation():
+    """run_info.json's machine: the model name and, on Linux, the family and model numbers,
+    which tell CPU generations with the same name apart."""
+    import re
+
+    from sacnav.provenance import machine
+
+    info = machine()
+    assert info["cpu"] and info["cores"] >= 1
+    if Path("/proc/cpuinfo").exists():
+        assert re.fullmatch(r"family \d+ model \d+", info["cpu_id"]), info["cpu_id"]
