@@ -1,0 +1,9 @@
+- +arm=thesis/claim2/setup2_coupled_only
+- seed=3
+- total_steps=60000
+- eval.every=15000
+- eval.episodes=100
+- eval.seed=1000000
+- threads=1
+- logging.progress=False
+- resume=auto
