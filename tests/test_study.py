@@ -284,16 +284,17 @@ def test_every_navigator_arm_composes_into_its_preset(arm):
     if arm.startswith("restaurant"):
         expected = "social_force" if arm.startswith("restaurant_social") else "random_walk"
         assert config.env.pedestrians.model == expected
-    one_factor = {"headroom": "action", "motion": "observation"}
+    # One factor changed from the thesis's arm (two_rooms or the restaurant transfer): the action
+    # box, the motion entries or the reward.
+    one_factor = {"headroom": ("action", lambda e: e.action.headroom == 1.5),
+                  "motion": ("observation", lambda e: e.observation.motion),
+                  "smooth": ("reward", lambda e: e.reward.mode == "eq4_8_smooth")}
     lever = arm.split("/")[0].removeprefix("restaurant_")
     if lever in one_factor:
-        # One factor changed from the thesis's arm: the action box, or the motion entries.
         base = "claim4/transfer_from_5hz" if arm.startswith("restaurant") else "claim3/action_freq_5hz"
         thesis = run_config_from_hydra(_compose(f"+arm=thesis/{base}", "seed=2")[0])
-        group = one_factor[lever]
-        assert getattr(config.env, group) != getattr(thesis.env, group)
-        assert (config.env.action.headroom, config.env.observation.motion) == (
-            (1.5, False) if lever == "headroom" else (1.0, True))
+        group, changed = one_factor[lever]
+        assert changed(config.env) and not changed(thesis.env)
         assert dataclasses.replace(config.env, **{group: getattr(thesis.env, group)}) == thesis.env
         assert config.agent == thesis.agent and config.train.total_steps == thesis.train.total_steps
     if arm == "restaurant_goal_4m/nav_restaurant_goal_4m":

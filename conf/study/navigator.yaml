@@ -31,7 +31,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         bench_restaurant_social_hybrid_via05, bench_restaurant_social_hybrid_sf_via05,
         headroom, restaurant_headroom, bench_headroom_via05,
         bench_restaurant_headroom_hybrid_via05, bench_restaurant_headroom_hybrid_sf_via05,
-        motion, restaurant_motion, bench_restaurant_motion_hybrid_via05, bench_restaurant_motion_hybrid_sf_via05]
+        motion, restaurant_motion, bench_restaurant_motion_hybrid_via05, bench_restaurant_motion_hybrid_sf_via05,
+        restaurant_smooth, bench_restaurant_smooth_hybrid_via05, bench_restaurant_smooth_hybrid_sf_via05]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -334,6 +335,19 @@ claims:
     starts_from: {nav_restaurant_motion: motion/nav_motion}
     contrasts:
       - {better: nav_restaurant_motion, worse: thesis:claim4/transfer_from_5hz, label: motion entries - none}
+  # The restaurant policies lose forward speed to weaving (|A2| about two thirds of the limit;
+  # docs/benchmarks.md, "top speed inside the action box"): the smoothness penalty in the restaurant.
+  restaurant_smooth:
+    title: the restaurant transfer with the smoothness penalty, from the smooth two_rooms policies
+    thesis: "ours (one reward from start to end: eq. 4.8 with eq. 4.7's smoothness term)"
+    world: restaurant, 5 Hz
+    budget: 56000
+    seeds: [0, 1, 2]
+    milestones: 4
+    arms: [thesis:claim4/transfer_from_5hz, nav_restaurant_smooth]
+    starts_from: {nav_restaurant_smooth: smooth/nav_smooth}
+    contrasts:
+      - {better: nav_restaurant_smooth, worse: thesis:claim4/transfer_from_5hz, label: smoothness penalty - none}
   restaurant_goal_4m:
     title: the restaurant trained on goals 1 to 4 m away, as the via-points
     thesis: >-
@@ -630,6 +644,35 @@ claims:
     title: the motion-observing restaurant policy in the hybrid, social-force people
     world: restaurant, social-force people, via-points 0.5 m apart, hybrid
     policies: restaurant_motion/nav_restaurant_motion
+    controllers: [sac_astar_shield]
+    controller_overrides: [shield.predict_moving=true, shield.horizon=2.0, recovery.patience=10.0,
+                           recovery.min_progress=0.5, recovery.handover=5.0]
+    contrasts:
+      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar,
+         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
+    references_from: bench_restaurant_thesis_sf_via05
+    overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100, navigator.via_spacing=0.5,
+                navigator.reach_radius=0.25]
+  bench_restaurant_smooth_hybrid_via05:
+    template: restaurant_bench
+    thesis: the hybrid (filter predicting people, DWA recovery) ahead of dwa_astar in success and in pedestrian collisions
+    title: the smooth restaurant policy in the hybrid, random-walk people
+    world: restaurant, random-walk people, via-points 0.5 m apart, hybrid
+    policies: restaurant_smooth/nav_restaurant_smooth
+    controllers: [sac_astar_shield]
+    controller_overrides: [shield.predict_moving=true, shield.horizon=2.0, recovery.patience=10.0,
+                           recovery.min_progress=0.5, recovery.handover=5.0]
+    contrasts:
+      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar,
+         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
+    references_from: bench_restaurant_thesis_via05
+    overrides: [env=restaurant, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
+  bench_restaurant_smooth_hybrid_sf_via05:
+    template: restaurant_bench
+    thesis: the hybrid (filter predicting people, DWA recovery) ahead of dwa_astar in success and in pedestrian collisions
+    title: the smooth restaurant policy in the hybrid, social-force people
+    world: restaurant, social-force people, via-points 0.5 m apart, hybrid
+    policies: restaurant_smooth/nav_restaurant_smooth
     controllers: [sac_astar_shield]
     controller_overrides: [shield.predict_moving=true, shield.horizon=2.0, recovery.patience=10.0,
                            recovery.min_progress=0.5, recovery.handover=5.0]
