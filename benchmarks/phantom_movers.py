@@ -32,6 +32,7 @@ from sacnav.navigation.navigator import NavigatorConfig
 from sacnav.navigation.recovery import RecoveryConfig
 from sacnav.navigation.scenarios import make_test_set
 from sacnav.navigation.shield import ShieldConfig
+from sacnav.navigation.state import ScanGeometry
 from sacnav.navigation.tracking import ClusterTracker, TrackingConfig
 from sacnav.planning.grid import scan_to_points
 from sacnav.policy import load_policy
@@ -39,7 +40,7 @@ from sacnav.policy import load_policy
 PERSON_MATCH = 0.15  # m beyond a person's radius that a cluster centroid still counts as on them
 
 
-def record(args) -> tuple[list[list[tuple]], float, float]:
+def record(args) -> tuple[list[list[tuple]], float, ScanGeometry]:
     """Per episode, per step: (pose, ranges, time, people positions, people velocities)."""
     policy = load_policy(args.checkpoint)
     config = evaluation_env_config(policy.env_raw, policy)
@@ -61,16 +62,15 @@ def record(args) -> tuple[list[list[tuple]], float, float]:
 
         run_episode(env, controller, spec, "standard", 1.0, on_step=keep)
         episodes.append(steps)
-    return episodes, config.pedestrians.radius, config.lidar.range_max
+    return episodes, config.pedestrians.radius, ScanGeometry.of(config.lidar)
 
 
-def replay(episodes, tracking: TrackingConfig, radius: float, range_max: float, near: float, n_rays: int):
-    angles = 2 * np.pi * np.arange(n_rays) / n_rays
+def replay(episodes, tracking: TrackingConfig, radius: float, scan: ScanGeometry, near: float):
     steps = moving = phantoms = phantoms_near = walkers = found = 0
     for episode in episodes:
         tracker = ClusterTracker(tracking)
         for pose, ranges, time, people, velocities in episode:
-            points = scan_to_points(pose, ranges, angles, range_max)
+            points = scan_to_points(pose, ranges, scan.angles, scan.range_max)
             clusters, _ = tracker.update(points, time)
             steps += 1
             centroids = np.array([c.points.mean(0) for c in clusters]).reshape(-1, 2)
@@ -107,8 +107,7 @@ def main() -> None:
     parser.add_argument("--confirm", default="1,2,3", help="tracking.confirm values to compare")
     parser.add_argument("--agree", type=float, default=TrackingConfig.agree, help="tracking.agree, m/s")
     args = parser.parse_args()
-    episodes, radius, range_max = record(args)
-    n_rays = len(episodes[0][0][1])
+    episodes, radius, scan = record(args)
     people = "social-force people" if args.social else "random walkers"
     print(f"{args.checkpoint}, restaurant with {people}, hybrid, {args.episodes} episodes from seed {args.seed}; "
           f"within {args.near} m; agree {args.agree} m/s")
@@ -116,7 +115,7 @@ def main() -> None:
           "per step | precision | recall of walkers within reach | walker sightings |")
     print("|---|---|---|---|---|---|---|---|")
     for confirm in (int(c) for c in args.confirm.split(",")):
-        r = replay(episodes, TrackingConfig(confirm=confirm, agree=args.agree), radius, range_max, args.near, n_rays)
+        r = replay(episodes, TrackingConfig(confirm=confirm, agree=args.agree), radius, scan, args.near)
         print(f"| {confirm} | {r['steps']} | {r['moving']:.2f} | {r['phantoms']:.2f} | {r['phantoms_near']:.2f} "
               f"| {r['precision']:.2f} | {r['recall']:.2f} | {r['walkers']} |")
 

@@ -7,6 +7,7 @@ import pytest
 
 from sacnav.config import LidarConfig, ObservationConfig
 from sacnav.envs.observation import ObservationBuilder, relative_goal
+from sacnav.sim.lidar import pool_min_bins
 
 LIDAR = LidarConfig()
 SCAN = np.linspace(1.0, 4.0, 360)
@@ -62,18 +63,6 @@ def test_wrong_scan_size_is_rejected():
         b.frame(np.zeros(3), np.ones(2), np.zeros(2), np.ones(100))
 
 
-def _disc_scan(pose, centre, radius=0.2, walls=None, n_rays=360, range_max=8.0):
-    """Ranges (m) from ``pose`` to a disc of ``radius`` at ``centre`` (world m), ray 0 ahead,
-    counter-clockwise; ``range_max`` where a ray misses."""
-    angles = pose[2] + 2 * np.pi * np.arange(n_rays) / n_rays
-    d = np.stack([np.cos(angles), np.sin(angles)], 1)
-    rel = np.asarray(centre, float) - pose[:2]
-    along = d @ rel
-    disc = along**2 - (rel @ rel - radius**2)
-    hit = np.where((disc >= 0) & (along > 0), along - np.sqrt(np.maximum(disc, 0)), range_max)
-    return np.minimum(hit, range_max)
-
-
 @pytest.mark.parametrize("velocity,bearing_deg,closing", [
     ((-0.5, 0.0), 0.0, 0.5),     # walking straight at the robot, dead ahead
     ((0.4, 0.0), 0.0, -0.4),     # walking away
@@ -81,42 +70,55 @@ def _disc_scan(pose, centre, radius=0.2, walls=None, n_rays=360, range_max=8.0):
     ((0.0, -0.3), 90.0, 0.3),    # to the left, walking at the robot
 ])
 def test_motion_bins_give_the_closing_speed_in_the_persons_bin(velocity, bearing_deg, closing):
-    from sacnav.envs.motion import MotionBins
+    from test_shield import SCAN, disc_scan
 
-    motion = MotionBins(LIDAR)
-    pose = np.array([1.0, 1.0, 0.0])
+    from sacnav.envs.motion import MotionBins
+    from sacnav.navigation.tracking import ClusterTracker, TrackingConfig
+    from sacnav.planning.grid import scan_to_points
+
+    motion, tracker = MotionBins(LIDAR), ClusterTracker(TrackingConfig())
+    pose = np.zeros(3)  # disc_scan's lidar: at the origin, heading +x
     b = np.radians(bearing_deg)
-    start = pose[:2] + 2.0 * np.array([np.cos(b), np.sin(b)])
-    first = motion(pose, _disc_scan(pose, start), 0.0)
-    np.testing.assert_array_equal(first, 0.0)  # one scan: nothing to compare with yet
+    start = 2.0 * np.array([np.cos(b), np.sin(b)])
     moved = start + 0.2 * np.asarray(velocity)
-    out = motion(pose, _disc_scan(pose, moved), 0.2)
+    scans = [disc_scan(start), disc_scan(moved)]
+    np.testing.assert_array_equal(motion(pose, scans[0], 0.0), 0.0)  # one scan: nothing to compare with yet
+    out = motion(pose, scans[1], 0.2)
     k = round(bearing_deg / 20) % 18
+    # Exactly the tracker's velocity projected on the line to the robot, in the bins the person
+    # shows in (at 90 degrees, on the border of bins 4 and 5, both) and nowhere else.
+    for t, ranges in zip((0.0, 0.2), scans, strict=True):
+        (found, _) = tracker.update(scan_to_points(pose, ranges, SCAN.angles, SCAN.range_max), t)
+    (cluster,) = found
+    towards = -cluster.points.mean(0) / np.hypot(*cluster.points.mean(0))
+    seen = pool_min_bins(scans[1], 18) < SCAN.range_max
+    assert seen[k] and seen.sum() == (2 if bearing_deg == 90.0 else 1)
+    np.testing.assert_allclose(out[seen], float(cluster.velocity @ towards), rtol=0, atol=1e-12)
+    np.testing.assert_array_equal(out[~seen], 0.0)
     # The tracker follows the centroid of the disc's visible arc, which shifts a little less than
-    # the disc as the arc's shape changes with distance and bearing: within 0.1 m/s here.
+    # the disc as the arc's shape changes with distance and bearing: within 0.1 m/s of the truth.
     assert out[k] == pytest.approx(closing, abs=0.1)
-    others = np.delete(out, [k, (k - 1) % 18, (k + 1) % 18])
-    np.testing.assert_array_equal(others, 0.0)
     # A new episode's clock restarts: the last scan is forgotten, not compared with.
-    np.testing.assert_array_equal(motion(pose, _disc_scan(pose, start), 0.0), 0.0)
+    np.testing.assert_array_equal(motion(pose, scans[0], 0.0), 0.0)
 
 
 def test_motion_bins_keep_a_static_scan_at_zero_and_the_frame_carries_them():
+    from test_shield import disc_scan
+
     from sacnav.envs.motion import MotionBins
 
-    pose = np.array([0.0, 0.0, 0.3])
-    scan = _disc_scan(pose, (1.5, 0.5))
+    pose = np.zeros(3)
+    scan = disc_scan((1.5, 0.5))
     motion = MotionBins(LIDAR)
     for t in (0.0, 0.2, 0.4):
         np.testing.assert_array_equal(motion(pose, scan, t), 0.0)
     b = ObservationBuilder(ObservationConfig(frame_stack=1, motion=True), LIDAR, 5.0)
     assert b.frame_size == 26 + 18 and b.frame_names()[-1] == "motion_17"
     goal, wheels = np.array([3.0, 0.0]), np.zeros(2)
-    ahead = np.zeros(3)
-    b.frame(ahead, goal, wheels, _disc_scan(ahead, (2.0, 0.0)), time=0.0)
-    frame = b.frame(ahead, goal, wheels, _disc_scan(ahead, (1.9, 0.0)), time=0.2)
+    b.frame(pose, goal, wheels, disc_scan((2.0, 0.0)), time=0.0)
+    frame = b.frame(pose, goal, wheels, disc_scan((1.9, 0.0)), time=0.2)
     assert frame[26] == pytest.approx(0.5, abs=0.1) and b.space().contains(frame)
-    np.testing.assert_array_equal(frame[28:-1], 0.0)
+    np.testing.assert_array_equal(frame[27:], 0.0)
     scaled = ObservationBuilder(ObservationConfig(frame_stack=1, motion=True, scale=True), LIDAR, 5.0)
     assert scaled.divisor[26:].tolist() == [2.0] * 18  # the tracker's max_speed
     with pytest.raises(ValueError, match=r"observation\.motion needs the scan's time"):

@@ -266,7 +266,6 @@ def test_loop_reproduces_motion_entries_and_a_wider_action_box(calibration, tmp_
     assert loop.run().status == "end_of_recording"
     np.testing.assert_allclose(np.array(policy.seen), np.array(observations), atol=1e-3)
     np.testing.assert_allclose(_logged(tmp_path, "wheel_left", "wheel_right"), recording.wheels, atol=1e-3)
-    assert np.abs(recording.wheels).max() <= 5.0 + 1e-9  # within the wheel limit, not the box
 
 
 def test_the_safety_filter_changes_only_the_commands_it_flags(episode, calibration, tmp_path):

@@ -60,6 +60,24 @@ templates:
     contrasts:
       - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar,
          metrics: [success_rate, collision_pedestrian_rate, collision_rate]}
+  # The hybrid (+deploy=hybrid: the filter predicting people over 2 s, the DWA recovery, 0.5 m
+  # via-points) in the restaurant, against the references of bench_restaurant_thesis(_sf)_via05.
+  restaurant_hybrid_bench:
+    template: restaurant_bench
+    thesis: the hybrid (filter predicting people, DWA recovery) ahead of dwa_astar in success and in pedestrian collisions
+    controllers: [sac_astar_shield]
+    controller_overrides: [shield.predict_moving=true, shield.horizon=2.0, recovery.patience=10.0,
+                           recovery.min_progress=0.5, recovery.handover=5.0]
+    contrasts:
+      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar,
+         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
+    references_from: bench_restaurant_thesis_via05
+    overrides: [env=restaurant, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
+  restaurant_hybrid_bench_sf:
+    template: restaurant_hybrid_bench
+    references_from: bench_restaurant_thesis_sf_via05
+    overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100, navigator.via_spacing=0.5,
+                navigator.reach_radius=0.25]
 claims:
   collision_discounted:
     title: a crash costs at least hovering for ever
@@ -534,154 +552,59 @@ claims:
   # The whole hybrid, one configuration for every world: the filter predicting people (2 s) and
   # the DWA recovery when stuck.
   bench_restaurant_thesis_hybrid_via05:
-    template: restaurant_bench
-    thesis: the hybrid (filter predicting people, DWA recovery) ahead of dwa_astar in success and in pedestrian collisions
+    template: restaurant_hybrid_bench
     seeds: [0, 1, 2, 3, 4]
     title: the thesis's restaurant policy in the hybrid (filter predicting people, DWA recovery), random-walk people
     world: restaurant, random-walk people, via-points 0.5 m apart, hybrid
     policies: thesis:claim4/transfer_from_5hz
-    controllers: [sac_astar_shield]
-    controller_overrides: [shield.predict_moving=true, shield.horizon=2.0, recovery.patience=10.0,
-                           recovery.min_progress=0.5, recovery.handover=5.0]
-    contrasts:
-      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar,
-         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
-    references_from: bench_restaurant_thesis_via05
-    overrides: [env=restaurant, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
   bench_restaurant_thesis_hybrid_sf_via05:
-    template: restaurant_bench
-    thesis: the hybrid (filter predicting people, DWA recovery) ahead of dwa_astar in success and in pedestrian collisions
+    template: restaurant_hybrid_bench_sf
     seeds: [0, 1, 2, 3, 4]
     title: the thesis's restaurant policy in the hybrid (filter predicting people, DWA recovery), social-force people
     world: restaurant, social-force people, via-points 0.5 m apart, hybrid
     policies: thesis:claim4/transfer_from_5hz
-    controllers: [sac_astar_shield]
-    controller_overrides: [shield.predict_moving=true, shield.horizon=2.0, recovery.patience=10.0,
-                           recovery.min_progress=0.5, recovery.handover=5.0]
-    contrasts:
-      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar,
-         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
-    references_from: bench_restaurant_thesis_sf_via05
-    overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100, navigator.via_spacing=0.5,
-                navigator.reach_radius=0.25]
   # The levers' restaurant policies in the hybrid, the deployment that did most for the thesis's
   # (bench_restaurant_thesis_hybrid_via05), against the same references.
   bench_restaurant_social_hybrid_via05:
-    template: restaurant_bench
-    thesis: the hybrid (filter predicting people, DWA recovery) ahead of dwa_astar in success and in pedestrian collisions
+    template: restaurant_hybrid_bench
     title: the social-force-trained restaurant policy in the hybrid, random-walk people
     world: restaurant, random-walk people, via-points 0.5 m apart, hybrid
     policies: restaurant_social/nav_restaurant_social
-    controllers: [sac_astar_shield]
-    controller_overrides: [shield.predict_moving=true, shield.horizon=2.0, recovery.patience=10.0,
-                           recovery.min_progress=0.5, recovery.handover=5.0]
-    contrasts:
-      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar,
-         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
-    references_from: bench_restaurant_thesis_via05
-    overrides: [env=restaurant, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
   bench_restaurant_social_hybrid_sf_via05:
-    template: restaurant_bench
-    thesis: the hybrid (filter predicting people, DWA recovery) ahead of dwa_astar in success and in pedestrian collisions
+    template: restaurant_hybrid_bench_sf
     title: the social-force-trained restaurant policy in the hybrid, social-force people
     world: restaurant, social-force people, via-points 0.5 m apart, hybrid
     policies: restaurant_social/nav_restaurant_social
-    controllers: [sac_astar_shield]
-    controller_overrides: [shield.predict_moving=true, shield.horizon=2.0, recovery.patience=10.0,
-                           recovery.min_progress=0.5, recovery.handover=5.0]
-    contrasts:
-      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar,
-         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
-    references_from: bench_restaurant_thesis_sf_via05
-    overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100, navigator.via_spacing=0.5,
-                navigator.reach_radius=0.25]
   bench_restaurant_headroom_hybrid_via05:
-    template: restaurant_bench
-    thesis: the hybrid (filter predicting people, DWA recovery) ahead of dwa_astar in success and in pedestrian collisions
+    template: restaurant_hybrid_bench
     title: the headroom restaurant policy in the hybrid, random-walk people
     world: restaurant, random-walk people, via-points 0.5 m apart, hybrid
     policies: restaurant_headroom/nav_restaurant_headroom
-    controllers: [sac_astar_shield]
-    controller_overrides: [shield.predict_moving=true, shield.horizon=2.0, recovery.patience=10.0,
-                           recovery.min_progress=0.5, recovery.handover=5.0]
-    contrasts:
-      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar,
-         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
-    references_from: bench_restaurant_thesis_via05
-    overrides: [env=restaurant, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
   bench_restaurant_headroom_hybrid_sf_via05:
-    template: restaurant_bench
-    thesis: the hybrid (filter predicting people, DWA recovery) ahead of dwa_astar in success and in pedestrian collisions
+    template: restaurant_hybrid_bench_sf
     title: the headroom restaurant policy in the hybrid, social-force people
     world: restaurant, social-force people, via-points 0.5 m apart, hybrid
     policies: restaurant_headroom/nav_restaurant_headroom
-    controllers: [sac_astar_shield]
-    controller_overrides: [shield.predict_moving=true, shield.horizon=2.0, recovery.patience=10.0,
-                           recovery.min_progress=0.5, recovery.handover=5.0]
-    contrasts:
-      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar,
-         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
-    references_from: bench_restaurant_thesis_sf_via05
-    overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100, navigator.via_spacing=0.5,
-                navigator.reach_radius=0.25]
   bench_restaurant_motion_hybrid_via05:
-    template: restaurant_bench
-    thesis: the hybrid (filter predicting people, DWA recovery) ahead of dwa_astar in success and in pedestrian collisions
+    template: restaurant_hybrid_bench
     title: the motion-observing restaurant policy in the hybrid, random-walk people
     world: restaurant, random-walk people, via-points 0.5 m apart, hybrid
     policies: restaurant_motion/nav_restaurant_motion
-    controllers: [sac_astar_shield]
-    controller_overrides: [shield.predict_moving=true, shield.horizon=2.0, recovery.patience=10.0,
-                           recovery.min_progress=0.5, recovery.handover=5.0]
-    contrasts:
-      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar,
-         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
-    references_from: bench_restaurant_thesis_via05
-    overrides: [env=restaurant, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
   bench_restaurant_motion_hybrid_sf_via05:
-    template: restaurant_bench
-    thesis: the hybrid (filter predicting people, DWA recovery) ahead of dwa_astar in success and in pedestrian collisions
+    template: restaurant_hybrid_bench_sf
     title: the motion-observing restaurant policy in the hybrid, social-force people
     world: restaurant, social-force people, via-points 0.5 m apart, hybrid
     policies: restaurant_motion/nav_restaurant_motion
-    controllers: [sac_astar_shield]
-    controller_overrides: [shield.predict_moving=true, shield.horizon=2.0, recovery.patience=10.0,
-                           recovery.min_progress=0.5, recovery.handover=5.0]
-    contrasts:
-      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar,
-         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
-    references_from: bench_restaurant_thesis_sf_via05
-    overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100, navigator.via_spacing=0.5,
-                navigator.reach_radius=0.25]
   bench_restaurant_smooth_hybrid_via05:
-    template: restaurant_bench
-    thesis: the hybrid (filter predicting people, DWA recovery) ahead of dwa_astar in success and in pedestrian collisions
+    template: restaurant_hybrid_bench
     title: the smooth restaurant policy in the hybrid, random-walk people
     world: restaurant, random-walk people, via-points 0.5 m apart, hybrid
     policies: restaurant_smooth/nav_restaurant_smooth
-    controllers: [sac_astar_shield]
-    controller_overrides: [shield.predict_moving=true, shield.horizon=2.0, recovery.patience=10.0,
-                           recovery.min_progress=0.5, recovery.handover=5.0]
-    contrasts:
-      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar,
-         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
-    references_from: bench_restaurant_thesis_via05
-    overrides: [env=restaurant, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
   bench_restaurant_smooth_hybrid_sf_via05:
-    template: restaurant_bench
-    thesis: the hybrid (filter predicting people, DWA recovery) ahead of dwa_astar in success and in pedestrian collisions
+    template: restaurant_hybrid_bench_sf
     title: the smooth restaurant policy in the hybrid, social-force people
     world: restaurant, social-force people, via-points 0.5 m apart, hybrid
     policies: restaurant_smooth/nav_restaurant_smooth
-    controllers: [sac_astar_shield]
-    controller_overrides: [shield.predict_moving=true, shield.horizon=2.0, recovery.patience=10.0,
-                           recovery.min_progress=0.5, recovery.handover=5.0]
-    contrasts:
-      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar,
-         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
-    references_from: bench_restaurant_thesis_sf_via05
-    overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100, navigator.via_spacing=0.5,
-                navigator.reach_radius=0.25]
   bench_headroom_via05:
     template: two_rooms_bench_via05
     title: the headroom policy with via-points 0.5 m apart, reached at 0.25 m

@@ -19,8 +19,9 @@ from __future__ import annotations
 import numpy as np
 
 from sacnav.config import LidarConfig
+from sacnav.navigation.state import ScanGeometry
 from sacnav.navigation.tracking import ClusterTracker, TrackingConfig
-from sacnav.planning.grid import scan_to_points
+from sacnav.planning.grid import scan_hits, scan_to_points
 from sacnav.sim.lidar import bin_ray_order
 
 
@@ -33,8 +34,8 @@ class MotionBins:
         self.lidar = lidar
         self.tracker = ClusterTracker(tracking or TrackingConfig())
         self.bound = self.tracker.config.max_speed
-        # Ray 0 straight ahead, counter-clockwise, as sacnav's lidar; the bins as pool_min_bins'.
-        self.angles = 2 * np.pi * np.arange(lidar.n_rays) / lidar.n_rays
+        self.angles = ScanGeometry.of(lidar).angles
+        # Each ray's pooled bin, as pool_min_bins groups them.
         per_bin = lidar.n_rays // lidar.n_bins
         self.ray_bin = np.empty(lidar.n_rays, np.intp)
         self.ray_bin[bin_ray_order(lidar.n_rays, lidar.n_bins)] = np.repeat(np.arange(lidar.n_bins), per_bin)
@@ -53,7 +54,7 @@ class MotionBins:
         pose = np.asarray(pose, np.float64)
         ranges = np.asarray(ranges, np.float64)
         # The rays scan_to_points keeps, in its order, so that cluster indices map back to rays.
-        rays = np.flatnonzero(np.isfinite(ranges) & (ranges < self.lidar.range_max - 1e-9))
+        rays = np.flatnonzero(scan_hits(ranges, self.lidar.range_max))
         points = scan_to_points(pose, ranges, self.angles, self.lidar.range_max)
         moving, _ = self.tracker.update(points, float(time))
         out = np.zeros(self.lidar.n_bins)

@@ -366,14 +366,21 @@ def rasterize_shapes(shapes: Shapes, config: GridConfig, inflation: float = 0.0)
     return out
 
 
-def scan_to_points(pose, ranges, angles, range_max: float | None = None) -> np.ndarray:
-    """World-frame end points (M, 2) of the rays that hit something (range below ``range_max``
-    and finite), e.g. the obstacle points for :class:`~sacnav.planning.DWAController`."""
-    pose = np.asarray(pose, float)
-    ranges, angles = np.asarray(ranges, float), np.asarray(angles, float)
+def scan_hits(ranges, range_max: float | None = None) -> np.ndarray:
+    """Boolean mask of the rays that hit something: a finite range below ``range_max``."""
+    ranges = np.asarray(ranges, float)
     keep = np.isfinite(ranges)
     if range_max is not None:
         keep &= ranges < range_max - 1e-9
+    return keep
+
+
+def scan_to_points(pose, ranges, angles, range_max: float | None = None) -> np.ndarray:
+    """World-frame end points (M, 2) of the rays that hit something (:func:`scan_hits`, in ray
+    order), e.g. the obstacle points for :class:`~sacnav.planning.DWAController`."""
+    pose = np.asarray(pose, float)
+    ranges, angles = np.asarray(ranges, float), np.asarray(angles, float)
+    keep = scan_hits(ranges, range_max)
     a = pose[2] + angles[keep]
     r = ranges[keep]
     return np.stack([pose[0] + r * np.cos(a), pose[1] + r * np.sin(a)], axis=1)

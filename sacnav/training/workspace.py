@@ -265,7 +265,7 @@ class Workspace:
         model = state["agent"]["model"]
         # The actor's tanh output means an action only through the action box (action.headroom):
         # weights from another box would drive at other speeds, so they are refused.
-        theirs, ours = model.get("action_scale"), torch.as_tensor(self.agent.state_dict()["action_scale"])
+        theirs, ours = model.get("action_scale"), self.agent.get_buffer("action_scale")
         if theirs is not None and not torch.equal(theirs.cpu(), ours.cpu()):
             raise CheckpointError(f"checkpoint {path} does not fit this run: its action box is "
                                   f"+-{theirs.tolist()}, this run's +-{ours.tolist()} (action.headroom)")
