@@ -205,8 +205,15 @@ def test_claim_template_fills_keys_the_claim_leaves_out(tmp_path):
     (conf / "study" / "navigator.yaml").write_text(text.replace("    template: two_rooms_bench\n",
                                                                 "    template: two_room_bench\n", 1))
     with pytest.raises(ConfigError, match=r"template 'two_room_bench' is not in templates \(restaurant_bench, "
-                                          r"two_rooms_bench, two_rooms_bench_via05\)"):
+                                          r"restaurant_hybrid_bench, restaurant_hybrid_bench_sf, two_rooms_bench, "
+                                          r"two_rooms_bench_via05\)"):
         load_study("navigator", conf=conf)
+    # The social-force hybrid bench takes the hybrid bench's controller and options, its own people.
+    hybrid_sf = load_study("navigator").claims["bench_restaurant_thesis_hybrid_sf_via05"]
+    assert hybrid_sf.controllers == ["sac_astar_shield"]
+    assert "shield.predict_moving=true" in hybrid_sf.controller_overrides
+    assert "env.pedestrians.model=social_force" in hybrid_sf.overrides and hybrid_sf.seeds == [0, 1, 2, 3, 4]
+    assert hybrid_sf.references_from == "bench_restaurant_thesis_sf_via05"
     # A template may name another: the 0.5 m bench takes the two_rooms bench's keys and adds its own.
     via05 = load_study("navigator").claims["bench_smooth_via05"]
     assert via05.controllers == ["sac", "sac_astar"] and via05.references_from == "bench_thesis_via05"
