@@ -145,6 +145,9 @@ class RewardConfig:
     ahead and behind cost more, and from further away, than obstacles beside the robot.
     ``eq4_8_smooth`` (ours): eq. 4.8 with eq. 4.7's action and smoothness penalties added, the
     reward of the mission statement (``conf/reward/eq4_8_smooth.yaml`` sets their weights).
+    ``turn_weight`` (ours, any mode): ``-w_t |omega_L - omega_R| / 2`` on the wheel speeds that
+    drove (rad/s), the turn half of the coupled mapping (``|A2|`` where nothing clips), so that
+    weaving costs while driving straight does not.
     ``collision_reward`` is added once when contact ends an episode; where it does not
     (``task.terminate_on_collision=false``), ``contact_reward`` is added on every step with contact.
     """
@@ -154,6 +157,7 @@ class RewardConfig:
     terminal_reward: float = 10000.0  # r_terminal when the goal is reached
     action_weight: float = 1.0  # w_a (eq4_7)
     smoothness_weight: float = 1.0  # w_s (eq4_7)
+    turn_weight: float = 0.0  # w_t, per rad/s of turn command; 0: no turn term
     collision_weight: float = 1.0  # alpha2 (eq4_8)
     front_back_a: float = 5.0
     front_back_b: float = 4.0  # 1/m
@@ -286,6 +290,9 @@ class EnvConfig:
                               f"speed limit), got {self.action.headroom!r}")
         _choice("reward.mode", self.reward.mode, REWARD_MODES)
         _choice("reward.collision_mode", self.reward.collision_mode, COLLISION_MODES)
+        if not (isinstance(self.reward.turn_weight, (int, float)) and 0.0 <= self.reward.turn_weight < float("inf")):
+            raise ConfigError(f"reward.turn_weight must be a finite number >= 0 (per rad/s of turn command), got "
+                              f"{self.reward.turn_weight!r}")
         if not 0.0 < self.reward.discount < 1.0:
             raise ConfigError(f"reward.discount must be in (0, 1), got {self.reward.discount!r}")
         _choice("pedestrians.model", self.pedestrians.model, PEDESTRIAN_MODELS)

@@ -253,3 +253,30 @@ def test_motion_observation_env_passes_check_env_and_scales():
         scaled_obs, *_ = scaled.step(np.array([3.0, 0.5], np.float32))
     np.testing.assert_allclose(scaled_obs[26:44], plain_obs[26:44] / 2.0, rtol=1e-6)
     assert scaled.observation_space.contains(scaled_obs)
+
+
+def test_turn_penalty_in_the_env_charges_the_driven_wheels():
+    """reward.turn_weight: the env passes the clipped wheel speeds, so the term is the driven turn."""
+    env = SkidSteerNavEnv(world="two_rooms", reward={"mode": "eq4_8", "turn_weight": 0.2}, action={"mode": "coupled"})
+    env.reset(seed=3)
+    _, _, _, _, info = env.step(np.array([4.0, 3.0], np.float32))  # wheels (5, 1): the left one clips
+    np.testing.assert_allclose(env.wheels, [5.0, 1.0])
+    assert info["reward_terms"]["turn"] == pytest.approx(-0.2 * 2.0)
+    check_env(env, skip_render_check=True)
+
+
+@pytest.mark.parametrize("value", [-0.1, float("inf"), float("nan")])
+def test_bad_turn_weight_names_the_key(value):
+    with pytest.raises(ConfigError, match=r"reward\.turn_weight must be a finite number >= 0"):
+        env_config_from_dict({"world": "two_rooms", "reward": {"turn_weight": value}})
+
+
+def test_turn_preset_composes_on_the_thesis_transfer():
+    from test_train import compose_run
+
+    from sacnav.training import run_config_from_hydra
+
+    turn = run_config_from_hydra(compose_run(["+experiment=nav_restaurant_turn"])).env
+    thesis = run_config_from_hydra(compose_run(["+experiment=transfer_restaurant"])).env
+    assert (turn.world, turn.control_hz, turn.reward.mode, turn.reward.turn_weight) == ("restaurant", 5, "eq4_8", 0.2)
+    assert thesis.reward.turn_weight == 0.0

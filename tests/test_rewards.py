@@ -94,3 +94,18 @@ def test_per_step_contact_term_in_every_mode(mode):
     # Reaching the goal while touching pays the terminal reward and the contact.
     value, _ = counted(0.2, np.zeros(2), np.zeros(2), FAR, True, False, contact=True)
     assert value == pytest.approx(plain(0.2, np.zeros(2), np.zeros(2), FAR, True, False)[0] - 7.0)
+
+
+def test_turn_penalty_charges_the_half_difference_of_the_wheels_that_drove():
+    r = Reward(RewardConfig(mode="eq4_8", turn_weight=0.2), 18)
+    plain = Reward(RewardConfig(mode="eq4_8"), 18)
+    args = (1.0, np.array([5.0, 3.0]), np.zeros(2), FAR, False, False)
+    # Coupled A = (5, 3) clips the left wheel at 5: wheels (5, 2), half-difference 1.5 not |A2| = 3.
+    value, terms = r(*args, wheels=np.array([5.0, 2.0]))
+    assert terms["turn"] == pytest.approx(-0.2 * 1.5)
+    assert value == pytest.approx(plain(*args)[0] - 0.3)
+    assert r(*args, wheels=np.array([-4.0, 4.0]))[1]["turn"] == pytest.approx(-0.8)
+    assert r(*args, wheels=np.array([3.0, 3.0]))[1]["turn"] == 0.0  # straight is free
+    assert "turn" not in plain(*args)[1]  # off by default: the thesis's rewards are unchanged
+    with pytest.raises(ValueError, match="turn_weight > 0 needs the step's wheel speeds"):
+        r(*args)

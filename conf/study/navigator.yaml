@@ -32,7 +32,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         headroom, restaurant_headroom, bench_headroom_via05,
         bench_restaurant_headroom_hybrid_via05, bench_restaurant_headroom_hybrid_sf_via05,
         motion, restaurant_motion, bench_restaurant_motion_hybrid_via05, bench_restaurant_motion_hybrid_sf_via05,
-        restaurant_smooth, bench_restaurant_smooth_hybrid_via05, bench_restaurant_smooth_hybrid_sf_via05]
+        restaurant_smooth, bench_restaurant_smooth_hybrid_via05, bench_restaurant_smooth_hybrid_sf_via05,
+        restaurant_turn, bench_restaurant_turn_hybrid_via05, bench_restaurant_turn_hybrid_sf_via05]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -366,6 +367,20 @@ claims:
     starts_from: {nav_restaurant_smooth: smooth/nav_smooth}
     contrasts:
       - {better: nav_restaurant_smooth, worse: thesis:claim4/transfer_from_5hz, label: smoothness penalty - none}
+  # The direct lever on the weaving: a penalty on the size of the turn command, not its changes
+  # (conf/experiment/nav_restaurant_turn.yaml derives w_t = 0.2). Chosen from the policy_actions
+  # diagnostics, before any run.
+  restaurant_turn:
+    title: the restaurant transfer with a penalty on the turn command (w_t 0.2)
+    thesis: "ours (the thesis's policies weave: |A2| about 0.69 of the limit in the restaurant)"
+    world: restaurant, 5 Hz
+    budget: 56000
+    seeds: [0, 1, 2]
+    milestones: 4
+    arms: [thesis:claim4/transfer_from_5hz, nav_restaurant_turn]
+    starts_from: {nav_restaurant_turn: thesis:claim3/action_freq_5hz}
+    contrasts:
+      - {better: nav_restaurant_turn, worse: thesis:claim4/transfer_from_5hz, label: turn penalty - none}
   restaurant_goal_4m:
     title: the restaurant trained on goals 1 to 4 m away, as the via-points
     thesis: >-
@@ -636,3 +651,13 @@ claims:
     references_from: bench_restaurant_thesis_sf_via05
     overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100, navigator.via_spacing=0.5,
                 navigator.reach_radius=0.25]
+  bench_restaurant_turn_hybrid_via05:
+    template: restaurant_hybrid_bench
+    title: the turn-penalised restaurant policy in the hybrid, random-walk people
+    world: restaurant, random-walk people, via-points 0.5 m apart, hybrid
+    policies: restaurant_turn/nav_restaurant_turn
+  bench_restaurant_turn_hybrid_sf_via05:
+    template: restaurant_hybrid_bench_sf
+    title: the turn-penalised restaurant policy in the hybrid, social-force people
+    world: restaurant, social-force people, via-points 0.5 m apart, hybrid
+    policies: restaurant_turn/nav_restaurant_turn

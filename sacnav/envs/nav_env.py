@@ -191,7 +191,7 @@ class SkidSteerNavEnv(gym.Env):
         obs = self.observations.push(self._frame(pose))
         bins = self.observations.pool(self.ranges) if not cfg.observation.lidar else self.observations.last_bins
         reward, terms = self.reward_fn(charged, action, self.prev_action, bins, reached, ends_in_collision,
-                                       contact=collided is not None, via_point=via_reached)
+                                       contact=collided is not None, via_point=via_reached, wheels=self.wheels)
         terminated = bool(reached or ends_in_collision)
         truncated = bool(not terminated and self.steps >= cfg.task.max_episode_steps)
         self.prev_action = action

@@ -44,15 +44,23 @@ class Reward:
         collided: bool,
         contact: bool = False,
         via_point: bool = False,
+        wheels: np.ndarray | None = None,
     ) -> tuple[float, dict[str, float]]:
         """Reward and its terms, for the goal ``distance`` (m) after the step, the clipped policy
         ``action`` and the one before it, the lidar ``bins`` (m), how the step ended (``collided``:
-        it ended the episode in a collision) and whether the robot touched anything (``contact``)."""
+        it ended the episode in a collision), whether the robot touched anything (``contact``) and
+        the (left, right) ``wheels`` speeds that drove (rad/s; needed by ``turn_weight``)."""
         c = self.config
         terms = {"distance": -c.distance_weight * distance}
         if c.mode in ("eq4_7", "eq4_8_smooth"):
             terms["action"] = -c.action_weight * float(np.abs(action).sum())
             terms["smoothness"] = -c.smoothness_weight * float(np.square(action - previous_action).sum())
+        if c.turn_weight:
+            if wheels is None:
+                raise ValueError("reward.turn_weight > 0 needs the step's wheel speeds (wheels=)")
+            # The turn half-difference, not |A2|: in the coupled mapping clipping the faster wheel
+            # takes some of the turn away, and this charges what is left.
+            terms["turn"] = -c.turn_weight * abs(float(wheels[0]) - float(wheels[1])) / 2.0
         if c.mode in ("eq4_8", "eq4_8_smooth"):
             terms["collision_penalty"] = c.collision_weight * collision_penalty(bins, self.a, self.b)
         terms["terminal"] = c.terminal_reward if reached else 0.0
