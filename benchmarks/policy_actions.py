@@ -23,6 +23,7 @@ from sacnav.navigation.evaluation import evaluation_env_config, run_episode
 from sacnav.navigation.navigator import NavigatorConfig
 from sacnav.navigation.scenarios import make_test_set
 from sacnav.policy import load_policy
+from sacnav.sim.kinematics import action_to_wheels
 
 BINS = (0.0, 0.5, 1.0, 2.0, np.inf)  # m, nearest scan range
 
@@ -63,8 +64,11 @@ def main() -> None:
                                  NavigatorConfig(via_spacing=args.via_spacing, reach_radius=args.reach_radius))
     recorder = RecordingPolicy(controller.policy, env)
     controller.policy = recorder
-    outcomes = Counter(run_episode(env, controller, spec, "standard", 1.0).record.outcome
-                       for spec in make_test_set(env, "standard", args.episodes, args.seed))
+    outcomes: Counter[str] = Counter()
+    starts = []  # index of each episode's first action
+    for spec in make_test_set(env, "standard", args.episodes, args.seed):
+        starts.append(len(recorder.actions))
+        outcomes[run_episode(env, controller, spec, "standard", 1.0).record.outcome] += 1
     limit = config.robot.max_wheel_speed
     # Clipped as the env clips them: with action.headroom > 1 an action beyond the limit drives as it.
     actions, nearest = np.clip(np.array(recorder.actions), -limit, limit), np.array(recorder.nearest)
@@ -80,6 +84,21 @@ def main() -> None:
         a1, a2 = actions[sel, 0] / limit, actions[sel, 1] / limit
         print(f"| {lo:.1f}-{hi:.1f} | {sel.sum()} | {np.median(np.abs(a1)):.2f} | {np.abs(a1).mean():.2f} "
               f"| {np.mean(np.abs(a1) >= 0.98):.2f} | {np.abs(a2).mean():.2f} | {np.mean(a1 < 0):.2f} |")
+    # A sign change counts only within an episode, and only between turns of at least 0.1 L.
+    same_episode = np.ones(len(actions), dtype=bool)
+    same_episode[starts] = False
+    a2 = actions[:, 1]
+    flips = same_episode[1:] & (np.sign(a2[1:]) != np.sign(a2[:-1])) & (np.abs(a2[1:]) >= 0.1 * limit) \
+        & (np.abs(a2[:-1]) >= 0.1 * limit)
+    wheels = np.array([action_to_wheels(a, "coupled", limit) for a in actions])
+    radius = config.robot.wheel_radius
+    print()
+    print("| steps | mean abs(A2) / limit | share of steps A2 changes sign (both >= 0.1 limit) | median forward "
+          "speed of the wheels (m/s) | median r A1 (m/s) | top speed r L (m/s) |")
+    print("|---|---|---|---|---|---|")
+    print(f"| {len(actions)} | {np.abs(a2).mean() / limit:.2f} | {flips.sum() / max(same_episode.sum(), 1):.2f} "
+          f"| {np.median(radius * wheels.mean(axis=1)):.3f} | {np.median(radius * actions[:, 0]):.3f} "
+          f"| {radius * limit:.3f} |")
 
 
 if __name__ == "__main__":
