@@ -1,0 +1,133 @@
+"""What the robot was doing when a person walked into it: a step trace before each contact.
+
+``benchmarks/pedestrian_exposure.py`` splits restaurant pedestrian collisions into those the robot
+drove into and those where a walker walked into it, from the committed episode rows; it cannot say
+what the robot was doing then. This drives seeded restaurant episodes (by default the validation
+seeds from 3,000,000, apart from the test sets) with each controller on the same episodes and keeps
+a trace of every step: the commanded forward speed (m/s), whether the safety filter changed the
+policy's command, whether the DWA recovery was driving, and the nearest person. For each episode
+that ends with a person walking into the robot (the robot's own motion over the last step did not
+close the gap, as ``pedestrian_contacts_active`` counts it), it reports over the last ``--window``
+s before the contact:
+
+- the median of the commanded speed |v| and the share of those contacts where the robot was all
+  but still (mean |v| under 0.03 m/s);
+- the share of steps the filter changed the command, and the share the recovery drove;
+- where the person came from at contact: ahead of the robot's direction of travel (within 45
+  degrees), from the side, or from behind it (the direction of travel is the sign of the last
+  command: the policies drive backwards on most steps).
+
+    python benchmarks/contact_trace.py --checkpoint policies/thesis_5hz_restaurant.npz --episodes 40
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+from collections import Counter
+
+import numpy as np
+
+from sacnav.envs.nav_env import SkidSteerNavEnv
+from sacnav.navigation.controllers import make_controller
+from sacnav.navigation.evaluation import evaluation_env_config, run_episode
+from sacnav.navigation.navigator import NavigatorConfig
+from sacnav.navigation.recovery import RecoveryConfig
+from sacnav.navigation.scenarios import make_test_set
+from sacnav.navigation.shield import ShieldConfig
+from sacnav.policy import load_policy
+from sacnav.sim.kinematics import body_velocity
+
+STILL = 0.03  # m/s, mean commanded speed under which the robot counts as standing
+AHEAD = np.deg2rad(45.0)  # rad, half-width of "ahead" and of "behind"
+
+
+def controllers(config, policy):
+    """The hybrid of the restaurant benches (``restaurant_hybrid_bench`` in conf/study/navigator.yaml),
+    the policy with A* alone, and dwa_astar, all at 0.5 m via-points reached at 0.25 m."""
+    nav = NavigatorConfig(via_spacing=0.5, reach_radius=0.25)
+    return {
+        "sac_astar_shield (hybrid)": lambda: make_controller(
+            "sac_astar_shield", config, policy, nav, shield=ShieldConfig(predict_moving=True, horizon=2.0),
+            recovery=RecoveryConfig(patience=10.0, min_progress=0.5, handover=5.0)),
+        "sac_astar": lambda: make_controller("sac_astar", config, policy, nav),
+        "dwa_astar": lambda: make_controller("dwa_astar", config, None, nav),
+    }
+
+
+def trace_episode(env, controller, spec) -> tuple[str, int, list[tuple]]:
+    """Outcome, active contacts and per step (|v| m/s, v sign, filter changed, recovery drove,
+    nearest person's bearing in the robot frame rad)."""
+    steps: list[tuple] = []
+    last = {"interventions": 0, "fallback": 0}
+
+    def keep(env, controller) -> None:
+        if env.steps == 0:
+            return
+        v, _ = body_velocity(env.wheels[0], env.wheels[1], env.config.robot)
+        shielded = controller.interventions > last["interventions"]
+        fallback = controller.fallback_steps > last["fallback"]
+        last["interventions"], last["fallback"] = controller.interventions, controller.fallback_steps
+        x, y, heading = env.physics.pose
+        people = env.crowd.position
+        bearing = np.nan
+        if len(people):
+            gaps = np.hypot(people[:, 0] - x, people[:, 1] - y)
+            px, py = people[int(np.argmin(gaps))]
+            bearing = float(np.arctan2(py - y, px - x) - heading)
+        steps.append((abs(float(v)), float(np.sign(v)), shielded, fallback, bearing))
+
+    run = run_episode(env, controller, spec, "standard", 1.0, on_step=keep)
+    return run.record.outcome, run.record.pedestrian_contacts_active, steps
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--checkpoint", default="policies/thesis_5hz_restaurant.npz")
+    parser.add_argument("--episodes", type=int, default=40)
+    parser.add_argument("--seed", type=int, default=3_000_000)
+    parser.add_argument("--window", type=float, default=2.0, help="s before the contact")
+    parser.add_argument("--social", action="store_true", help="social-force people instead of random walkers")
+    args = parser.parse_args()
+    policy = load_policy(args.checkpoint)
+    config = evaluation_env_config(policy.env_raw, policy)
+    if args.social:
+        config = dataclasses.replace(config, pedestrians=dataclasses.replace(config.pedestrians, model="social_force"))
+    env = SkidSteerNavEnv(config=config)
+    specs = make_test_set(env, "standard", args.episodes, args.seed)
+    window = max(1, round(args.window * config.control_hz))
+    print(f"{args.checkpoint}, {config.world} ({config.pedestrians.model}), {args.episodes} episodes from seed "
+          f"{args.seed}; the last {window} steps ({args.window:g} s) before each walked-into contact")
+    print("| controller | success | pedestrian collisions | walked into | median commanded speed (m/s) | all but "
+          "still | filter changed the command | recovery drove | person came from ahead / side / behind |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for name, build in controllers(config, policy).items():
+        outcomes: Counter[str] = Counter()
+        speeds, still, shielded, fallback = [], 0, [], []
+        came: Counter[str] = Counter()
+        for spec in specs:
+            outcome, active, steps = trace_episode(env, build(), spec)
+            outcomes[outcome] += 1
+            if outcome != "collision_pedestrian" or active or not steps:
+                continue
+            last = np.array(steps[-window:], dtype=np.float64)
+            speeds.append(float(np.median(last[:, 0])))
+            still += bool(last[:, 0].mean() < STILL)
+            shielded.append(float(last[:, 2].mean()))
+            fallback.append(float(last[:, 3].mean()))
+            # Direction of travel: the last command's sign (its heading, or the reverse of it).
+            sign = next((s for s in last[::-1, 1] if s != 0), 1.0)
+            rel = float(np.angle(np.exp(1j * (last[-1, 4] + (0.0 if sign > 0 else np.pi)))))
+            came["ahead" if abs(rel) <= AHEAD else "behind" if abs(rel) >= np.pi - AHEAD else "side"] += 1
+        walked = len(speeds)
+        n = sum(outcomes.values())
+        if walked:
+            cells = (f"{np.median(speeds):.3f} | {still}/{walked} | {np.mean(shielded):.2f} | {np.mean(fallback):.2f} "
+                     f"| {came['ahead']} / {came['side']} / {came['behind']}")
+        else:
+            cells = "- | - | - | - | -"
+        print(f"| {name} | {outcomes['success'] / n:.2f} | {outcomes['collision_pedestrian']} | {walked} | {cells} |")
+
+
+if __name__ == "__main__":
+    main()
