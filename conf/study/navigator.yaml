@@ -354,7 +354,7 @@ claims:
     starts_from: {nav_restaurant_motion: motion/nav_motion}
     contrasts:
       - {better: nav_restaurant_motion, worse: thesis:claim4/transfer_from_5hz, label: motion entries - none}
-  # The restaurant policies lose forward speed to weaving (|A2| about two thirds of the limit;
+  # The restaurant policies lose forward speed to turning hard (|A2| about two thirds of the limit;
   # docs/benchmarks.md, "top speed inside the action box"): the smoothness penalty in the restaurant.
   restaurant_smooth:
     title: the restaurant transfer with the smoothness penalty, from the smooth two_rooms policies
@@ -367,12 +367,12 @@ claims:
     starts_from: {nav_restaurant_smooth: smooth/nav_smooth}
     contrasts:
       - {better: nav_restaurant_smooth, worse: thesis:claim4/transfer_from_5hz, label: smoothness penalty - none}
-  # The direct lever on the weaving: a penalty on the size of the turn command, not its changes
+  # The direct lever on the hard turning: a penalty on the size of the turn command, not its changes
   # (conf/experiment/nav_restaurant_turn.yaml derives w_t = 0.2). Chosen from the policy_actions
   # diagnostics, before any run.
   restaurant_turn:
     title: the restaurant transfer with a penalty on the turn command (w_t 0.2)
-    thesis: "ours (the thesis's policies weave: |A2| about 0.69 of the limit in the restaurant)"
+    thesis: "ours (the thesis's policies turn hard: |A2| up to 0.69 of the limit in the restaurant)"
     world: restaurant, 5 Hz
     budget: 56000
     seeds: [0, 1, 2]
