@@ -12,7 +12,9 @@ s before the contact:
 
 - the median of the commanded speed |v| and the share of those contacts where the robot was all
   but still (mean |v| under 0.03 m/s);
-- the share of steps the filter changed the command, and the share the recovery drove;
+- the share of steps the filter changed the command, the share on which no command kept clear
+  for its whole horizon (the filter then sends the one that keeps clear longest) and the share
+  the recovery drove;
 - where the person came from at contact: ahead of the robot's direction of travel (within 45
   degrees), from the side, or from behind it (the direction of travel is the sign of the last
   command: the policies drive backwards on most steps).
@@ -57,9 +59,10 @@ def controllers(config, policy):
 
 def trace_episode(env, controller, spec) -> tuple[str, int, list[tuple]]:
     """Outcome, active contacts and per step (|v| m/s, v sign, filter changed, recovery drove,
-    nearest person's bearing in the robot frame rad)."""
+    nearest person's bearing in the robot frame rad, no command kept clear)."""
     steps: list[tuple] = []
-    last = {"interventions": 0, "fallback": 0}
+    last = {"interventions": 0, "fallback": 0, "escapes": 0}
+    shield = getattr(controller, "shield", None)
 
     def keep(env, controller) -> None:
         if env.steps == 0:
@@ -68,6 +71,8 @@ def trace_episode(env, controller, spec) -> tuple[str, int, list[tuple]]:
         shielded = controller.interventions > last["interventions"]
         fallback = controller.fallback_steps > last["fallback"]
         last["interventions"], last["fallback"] = controller.interventions, controller.fallback_steps
+        escaped = shield is not None and shield.escapes > last["escapes"]
+        last["escapes"] = shield.escapes if shield is not None else 0
         x, y, heading = env.physics.pose
         people = env.crowd.position
         bearing = np.nan
@@ -75,7 +80,7 @@ def trace_episode(env, controller, spec) -> tuple[str, int, list[tuple]]:
             gaps = np.hypot(people[:, 0] - x, people[:, 1] - y)
             px, py = people[int(np.argmin(gaps))]
             bearing = float(np.arctan2(py - y, px - x) - heading)
-        steps.append((abs(float(v)), float(np.sign(v)), shielded, fallback, bearing))
+        steps.append((abs(float(v)), float(np.sign(v)), shielded, fallback, bearing, escaped))
 
     run = run_episode(env, controller, spec, "standard", 1.0, on_step=keep)
     return run.record.outcome, run.record.pedestrian_contacts_active, steps
@@ -88,6 +93,7 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=3_000_000)
     parser.add_argument("--window", type=float, default=2.0, help="s before the contact")
     parser.add_argument("--social", action="store_true", help="social-force people instead of random walkers")
+    parser.add_argument("--controllers", default="hybrid,sac_astar,dwa_astar", help="which, comma-separated")
     args = parser.parse_args()
     policy = load_policy(args.checkpoint)
     config = evaluation_env_config(policy.env_raw, policy)
@@ -99,11 +105,15 @@ def main() -> None:
     print(f"{args.checkpoint}, {config.world} ({config.pedestrians.model}), {args.episodes} episodes from seed "
           f"{args.seed}; the last {window} steps ({args.window:g} s) before each walked-into contact")
     print("| controller | success | pedestrian collisions | walked into | median commanded speed (m/s) | all but "
-          "still | filter changed the command | recovery drove | person came from ahead / side / behind |")
-    print("|---|---|---|---|---|---|---|---|---|")
+          "still | filter changed the command | no command kept clear | recovery drove "
+          "| person came from ahead / side / behind |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    wanted = args.controllers.split(",")
     for name, build in controllers(config, policy).items():
+        if name.split(" ")[0] not in wanted and not (name.startswith("sac_astar_shield") and "hybrid" in wanted):
+            continue
         outcomes: Counter[str] = Counter()
-        speeds, still, shielded, fallback = [], 0, [], []
+        speeds, still, shielded, fallback, escaped = [], 0, [], [], []
         came: Counter[str] = Counter()
         for spec in specs:
             outcome, active, steps = trace_episode(env, build(), spec)
@@ -115,6 +125,7 @@ def main() -> None:
             still += bool(last[:, 0].mean() < STILL)
             shielded.append(float(last[:, 2].mean()))
             fallback.append(float(last[:, 3].mean()))
+            escaped.append(float(last[:, 5].mean()))
             # Direction of travel: the last command's sign (its heading, or the reverse of it).
             sign = next((s for s in last[::-1, 1] if s != 0), 1.0)
             rel = float(np.angle(np.exp(1j * (last[-1, 4] + (0.0 if sign > 0 else np.pi)))))
@@ -122,10 +133,11 @@ def main() -> None:
         walked = len(speeds)
         n = sum(outcomes.values())
         if walked:
-            cells = (f"{np.median(speeds):.3f} | {still}/{walked} | {np.mean(shielded):.2f} | {np.mean(fallback):.2f} "
+            cells = (f"{np.median(speeds):.3f} | {still}/{walked} | {np.mean(shielded):.2f} | {np.mean(escaped):.2f} "
+                     f"| {np.mean(fallback):.2f} "
                      f"| {came['ahead']} / {came['side']} / {came['behind']}")
         else:
-            cells = "- | - | - | - | -"
+            cells = "- | - | - | - | - | -"
         print(f"| {name} | {outcomes['success'] / n:.2f} | {outcomes['collision_pedestrian']} | {walked} | {cells} |")
 
 

@@ -176,6 +176,7 @@ def test_when_nothing_keeps_clear_it_keeps_clear_the_longest():
         return len(shield.times) + 1
     best = max(first_contact(w) for w in shield.candidates)
     assert first_contact(sent) == best
+    assert shield.escapes == 1  # the first scan shows nothing moving; the second leaves no escape
     v, _ = body_velocity(sent[0], sent[1], ROBOT)
     assert v < 0
     # A policy already backing away at full speed keeps clear as long as anything: it is sent
@@ -186,7 +187,7 @@ def test_when_nothing_keeps_clear_it_keeps_clear_the_longest():
     for t, x in ((0.0, 0.71), (0.2, 0.55)):
         sent = shield.filter(NavState(pose, zero, zero, disc_scan([x, 0.0]), np.array([5.0, 0.0]), t), reverse)
     np.testing.assert_array_equal(sent, reverse)
-    assert shield.interventions == 0
+    assert shield.interventions == 0 and shield.escapes == 1  # reset, then the same single escape
 
 
 def test_a_lone_return_is_not_tracked_however_it_moves():

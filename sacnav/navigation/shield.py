@@ -73,7 +73,8 @@ class ShieldConfig:
 
 class SafetyShield:
     """See the module docstring. :meth:`filter` returns the wheel speeds to send; ``interventions``
-    counts the steps since :meth:`reset` where they differ from the policy's."""
+    counts the steps since :meth:`reset` where they differ from the policy's, ``escapes`` those
+    where no command kept clear for the whole horizon (the longest-clear choice was made)."""
 
     def __init__(self, config: ShieldConfig, robot: RobotConfig, scan: ScanGeometry):
         self.config = config.validate()
@@ -92,9 +93,11 @@ class SafetyShield:
         self.reach = top * config.horizon + robot.circumscribed_radius + self.cap
         self.tracker = ClusterTracker(config.tracking) if config.predict_moving else None
         self.interventions = 0
+        self.escapes = 0
 
     def reset(self) -> None:
         self.interventions = 0
+        self.escapes = 0
         if self.tracker is not None:
             self.tracker.reset()
 
@@ -158,6 +161,8 @@ class SafetyShield:
         ok = self._keeps_clear(clear, start)
         change = ((candidates - wheels) ** 2).sum(1)
         steps = len(self.times)
+        if count and not ok.any():
+            self.escapes += 1
         while not ok.any() and steps > 1:  # the commands that keep clear the longest
             steps -= 1
             clear, start = self.clearances(pose, candidates, points, moving, steps)
