@@ -32,11 +32,8 @@ import numpy as np
 
 from sacnav.envs.nav_env import SkidSteerNavEnv
 from sacnav.navigation.controllers import make_controller
-from sacnav.navigation.evaluation import evaluation_env_config, run_episode
-from sacnav.navigation.navigator import NavigatorConfig
-from sacnav.navigation.recovery import RecoveryConfig
+from sacnav.navigation.evaluation import deploy_preset, evaluation_env_config, run_episode
 from sacnav.navigation.scenarios import make_test_set
-from sacnav.navigation.shield import ShieldConfig
 from sacnav.policy import load_policy
 from sacnav.sim.kinematics import body_velocity
 
@@ -45,15 +42,15 @@ AHEAD = np.deg2rad(45.0)  # rad, half-width of "ahead" and of "behind"
 
 
 def controllers(config, policy):
-    """The hybrid of the restaurant benches (``restaurant_hybrid_bench`` in conf/study/navigator.yaml),
-    the policy with A* alone, and dwa_astar, all at 0.5 m via-points reached at 0.25 m."""
-    nav = NavigatorConfig(via_spacing=0.5, reach_radius=0.25)
+    """The hybrid (``+deploy=hybrid``, as the restaurant benches run it), the policy with A* alone,
+    and dwa_astar, all with the hybrid's via-points (0.5 m apart, reached at 0.25 m)."""
+    hybrid = deploy_preset("hybrid")
+    nav = hybrid.navigator
     return {
         "sac_astar_shield (hybrid)": lambda: make_controller(
-            "sac_astar_shield", config, policy, nav, shield=ShieldConfig(predict_moving=True, horizon=2.0),
-            recovery=RecoveryConfig(patience=10.0, min_progress=0.5, handover=5.0)),
+            hybrid.controller, config, policy, nav, dwa=hybrid.dwa, shield=hybrid.shield, recovery=hybrid.recovery),
         "sac_astar": lambda: make_controller("sac_astar", config, policy, nav),
-        "dwa_astar": lambda: make_controller("dwa_astar", config, None, nav),
+        "dwa_astar": lambda: make_controller("dwa_astar", config, None, nav, dwa=hybrid.dwa),
     }
 
 

@@ -27,11 +27,8 @@ import numpy as np
 
 from sacnav.envs.nav_env import SkidSteerNavEnv
 from sacnav.navigation.controllers import make_controller
-from sacnav.navigation.evaluation import evaluation_env_config, run_episode
-from sacnav.navigation.navigator import NavigatorConfig
-from sacnav.navigation.recovery import RecoveryConfig
+from sacnav.navigation.evaluation import deploy_preset, evaluation_env_config, run_episode
 from sacnav.navigation.scenarios import make_test_set
-from sacnav.navigation.shield import ShieldConfig
 from sacnav.navigation.state import ScanGeometry
 from sacnav.navigation.tracking import ClusterTracker, TrackingConfig
 from sacnav.planning.grid import scan_to_points
@@ -47,12 +44,11 @@ def record(args) -> tuple[list[list[tuple]], float, ScanGeometry]:
     if args.social:
         config = dataclasses.replace(config, pedestrians=dataclasses.replace(config.pedestrians, model="social_force"))
     env = SkidSteerNavEnv(config=config)
+    hybrid = deploy_preset("hybrid")
     episodes: list[list[tuple]] = []
     for spec in make_test_set(env, "standard", args.episodes, args.seed):
-        controller = make_controller(
-            "sac_astar_shield", config, policy, NavigatorConfig(via_spacing=0.5, reach_radius=0.25),
-            shield=ShieldConfig(predict_moving=True, horizon=2.0),
-            recovery=RecoveryConfig(patience=10.0, min_progress=0.5, handover=5.0))
+        controller = make_controller(hybrid.controller, config, policy, hybrid.navigator, dwa=hybrid.dwa,
+                                     shield=hybrid.shield, recovery=hybrid.recovery)
         steps: list[tuple] = []
 
         def keep(env, _controller, steps=steps) -> None:

@@ -147,7 +147,7 @@ class RewardConfig:
     reward of the mission statement (``conf/reward/eq4_8_smooth.yaml`` sets their weights).
     ``turn_weight`` (ours, any mode): ``-w_t |omega_L - omega_R| / 2`` on the wheel speeds that
     drove (rad/s), the turn half of the coupled mapping (``|A2|`` where nothing clips), so that
-    weaving costs while driving straight does not.
+    turning costs while driving straight does not.
     ``collision_reward`` is added once when contact ends an episode; where it does not
     (``task.terminate_on_collision=false``), ``contact_reward`` is added on every step with contact.
     """
@@ -290,9 +290,7 @@ class EnvConfig:
                               f"speed limit), got {self.action.headroom!r}")
         _choice("reward.mode", self.reward.mode, REWARD_MODES)
         _choice("reward.collision_mode", self.reward.collision_mode, COLLISION_MODES)
-        if not (isinstance(self.reward.turn_weight, (int, float)) and 0.0 <= self.reward.turn_weight < float("inf")):
-            raise ConfigError(f"reward.turn_weight must be a finite number >= 0 (per rad/s of turn command), got "
-                              f"{self.reward.turn_weight!r}")
+        check_non_negative("reward.turn_weight", self.reward.turn_weight)
         if not 0.0 < self.reward.discount < 1.0:
             raise ConfigError(f"reward.discount must be in (0, 1), got {self.reward.discount!r}")
         _choice("pedestrians.model", self.pedestrians.model, PEDESTRIAN_MODELS)

@@ -265,9 +265,9 @@ def test_turn_penalty_in_the_env_charges_the_driven_wheels():
     check_env(env, skip_render_check=True)
 
 
-@pytest.mark.parametrize("value", [-0.1, float("inf"), float("nan")])
+@pytest.mark.parametrize("value", [-0.1, float("inf"), float("nan"), "hard"])
 def test_bad_turn_weight_names_the_key(value):
-    with pytest.raises(ConfigError, match=r"reward\.turn_weight must be a finite number >= 0"):
+    with pytest.raises(ConfigError, match=r"reward\.turn_weight must be"):
         env_config_from_dict({"world": "two_rooms", "reward": {"turn_weight": value}})
 
 

@@ -148,7 +148,7 @@ def test_the_deployment_presets_compose_into_the_benchmarked_options(preset, cla
 
     from sacnav.conf_store import register_configs
     from sacnav.evaluate import config_from_hydra
-    from sacnav.navigation.evaluation import EvaluateConfig
+    from sacnav.navigation.evaluation import EvaluateConfig, deploy_preset
     from sacnav.study.spec import load_study
 
     register_configs()
@@ -168,6 +168,13 @@ def test_the_deployment_presets_compose_into_the_benchmarked_options(preset, cla
         for name, value in vars(getattr(config, section)).items():
             want = expected.get(f"{section}.{name}", getattr(getattr(default, section), name))
             assert value == want, f"{section}.{name}"
+    # The benchmark scripts read the preset without Hydra (deploy_preset): the same options.
+    read = deploy_preset(preset)
+    assert read.controller == "sac_astar_shield"
+    for section in ("navigator", "dwa", "shield", "recovery"):
+        assert getattr(read, section) == getattr(config, section), section
+    with pytest.raises(ConfigError, match=r"unknown deploy preset 'hybird'; valid choices: hybrid, hybrid_static"):
+        deploy_preset("hybird")
 
 
 def test_make_controller_refuses_a_bad_recovery_instead_of_turning_it_off():

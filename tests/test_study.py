@@ -295,7 +295,8 @@ def test_every_navigator_arm_composes_into_its_preset(arm):
     # box, the motion entries or the reward.
     one_factor = {"headroom": ("action", lambda e: e.action.headroom == 1.5),
                   "motion": ("observation", lambda e: e.observation.motion),
-                  "smooth": ("reward", lambda e: e.reward.mode == "eq4_8_smooth")}
+                  "smooth": ("reward", lambda e: e.reward.mode == "eq4_8_smooth"),
+                  "turn": ("reward", lambda e: e.reward.turn_weight > 0)}
     lever = arm.split("/")[0].removeprefix("restaurant_")
     if lever in one_factor:
         base = "claim4/transfer_from_5hz" if arm.startswith("restaurant") else "claim3/action_freq_5hz"

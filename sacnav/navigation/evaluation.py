@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from sacnav.config import ConfigError, EnvConfig, env_config_from_dict
+from sacnav.config import ConfigError, EnvConfig, env_config_from_dict, from_dict
 from sacnav.envs.rollout import rollout
 from sacnav.navigation.controllers import CONTROLLERS, SAC_CONTROLLERS, Controller, make_controller
 from sacnav.navigation.metrics import (
@@ -89,6 +89,24 @@ class EvaluateConfig:
         self.shield.validate()
         self.recovery.validate()
         return self
+
+
+def deploy_preset(name: str) -> EvaluateConfig:
+    """The options of ``conf/deploy/<name>.yaml`` (e.g. ``hybrid``) over the defaults, as
+    ``python -m sacnav.evaluate +deploy=<name>`` composes them: for scripts that drive a
+    controller the way the benchmark claims deploy it."""
+    import yaml
+
+    from sacnav.conf_store import CONF
+
+    path = CONF / "deploy" / f"{name}.yaml"
+    if not path.is_file():
+        known = sorted(p.stem for p in (CONF / "deploy").glob("*.yaml"))
+        raise ConfigError(f"unknown deploy preset {name!r}; valid choices: {', '.join(known)}")
+    config = from_dict(EvaluateConfig, yaml.safe_load(path.read_text()), prefix="deploy.")
+    for part in (config.navigator, config.dwa, config.pure_pursuit, config.shield, config.recovery):
+        part.validate()  # not validate(): a preset names no checkpoint
+    return config
 
 
 # ---------------------------------------------------------------------- one episode
