@@ -19,6 +19,10 @@ s before the contact:
   degrees), from the side, or from behind it (the direction of travel is the sign of the last
   command: the policies drive backwards on most steps).
 
+And over all the episodes, the exposure: the seconds driven, the share of them with a person's
+centre within 1 m of the robot's, and the walked-into contacts per 100 s of that, which tells a
+controller that stays near people from one that is caught more often when it is.
+
     python benchmarks/contact_trace.py --checkpoint policies/thesis_5hz_restaurant.npz --episodes 40
 """
 
@@ -38,13 +42,15 @@ from sacnav.policy import load_policy
 from sacnav.sim.kinematics import body_velocity
 
 STILL = 0.03  # m/s, mean commanded speed under which the robot counts as standing
+NEAR = 1.0  # m, robot centre to a person's centre: a walker this close reaches it within ~1 s
 AHEAD = np.deg2rad(45.0)  # rad, half-width of "ahead" and of "behind"
 
 
-def controllers(config, policy):
-    """The hybrid (``+deploy=hybrid``, as the restaurant benches run it), the policy with A* alone,
-    and dwa_astar, all with the hybrid's via-points (0.5 m apart, reached at 0.25 m)."""
-    hybrid = deploy_preset("hybrid")
+def controllers(config, policy, overrides=()):
+    """The hybrid (``+deploy=hybrid``, as the restaurant benches run it, with ``overrides`` of its
+    options), the policy with A* alone, and dwa_astar, all with the hybrid's via-points (0.5 m
+    apart, reached at 0.25 m)."""
+    hybrid = deploy_preset("hybrid", overrides)
     nav = hybrid.navigator
     return {
         "sac_astar_shield (hybrid)": lambda: make_controller(
@@ -56,7 +62,8 @@ def controllers(config, policy):
 
 def trace_episode(env, controller, spec) -> tuple[str, int, list[tuple]]:
     """Outcome, active contacts and per step (|v| m/s, v sign, filter changed, recovery drove,
-    nearest person's bearing in the robot frame rad, no command kept clear)."""
+    nearest person's bearing in the robot frame rad, no command kept clear, nearest person's
+    centre distance m)."""
     steps: list[tuple] = []
     last = {"interventions": 0, "fallback": 0, "escapes": 0}
     shield = getattr(controller, "shield", None)
@@ -72,12 +79,12 @@ def trace_episode(env, controller, spec) -> tuple[str, int, list[tuple]]:
         last["escapes"] = shield.escapes if shield is not None else 0
         x, y, heading = env.physics.pose
         people = env.crowd.position
-        bearing = np.nan
+        bearing, gap = np.nan, np.inf
         if len(people):
             gaps = np.hypot(people[:, 0] - x, people[:, 1] - y)
             px, py = people[int(np.argmin(gaps))]
-            bearing = float(np.arctan2(py - y, px - x) - heading)
-        steps.append((abs(float(v)), float(np.sign(v)), shielded, fallback, bearing, escaped))
+            bearing, gap = float(np.arctan2(py - y, px - x) - heading), float(gaps.min())
+        steps.append((abs(float(v)), float(np.sign(v)), shielded, fallback, bearing, escaped, gap))
 
     run = run_episode(env, controller, spec, "standard", 1.0, on_step=keep)
     return run.record.outcome, run.record.pedestrian_contacts_active, steps
@@ -91,6 +98,8 @@ def main() -> None:
     parser.add_argument("--window", type=float, default=2.0, help="s before the contact")
     parser.add_argument("--social", action="store_true", help="social-force people instead of random walkers")
     parser.add_argument("--controllers", default="hybrid,sac_astar,dwa_astar", help="which, comma-separated")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="an option of the hybrid over +deploy=hybrid, e.g. shield.moving_horizon=4.0")
     args = parser.parse_args()
     policy = load_policy(args.checkpoint)
     config = evaluation_env_config(policy.env_raw, policy)
@@ -101,20 +110,26 @@ def main() -> None:
     window = max(1, round(args.window * config.control_hz))
     print(f"{args.checkpoint}, {config.world} ({config.pedestrians.model}), {args.episodes} episodes from seed "
           f"{args.seed}; the last {window} steps ({args.window:g} s) before each walked-into contact")
-    print("| controller | success | pedestrian collisions | walked into | median commanded speed (m/s) | all but "
+    print("| controller | success | pedestrian collisions | other collisions | timeouts | walked into | median commanded speed (m/s) | all but "
           "still | filter changed the command | no command kept clear | recovery drove "
-          "| person came from ahead / side / behind |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+          "| person came from ahead / side / behind | s driven | share of it within 1 m of a person "
+          "| walked into per 100 s within 1 m |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     wanted = args.controllers.split(",")
-    for name, build in controllers(config, policy).items():
+    if args.set:
+        print(f"hybrid with {' '.join(args.set)}")
+    for name, build in controllers(config, policy, args.set).items():
         if name.split(" ")[0] not in wanted and not (name.startswith("sac_astar_shield") and "hybrid" in wanted):
             continue
         outcomes: Counter[str] = Counter()
         speeds, still, shielded, fallback, escaped = [], 0, [], [], []
         came: Counter[str] = Counter()
+        driven = near = 0
         for spec in specs:
             outcome, active, steps = trace_episode(env, build(), spec)
             outcomes[outcome] += 1
+            gaps = np.array([s[6] for s in steps])
+            driven, near = driven + len(gaps), near + int((gaps < NEAR).sum())
             if outcome != "collision_pedestrian" or active or not steps:
                 continue
             last = np.array(steps[-window:], dtype=np.float64)
@@ -135,7 +150,12 @@ def main() -> None:
                      f"| {came['ahead']} / {came['side']} / {came['behind']}")
         else:
             cells = "- | - | - | - | - | -"
-        print(f"| {name} | {outcomes['success'] / n:.2f} | {outcomes['collision_pedestrian']} | {walked} | {cells} |")
+        dt = 1.0 / config.control_hz
+        rate = f"{100 * walked / (near * dt):.2f}" if near else "-"
+        cells += f" | {driven * dt:.0f} | {near / max(driven, 1):.3f} | {rate}"
+        other = n - outcomes["success"] - outcomes["collision_pedestrian"] - outcomes["timeout"]
+        print(f"| {name} | {outcomes['success'] / n:.2f} | {outcomes['collision_pedestrian']} | {other} "
+              f"| {outcomes['timeout']} | {walked} | {cells} |")
 
 
 if __name__ == "__main__":

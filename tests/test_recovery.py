@@ -175,6 +175,14 @@ def test_the_deployment_presets_compose_into_the_benchmarked_options(preset, cla
         assert getattr(read, section) == getattr(config, section), section
     with pytest.raises(ConfigError, match=r"unknown deploy preset 'hybird'; valid choices: hybrid, hybrid_static"):
         deploy_preset("hybird")
+    # Overrides over the preset, as a script's --set passes them; bad ones name the key.
+    berth = deploy_preset(preset, ["shield.moving_margin=0.45", "recovery.patience=4"])
+    assert berth.shield == dataclasses.replace(read.shield, moving_margin=0.45)
+    assert berth.recovery.patience == 4.0 and berth.navigator == read.navigator
+    with pytest.raises(ConfigError, match=r"'shield.moving_margin' is not key=value"):
+        deploy_preset(preset, ["shield.moving_margin"])
+    with pytest.raises(ConfigError, match=r"shield\.moving_margin"):
+        deploy_preset(preset, ["shield.moving_margin=-1"])
 
 
 def test_make_controller_refuses_a_bad_recovery_instead_of_turning_it_off():

@@ -238,3 +238,67 @@ def test_confirm_waits_for_agreeing_velocities_over_consecutive_pairs():
         TrackingConfig(confirm=0).validate()
     with pytest.raises(ConfigError, match=r"tracking\.agree"):
         TrackingConfig(agree=0.0).validate()
+
+
+def test_a_longer_moving_horizon_sees_a_walker_the_furniture_horizon_does_not():
+    # A person 2.3 m ahead walking at the robot at 0.8 m/s: over 2 s it comes to 0.7 m (its near
+    # edge 0.5 m off, the front face 0.133 m), clear of a still robot; over 4 s it would walk
+    # through it. Static points are checked over 2 s in both.
+    zero = np.zeros(2)
+    short = SafetyShield(ShieldConfig(predict_moving=True, horizon=2.0), ROBOT, SCAN)
+    long = SafetyShield(ShieldConfig(predict_moving=True, horizon=2.0, moving_horizon=4.0), ROBOT, SCAN)
+    assert long.static_steps == 20 and long.moving_steps == 40 and len(long.times) == 40
+    for t, x in ((0.0, 2.46), (0.2, 2.3)):
+        s = NavState(np.zeros(3), zero, zero, disc_scan([x, 0.0]), np.array([5.0, 0.0]), t)
+        np.testing.assert_array_equal(short.filter(s, zero), zero)
+        sent = long.filter(s, zero)
+    assert short.interventions == 0 and long.interventions == 1
+    v, _ = body_velocity(sent[0], sent[1], ROBOT)
+    assert v < 0  # nothing but the walker: it gives way, backing off
+    # A wall 0.5 m behind the robot is furniture: checked over 2 s only, so backing off at
+    # 0.275 m/s for 4 s (through it) is not ruled out by the wall, only 2 s of it is.
+    wall = np.stack([np.full(41, -0.5), np.linspace(-1.0, 1.0, 41)], 1)
+    back = np.array([[-5.0, -5.0], [-1.0, -1.0]])
+    clear, _ = long.clearances(np.zeros(3), back, wall)
+    assert clear[0] < ShieldConfig().safety_margin <= clear[1]  # full speed reaches it within 2 s
+    with pytest.raises(ConfigError, match=r"shield\.moving_horizon"):
+        ShieldConfig(moving_horizon=0.0).validate()
+    with pytest.raises(ConfigError, match=r"shield\.sim_dt \(0\.1\) must not exceed shield\.moving_horizon"):
+        ShieldConfig(moving_horizon=0.05).validate()
+
+
+def test_a_berth_from_walkers_is_kept_where_it_can_be_and_never_bought_with_a_contact():
+    # A person walking at the robot at 0.4 m/s, its near edge 1.5 m ahead: over 2 s it comes to
+    # 0.7 m, 0.57 m off the front face, clear of a still robot by the 0.03 m margin but not by a
+    # 0.6 m berth, so the filter backs off. Then, 1.0 m ahead with a wall 0.3 m behind: no
+    # command keeps the berth for the whole horizon, and what keeps it the longest backs into
+    # the wall; the filter keeps it as long as it can without coming within the margin of either.
+    zero = np.zeros(2)
+    cos = np.cos(SCAN.angles)
+    behind = np.minimum(np.where(cos < -1e-9, -0.3 / np.minimum(cos, -1e-9), SCAN.range_max), SCAN.range_max)
+    for wall, centre in ((np.full(360, SCAN.range_max), 1.7), (behind, 1.2)):
+        plain = SafetyShield(ShieldConfig(predict_moving=True, horizon=2.0), ROBOT, SCAN)
+        berth = SafetyShield(ShieldConfig(predict_moving=True, horizon=2.0, moving_margin=0.6), ROBOT, SCAN)
+        tracker = ClusterTracker(TrackingConfig())
+        for t, x in ((0.0, centre + 0.08), (0.2, centre)):
+            ranges = np.minimum(wall, disc_scan([x, 0.0]))
+            s = NavState(np.zeros(3), zero, zero, ranges, np.array([5.0, 0.0]), t)
+            np.testing.assert_array_equal(plain.filter(s, zero), zero)
+            sent = berth.filter(s, zero)
+            points = scan_to_points(np.zeros(3), ranges, SCAN.angles, SCAN.range_max)
+            moving, static = tracker.update(points, t)
+        assert len(moving) == 1 and berth.interventions == 1 and berth.escapes == 0
+        pose, points = np.zeros(3), points[static]
+        v, _ = body_velocity(sent[0], sent[1], ROBOT)
+        assert v < 0
+        # What it sends keeps clear without the berth, of the walker and of the wall.
+        assert plain.admissible(pose, sent[None], points, moving)[0]
+        if wall is behind:
+            assert not berth.admissible(pose, berth.candidates, points, moving).any()
+            # Keeping the berth the longest over every command, contacts included, backs into the wall.
+            longest = berth._longest(pose, berth.candidates, points, moving, np.ones(len(berth.candidates), bool), True)
+            assert not plain.admissible(pose, berth.candidates[longest], points, moving).any()
+        else:
+            assert berth.admissible(pose, sent[None], points, moving)[0]
+    with pytest.raises(ConfigError, match=r"shield\.moving_margin"):
+        ShieldConfig(moving_margin=-0.1).validate()

@@ -33,7 +33,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         bench_restaurant_headroom_hybrid_via05, bench_restaurant_headroom_hybrid_sf_via05,
         motion, restaurant_motion, bench_restaurant_motion_hybrid_via05, bench_restaurant_motion_hybrid_sf_via05,
         restaurant_smooth, bench_restaurant_smooth_hybrid_via05, bench_restaurant_smooth_hybrid_sf_via05,
-        restaurant_turn, bench_restaurant_turn_hybrid_via05, bench_restaurant_turn_hybrid_sf_via05]
+        restaurant_turn, bench_restaurant_turn_hybrid_via05, bench_restaurant_turn_hybrid_sf_via05,
+        bench_restaurant_thesis_berth_via05, bench_restaurant_thesis_berth_sf_via05]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -578,6 +579,26 @@ claims:
     title: the thesis's restaurant policy in the hybrid (filter predicting people, DWA recovery), social-force people
     world: restaurant, social-force people, via-points 0.5 m apart, hybrid
     policies: thesis:claim4/transfer_from_5hz
+  # The hybrid with a berth from people (shield.moving_margin=0.45: the filter keeps 0.45 m from
+  # where the moving clusters will be over the 2 s horizon where it can without coming within
+  # the margin of anything; docs/benchmarks.md, "the filter's escape"). The berth was chosen on
+  # 100 validation episodes (seed 3,000,000) with policy seeds 2 and 0, never on these.
+  bench_restaurant_thesis_berth_via05:
+    template: restaurant_hybrid_bench
+    seeds: [0, 1, 2, 3, 4]
+    title: the thesis's restaurant policy in the hybrid with a 0.45 m berth from people, random-walk people
+    world: restaurant, random-walk people, via-points 0.5 m apart, hybrid, berth 0.45 m
+    policies: thesis:claim4/transfer_from_5hz
+    controller_overrides: [shield.predict_moving=true, shield.horizon=2.0, shield.moving_margin=0.45,
+                           recovery.patience=10.0, recovery.min_progress=0.5, recovery.handover=5.0]
+  bench_restaurant_thesis_berth_sf_via05:
+    template: restaurant_hybrid_bench_sf
+    seeds: [0, 1, 2, 3, 4]
+    title: the thesis's restaurant policy in the hybrid with a 0.45 m berth from people, social-force people
+    world: restaurant, social-force people, via-points 0.5 m apart, hybrid, berth 0.45 m
+    policies: thesis:claim4/transfer_from_5hz
+    controller_overrides: [shield.predict_moving=true, shield.horizon=2.0, shield.moving_margin=0.45,
+                           recovery.patience=10.0, recovery.min_progress=0.5, recovery.handover=5.0]
   # The levers' restaurant policies in the hybrid, the deployment that did most for the thesis's
   # (bench_restaurant_thesis_hybrid_via05), against the same references.
   bench_restaurant_social_hybrid_via05:

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import csv
 import json
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
@@ -91,10 +91,11 @@ class EvaluateConfig:
         return self
 
 
-def deploy_preset(name: str) -> EvaluateConfig:
+def deploy_preset(name: str, overrides: Sequence[str] = ()) -> EvaluateConfig:
     """The options of ``conf/deploy/<name>.yaml`` (e.g. ``hybrid``) over the defaults, as
-    ``python -m sacnav.evaluate +deploy=<name>`` composes them: for scripts that drive a
-    controller the way the benchmark claims deploy it."""
+    ``python -m sacnav.evaluate +deploy=<name>`` composes them, then ``overrides`` as
+    ``key.sub=value`` (e.g. ``shield.moving_horizon=4.0``; values read as YAML): for scripts
+    that drive a controller the way the benchmark claims deploy it."""
     import yaml
 
     from sacnav.conf_store import CONF
@@ -103,7 +104,19 @@ def deploy_preset(name: str) -> EvaluateConfig:
     if not path.is_file():
         known = sorted(p.stem for p in (CONF / "deploy").glob("*.yaml"))
         raise ConfigError(f"unknown deploy preset {name!r}; valid choices: {', '.join(known)}")
-    config = from_dict(EvaluateConfig, yaml.safe_load(path.read_text()), prefix="deploy.")
+    values = yaml.safe_load(path.read_text())
+    for item in overrides:
+        key, eq, text = item.partition("=")
+        if not eq or not key:
+            raise ConfigError(f"override {item!r} is not key=value (e.g. shield.horizon=2.0)")
+        *parents, leaf = key.split(".")
+        node = values
+        for part in parents:
+            node = node.setdefault(part, {})
+            if not isinstance(node, dict):
+                raise ConfigError(f"override {item!r}: {part!r} is not a group of options")
+        node[leaf] = yaml.safe_load(text)
+    config = from_dict(EvaluateConfig, values, prefix="deploy.")
     for part in (config.navigator, config.dwa, config.pure_pursuit, config.shield, config.recovery):
         part.validate()  # not validate(): a preset names no checkpoint
     return config

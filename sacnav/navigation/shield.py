@@ -21,7 +21,9 @@ against where the moving ones will be if they keep their velocity (a person walk
 is checked where it will be, not where it is). Then standing still need not be admissible; if no
 command is, the commands that keep clear the longest (the most checked poses of the horizon) are
 the options, and the nearest to the policy's is sent, which may drive the robot out of a
-walker's way.
+walker's way. ``moving_horizon`` checks the moving clusters further ahead than the furniture, and
+``moving_margin`` keeps a wider berth from them than ``safety_margin``; both are off by default
+(docs/benchmarks.md, "the filter's escape").
 """
 
 from __future__ import annotations
@@ -49,6 +51,12 @@ class ShieldConfig:
     footprint: str = "rectangle"  # rectangle (the chassis) | circle (circumscribed, conservative)
     wheel_samples: int = 11  # per wheel: the grid of replacement commands, over [-max, max] rad/s
     predict_moving: bool = False  # check commands against moving scan clusters at constant velocity
+    # s the moving clusters are checked over (None: ``horizon``). People close faster than the
+    # robot can turn aside, so they may be looked at further ahead than the furniture.
+    moving_horizon: float | None = None
+    # m, least clearance kept from the moving clusters (None: ``safety_margin``): a berth for
+    # people, who may turn towards the robot faster than it can leave.
+    moving_margin: float | None = None
     tracking: TrackingConfig = field(default_factory=TrackingConfig)  # how moving clusters are found
 
     def validate(self) -> ShieldConfig:
@@ -56,6 +64,13 @@ class ShieldConfig:
         for key in ("horizon", "sim_dt"):
             check_positive(f"shield.{key}", getattr(self, key))
         check_non_negative("shield.safety_margin", self.safety_margin)
+        if self.moving_margin is not None:
+            check_non_negative("shield.moving_margin", self.moving_margin)
+        if self.moving_horizon is not None:
+            check_positive("shield.moving_horizon", self.moving_horizon)
+            if self.sim_dt > self.moving_horizon:
+                raise ConfigError(f"shield.sim_dt ({self.sim_dt}) must not exceed shield.moving_horizon "
+                                  f"({self.moving_horizon})")
         if self.sim_dt > self.horizon:
             raise ConfigError(f"shield.sim_dt ({self.sim_dt}) must not exceed shield.horizon ({self.horizon})")
         if self.footprint not in FOOTPRINTS:
@@ -79,7 +94,13 @@ class SafetyShield:
     def __init__(self, config: ShieldConfig, robot: RobotConfig, scan: ScanGeometry):
         self.config = config.validate()
         self.robot, self.scan = robot, scan
-        self.times = np.arange(1, math.floor(config.horizon / config.sim_dt + 1e-9) + 1) * config.sim_dt
+        moving_horizon = config.horizon if config.moving_horizon is None else config.moving_horizon
+        # Checked poses (s): static points over the first ``static_steps``, moving clusters over
+        # the first ``moving_steps``.
+        self.static_steps = math.floor(config.horizon / config.sim_dt + 1e-9)
+        self.moving_steps = math.floor(moving_horizon / config.sim_dt + 1e-9)
+        self.times = np.arange(1, max(self.static_steps, self.moving_steps) + 1) * config.sim_dt
+        self.moving_horizon = moving_horizon
         w = np.linspace(-robot.max_wheel_speed, robot.max_wheel_speed, config.wheel_samples)
         left, right = np.meshgrid(w, w, indexing="ij")
         # (K, 2) wheel speeds, rad/s; standing still is always among them (and always admissible
@@ -88,9 +109,13 @@ class SafetyShield:
         self.candidates = np.unique(grid, axis=0)
         # Clearances are computed up to this (m): enough to tell admissible from not.
         self.cap = config.safety_margin + 0.05
+        # Clearance to moving clusters is read against the margin less this berth (m).
+        margin = config.safety_margin if config.moving_margin is None else config.moving_margin
+        self.berth = margin - config.safety_margin
         top = robot.wheel_radius * robot.max_wheel_speed  # m/s
         # Only points a held command can reach within the horizon can change its clearance.
         self.reach = top * config.horizon + robot.circumscribed_radius + self.cap
+        self.moving_reach = top * moving_horizon + robot.circumscribed_radius + self.cap + max(self.berth, 0.0)
         self.tracker = ClusterTracker(config.tracking) if config.predict_moving else None
         self.interventions = 0
         self.escapes = 0
@@ -102,23 +127,27 @@ class SafetyShield:
             self.tracker.reset()
 
     def clearances(self, pose: np.ndarray, wheels: np.ndarray, points: np.ndarray,
-                   moving: list[MovingCluster] | tuple = (), steps: int | None = None) -> tuple[np.ndarray, float]:
+                   moving: list[MovingCluster] | tuple = (), steps: int | None = None,
+                   berth: bool = True) -> tuple[np.ndarray, float]:
         """Least footprint clearance (K,) m, capped, of each of the wheel commands ``wheels`` (K, 2)
-        rad/s held from ``pose`` over the horizon (its first ``steps`` checked poses), to the static
-        ``points`` (M, 2) world m and to each of the ``moving`` clusters where its velocity takes
-        it; and the clearance at ``pose``."""
+        rad/s held from ``pose`` (over its first ``steps`` checked poses, all by default), to the
+        static ``points`` (M, 2) world m over the horizon and to each of the ``moving`` clusters
+        where its velocity takes it over the moving horizon, less the berth kept from them
+        (``berth`` False: the plain clearance); and the clearance at ``pose``."""
         wheels = np.asarray(wheels, np.float64).reshape(-1, 2)
         times = self.times[:steps]
         v, omega = body_velocity(wheels[:, 0], wheels[:, 1], self.robot)
         traj = arc_rollout(pose, np.stack([v, omega], 1), times)
         fp, cap = self.config.footprint, self.cap
-        clear, start = trajectory_clearance(traj, points, pose, self.robot, fp, cap)
+        clear, start = trajectory_clearance(traj[:, :self.static_steps], points, pose, self.robot, fp, cap)
+        traj, times = traj[:, :self.moving_steps], times[:self.moving_steps]
         for cluster in moving:
             # A cluster moving at u against a robot at p(t) is a still one against p(t) - u t.
             shifted = traj.copy()
             shifted[..., :2] -= cluster.velocity * times[None, :, None]
-            c, s = trajectory_clearance(shifted, cluster.points, pose, self.robot, fp, cap)
-            clear, start = np.minimum(clear, c), min(start, s)
+            extra = self.berth if berth else 0.0
+            c, s = trajectory_clearance(shifted, cluster.points, pose, self.robot, fp, cap + extra)
+            clear, start = np.minimum(clear, c - extra), min(start, s - extra)
         return clear, start
 
     def admissible(self, pose: np.ndarray, wheels: np.ndarray, points: np.ndarray,
@@ -131,6 +160,18 @@ class SafetyShield:
         """Admissible: clearance ``clear`` (K,) m at or above the margin, or, where the robot
         already starts closer than that (``start`` m), never closer than it is."""
         return clear >= min(self.config.safety_margin, start - 1e-9)
+
+    def _longest(self, pose: np.ndarray, candidates: np.ndarray, points: np.ndarray,
+                 moving: list[MovingCluster], within: np.ndarray, berth: bool) -> np.ndarray:
+        """Of the ``candidates`` in mask ``within`` (K,), those that keep clear for the most checked
+        poses, or if none does for one, the clearest: a boolean (K,)."""
+        clear, _ = self.clearances(pose, candidates, points, moving, berth=berth)
+        for steps in range(len(self.times) - 1, 0, -1):
+            clear, start = self.clearances(pose, candidates, points, moving, steps, berth)
+            ok = self._keeps_clear(clear, start) & within
+            if ok.any():
+                return ok
+        return within & (clear >= clear[within].max() - 1e-9)
 
     def filter(self, state: NavState, wheels: np.ndarray, count: bool = True) -> np.ndarray:
         """The policy's ``wheels`` (left, right) rad/s if they keep clear over the horizon, else the
@@ -147,7 +188,7 @@ class SafetyShield:
             for cluster in found:
                 # It can matter only if it and the robot can meet within the horizon.
                 speed = float(np.hypot(*cluster.velocity))
-                near = self.reach + speed * self.config.horizon
+                near = self.moving_reach + speed * self.moving_horizon
                 if (np.hypot(*(cluster.points - pose[:2]).T) < near).any():
                     moving.append(cluster)
         d = points - pose[:2]
@@ -157,18 +198,18 @@ class SafetyShield:
         # The policy's own command stays a candidate: when nothing keeps clear for the whole
         # horizon (someone walking at the robot), it may be among those that keep clear the longest.
         candidates = np.concatenate([wheels[None], self.candidates])
-        clear, start = self.clearances(pose, candidates, points, moving)
-        ok = self._keeps_clear(clear, start)
+        ok = self._keeps_clear(*self.clearances(pose, candidates, points, moving))
         change = ((candidates - wheels) ** 2).sum(1)
-        steps = len(self.times)
-        if count and not ok.any():
-            self.escapes += 1
-        while not ok.any() and steps > 1:  # the commands that keep clear the longest
-            steps -= 1
-            clear, start = self.clearances(pose, candidates, points, moving, steps)
-            ok = self._keeps_clear(clear, start)
-        if not ok.any():  # not even for one step: the clearest
-            ok = clear >= clear.max() - 1e-9
+        if not ok.any() and self.berth > 0:
+            # The berth is a preference, a contact is not: of the commands that keep clear of
+            # everything without the berth, those that keep it the longest.
+            safe = self._keeps_clear(*self.clearances(pose, candidates, points, moving, berth=False))
+            if safe.any():
+                ok = self._longest(pose, candidates, points, moving, safe, berth=True)
+        if not ok.any():
+            if count:
+                self.escapes += 1
+            ok = self._longest(pose, candidates, points, moving, np.ones(len(candidates), bool), berth=False)
         sent = candidates[int(np.argmin(np.where(ok, change, np.inf)))].copy()
         if count and not np.array_equal(sent, wheels):
             self.interventions += 1
