@@ -110,7 +110,8 @@ def main() -> None:
     window = max(1, round(args.window * config.control_hz))
     print(f"{args.checkpoint}, {config.world} ({config.pedestrians.model}), {args.episodes} episodes from seed "
           f"{args.seed}; the last {window} steps ({args.window:g} s) before each walked-into contact")
-    print("| controller | success | pedestrian collisions | other collisions | timeouts | walked into | median commanded speed (m/s) | all but "
+    print("| controller | success | pedestrian collisions | other collisions | timeouts | walked into "
+          "| median commanded speed (m/s) | all but "
           "still | filter changed the command | no command kept clear | recovery drove "
           "| person came from ahead / side / behind | s driven | share of it within 1 m of a person "
           "| walked into per 100 s within 1 m |")
