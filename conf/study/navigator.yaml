@@ -34,7 +34,7 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         motion, restaurant_motion, bench_restaurant_motion_hybrid_via05, bench_restaurant_motion_hybrid_sf_via05,
         restaurant_smooth, bench_restaurant_smooth_hybrid_via05, bench_restaurant_smooth_hybrid_sf_via05,
         restaurant_turn, bench_restaurant_turn_hybrid_via05, bench_restaurant_turn_hybrid_sf_via05,
-        bench_restaurant_thesis_berth_via05, bench_restaurant_thesis_berth_sf_via05]
+        bench_restaurant_thesis_berth_via05, bench_restaurant_thesis_berth_sf_via05, bench_thesis_berth_via05]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -599,6 +599,18 @@ claims:
     policies: thesis:claim4/transfer_from_5hz
     controller_overrides: [shield.predict_moving=true, shield.horizon=2.0, shield.moving_margin=0.45,
                            recovery.patience=10.0, recovery.min_progress=0.5, recovery.handover=5.0]
+  bench_thesis_berth_via05:
+    template: two_rooms_bench_via05
+    thesis: "the hybrid with a 0.45 m berth from people at or above dwa_astar where nothing walks (the berth costs nothing there)"
+    seeds: [0, 1, 2, 3, 4]
+    title: the thesis's policy in the hybrid with a 0.45 m berth from moving clusters, via-points 0.5 m apart
+    world: two_rooms, via-points 0.5 m apart, hybrid, berth 0.45 m
+    policies: thesis:claim3/action_freq_5hz
+    controllers: [sac_astar_shield]
+    controller_overrides: [shield.predict_moving=true, shield.horizon=2.0, shield.moving_margin=0.45,
+                           recovery.patience=10.0, recovery.min_progress=0.5, recovery.handover=5.0]
+    contrasts:
+      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar, metrics: [success_rate, collision_rate]}
   # The levers' restaurant policies in the hybrid, the deployment that did most for the thesis's
   # (bench_restaurant_thesis_hybrid_via05), against the same references.
   bench_restaurant_social_hybrid_via05:
