@@ -48,8 +48,8 @@ AHEAD = np.deg2rad(45.0)  # rad, half-width of "ahead" and of "behind"
 
 def controllers(config, policy, overrides=()):
     """The hybrid (``+deploy=hybrid``, as the restaurant benches run it, with ``overrides`` of its
-    options), the policy with A* alone, and dwa_astar, all with the hybrid's via-points (0.5 m
-    apart, reached at 0.25 m)."""
+    options), the policy with A* alone, dwa_astar, and dwa_astar behind the hybrid's filter, all
+    with the hybrid's via-points (0.5 m apart, reached at 0.25 m)."""
     hybrid = deploy_preset("hybrid", overrides)
     nav = hybrid.navigator
     return {
@@ -57,6 +57,8 @@ def controllers(config, policy, overrides=()):
             hybrid.controller, config, policy, nav, dwa=hybrid.dwa, shield=hybrid.shield, recovery=hybrid.recovery),
         "sac_astar": lambda: make_controller("sac_astar", config, policy, nav),
         "dwa_astar": lambda: make_controller("dwa_astar", config, None, nav, dwa=hybrid.dwa),
+        "dwa_astar_shield": lambda: make_controller("dwa_astar_shield", config, None, nav, dwa=hybrid.dwa,
+                                                    shield=hybrid.shield),
     }
 
 

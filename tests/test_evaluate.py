@@ -125,6 +125,39 @@ def test_the_shield_changes_sac_astar_only_where_it_intervenes(checkpoint):
         SACController(policy, None, SafetyShield(ShieldConfig(), cfg.robot, shielded.shield.scan))
 
 
+def test_dwa_behind_the_filter_sends_dwas_command_wherever_the_filter_lets_it_pass():
+    """dwa_astar_shield, the classic baseline behind the hybrid's filter: DWA's own command on
+    every step the filter passes it, a counted intervention on every other."""
+    cfg = env_config_from_dict(world="restaurant")
+    cfg = dataclasses.replace(cfg, action=dataclasses.replace(cfg.action, mode="decoupled"))
+    env = SkidSteerNavEnv(config=cfg)
+    shield = ShieldConfig(predict_moving=True, horizon=2.0, moving_margin=0.45)
+    plain = make_controller("dwa_astar", cfg)
+    shielded = make_controller("dwa_astar_shield", cfg, shield=shield)
+    assert shielded.name == "dwa_astar_shield" and plain.interventions == 0
+    _, info = env.reset(seed=3)
+    state = NavState(info["robot_pose"], np.zeros(2), np.zeros(2), env.ranges.copy(), info["goal"], info["time"])
+    plain.reset(state)
+    shielded.reset(state)
+    changed = 0
+    for _ in range(60):
+        before = shielded.interventions
+        want, got = plain.act(state), shielded.act(state)
+        if shielded.interventions == before:
+            np.testing.assert_array_equal(got, want)
+        else:
+            changed += 1
+            assert not np.array_equal(got, want)
+        _, _, terminated, truncated, info = env.step(got.astype(np.float32))
+        state = NavState(info["robot_pose"], env.wheels.copy(), np.zeros(2), env.ranges.copy(), info["goal"],
+                         info["time"])
+        if terminated or truncated:
+            break
+    assert changed == shielded.interventions > 0  # people in the way: the filter did act
+    shielded.reset(state)
+    assert shielded.interventions == 0
+
+
 def test_test_sets_are_fixed_and_long_range_crosses_the_door():
     env = SkidSteerNavEnv(world="two_rooms")
     a = make_test_set(env, "long_range", 4, seed=77)

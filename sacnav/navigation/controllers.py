@@ -15,6 +15,8 @@ them sees the map or the people directly: the planners build their map from the 
   goal stops shrinking, DWA drives for a few seconds (``fallback_steps`` counts those steps).
 - ``dwa_astar``: the same A* and via-points with a Dynamic Window Approach local controller that
   avoids the obstacles in the current scan.
+- ``dwa_astar_shield``: ``dwa_astar`` behind the same safety filter (``shield.*``), so that what
+  the filter adds (its prediction of people) can be told from what the policy adds.
 - ``pure_pursuit_astar``: the same A* followed by pure pursuit, which ignores anything not yet in
   the map: the lower bound.
 """
@@ -35,7 +37,7 @@ from sacnav.planning import DWAConfig, DWAController, PurePursuit, PurePursuitCo
 from sacnav.policy import Policy
 from sacnav.sim.kinematics import action_to_wheels, command_to_wheels
 
-CONTROLLERS = ("sac", "sac_astar", "sac_astar_shield", "dwa_astar", "pure_pursuit_astar")
+CONTROLLERS = ("sac", "sac_astar", "sac_astar_shield", "dwa_astar", "dwa_astar_shield", "pure_pursuit_astar")
 SAC_CONTROLLERS = ("sac", "sac_astar", "sac_astar_shield")
 RECOVERY_CONTROLLERS = ("sac_astar", "sac_astar_shield")  # those a recovery (recovery.*) applies to
 
@@ -154,11 +156,19 @@ class LocalPlannerController(Controller):
     navigator: ViaPointNavigator
 
     def __init__(self, name: str, navigator: ViaPointNavigator, robot: RobotConfig, scan: ScanGeometry,
-                 local: DWAController | PurePursuit):
+                 local: DWAController | PurePursuit, shield: SafetyShield | None = None):
         self.name, self.navigator, self.robot, self.scan, self.local = name, navigator, robot, scan, local
+        self.shield = shield
+
+    @property
+    def interventions(self) -> int:
+        """Steps of this episode where the safety filter changed the local controller's command."""
+        return self.shield.interventions if self.shield is not None else 0
 
     def reset(self, state: NavState) -> None:
         self._target(state, first=True)
+        if self.shield is not None:
+            self.shield.reset()
         self._started = True
 
     def act(self, state: NavState) -> np.ndarray:
@@ -166,7 +176,8 @@ class LocalPlannerController(Controller):
             self._target(state, first=False)
         self._started = False
         if isinstance(self.local, DWAController):
-            return _dwa_wheels(self.local, self.navigator, state, self.robot, self.scan)
+            wheels = _dwa_wheels(self.local, self.navigator, state, self.robot, self.scan)
+            return wheels if self.shield is None else self.shield.filter(state, wheels)
         v, omega = self.local.compute(state.pose, self.navigator.remaining_path(state.pose))
         return np.array(command_to_wheels(v, omega, self.robot), dtype=np.float64)
 
@@ -203,7 +214,8 @@ def make_controller(name: str, env_config: EnvConfig, policy: Policy | None = No
             rescue = (ProgressMonitor(recovery, dt), DWAController(dwa or DWAConfig(), robot, dt))
         return SACController(policy, nav, safety, rescue)
     assert nav is not None  # only "sac" has none
-    if name == "dwa_astar":
+    if name in ("dwa_astar", "dwa_astar_shield"):
+        safety = SafetyShield(shield or ShieldConfig(), robot, scan) if name == "dwa_astar_shield" else None
         return LocalPlannerController(name, nav, robot, scan, DWAController(dwa or DWAConfig(), robot,
-                                                                           1.0 / env_config.control_hz))
+                                                                           1.0 / env_config.control_hz), safety)
     return LocalPlannerController(name, nav, robot, scan, PurePursuit(pure_pursuit or PurePursuitConfig(), robot))

@@ -61,7 +61,7 @@ class EvaluateConfig:
     navigator: NavigatorConfig = field(default_factory=NavigatorConfig)
     dwa: DWAConfig = field(default_factory=DWAConfig)
     pure_pursuit: PurePursuitConfig = field(default_factory=PurePursuitConfig)
-    shield: ShieldConfig = field(default_factory=ShieldConfig)  # sac_astar_shield's safety filter
+    shield: ShieldConfig = field(default_factory=ShieldConfig)  # the safety filter of the *_shield controllers
     recovery: RecoveryConfig = field(default_factory=RecoveryConfig)  # DWA when sac_astar(_shield) is stuck
 
     def validate(self) -> EvaluateConfig:

@@ -8,7 +8,7 @@ import numpy as np
 
 from sacnav.sim.layouts import Layout
 
-COLOURS = {"sac": "tab:orange", "sac_astar": "tab:blue", "dwa_astar": "tab:green",
+COLOURS = {"sac": "tab:orange", "sac_astar": "tab:blue", "dwa_astar": "tab:green", "dwa_astar_shield": "tab:olive",
            "pure_pursuit_astar": "tab:purple"}
 
 
