@@ -34,7 +34,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         motion, restaurant_motion, bench_restaurant_motion_hybrid_via05, bench_restaurant_motion_hybrid_sf_via05,
         restaurant_smooth, bench_restaurant_smooth_hybrid_via05, bench_restaurant_smooth_hybrid_sf_via05,
         restaurant_turn, bench_restaurant_turn_hybrid_via05, bench_restaurant_turn_hybrid_sf_via05,
-        bench_restaurant_thesis_berth_via05, bench_restaurant_thesis_berth_sf_via05, bench_thesis_berth_via05]
+        bench_restaurant_thesis_berth_via05, bench_restaurant_thesis_berth_sf_via05, bench_thesis_berth_via05,
+        bench_restaurant_thesis_hybrid_dwa_shield_via05]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -611,6 +612,21 @@ claims:
                            recovery.patience=10.0, recovery.min_progress=0.5, recovery.handover=5.0]
     contrasts:
       - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar, metrics: [success_rate, collision_rate]}
+  # The matching classic baseline: DWA behind the same filter (dwa_astar_shield, the filter
+  # predicting people over 2 s), run once as this claim's reference, against the hybrid on the
+  # same episodes (its rows are bench_restaurant_thesis_hybrid_via05's, re-run).
+  bench_restaurant_thesis_hybrid_dwa_shield_via05:
+    template: restaurant_hybrid_bench
+    thesis: the hybrid ahead of DWA behind the same filter in success and in pedestrian collisions
+    seeds: [0, 1, 2, 3, 4]
+    title: the thesis's restaurant policy in the hybrid against DWA behind the same filter, random-walk people
+    world: restaurant, random-walk people, via-points 0.5 m apart, hybrid; the reference behind the same filter
+    policies: thesis:claim4/transfer_from_5hz
+    references_from: ""
+    references: [dwa_astar_shield]
+    contrasts:
+      - {better: sac_astar_shield, worse: dwa_astar_shield, label: sac_astar_shield - dwa_astar_shield,
+         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
   # The levers' restaurant policies in the hybrid, the deployment that did most for the thesis's
   # (bench_restaurant_thesis_hybrid_via05), against the same references.
   bench_restaurant_social_hybrid_via05:
