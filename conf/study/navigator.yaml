@@ -35,7 +35,7 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         restaurant_smooth, bench_restaurant_smooth_hybrid_via05, bench_restaurant_smooth_hybrid_sf_via05,
         restaurant_turn, bench_restaurant_turn_hybrid_via05, bench_restaurant_turn_hybrid_sf_via05,
         bench_restaurant_thesis_berth_via05, bench_restaurant_thesis_berth_sf_via05, bench_thesis_berth_via05,
-        bench_restaurant_thesis_hybrid_dwa_shield_via05]
+        bench_restaurant_thesis_hybrid_dwa_shield_via05, bench_restaurant_thesis_hybrid_dwa_shield_sf_via05]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -621,6 +621,18 @@ claims:
     seeds: [0, 1, 2, 3, 4]
     title: the thesis's restaurant policy in the hybrid against DWA behind the same filter, random-walk people
     world: restaurant, random-walk people, via-points 0.5 m apart, hybrid; the reference behind the same filter
+    policies: thesis:claim4/transfer_from_5hz
+    references_from: ""
+    references: [dwa_astar_shield]
+    contrasts:
+      - {better: sac_astar_shield, worse: dwa_astar_shield, label: sac_astar_shield - dwa_astar_shield,
+         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
+  bench_restaurant_thesis_hybrid_dwa_shield_sf_via05:
+    template: restaurant_hybrid_bench_sf
+    thesis: the hybrid ahead of DWA behind the same filter in success and in pedestrian collisions
+    seeds: [0, 1, 2, 3, 4]
+    title: the thesis's restaurant policy in the hybrid against DWA behind the same filter, social-force people
+    world: restaurant, social-force people, via-points 0.5 m apart, hybrid; the reference behind the same filter
     policies: thesis:claim4/transfer_from_5hz
     references_from: ""
     references: [dwa_astar_shield]
