@@ -101,7 +101,8 @@ def main() -> None:
     parser.add_argument("--social", action="store_true", help="social-force people instead of random walkers")
     parser.add_argument("--controllers", default="hybrid,sac_astar,dwa_astar", help="which, comma-separated")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                        help="an option of the hybrid over +deploy=hybrid, e.g. shield.moving_horizon=4.0")
+                        help="an option over +deploy=hybrid, for the hybrid and the filter of dwa_astar_shield, "
+                             "e.g. shield.moving_margin=0.45")
     args = parser.parse_args()
     policy = load_policy(args.checkpoint)
     config = evaluation_env_config(policy.env_raw, policy)

@@ -23,7 +23,7 @@ command is, the commands that keep clear the longest (the most checked poses of 
 the options, and the nearest to the policy's is sent, which may drive the robot out of a
 walker's way. ``moving_horizon`` checks the moving clusters further ahead than the furniture, and
 ``moving_margin`` keeps a wider berth from them than ``safety_margin``; both are off by default
-(docs/benchmarks.md, "the filter's escape").
+(docs/benchmarks.md, "the filter's escape and a berth from people").
 """
 
 from __future__ import annotations
@@ -165,18 +165,21 @@ class SafetyShield:
                  moving: list[MovingCluster], within: np.ndarray, berth: bool) -> np.ndarray:
         """Of the ``candidates`` in mask ``within`` (K,), those that keep clear for the most checked
         poses, or if none does for one, the clearest: a boolean (K,)."""
-        clear, _ = self.clearances(pose, candidates, points, moving, berth=berth)
+        clear = None
         for steps in range(len(self.times) - 1, 0, -1):
             clear, start = self.clearances(pose, candidates, points, moving, steps, berth)
             ok = self._keeps_clear(clear, start) & within
             if ok.any():
                 return ok
+        if clear is None:  # a horizon of one checked pose: nothing shorter to try
+            clear, _ = self.clearances(pose, candidates, points, moving, berth=berth)
         return within & (clear >= clear[within].max() - 1e-9)
 
     def filter(self, state: NavState, wheels: np.ndarray, count: bool = True) -> np.ndarray:
-        """The policy's ``wheels`` (left, right) rad/s if they keep clear over the horizon, else the
-        nearest admissible command of the grid (of those that keep clear the longest if none does
-        for the whole horizon). ``count`` False: a
+        """The policy's ``wheels`` (left, right) rad/s if they keep clear over the horizon (and keep
+        the berth from moving clusters), else the nearest admissible command of the grid; if none
+        is, the nearest of those that keep the plain margin and keep the berth the longest; if none
+        keeps the plain margin, the nearest of those that keep clear the longest. ``count`` False: a
         change is not counted in ``interventions`` (the command was not the policy's)."""
         wheels = np.asarray(wheels, np.float64)
         pose = np.asarray(state.pose, np.float64)
