@@ -92,6 +92,35 @@ def test_sac_controller_builds_the_env_observation_with_motion_and_headroom(tmp_
     assert seen > 0  # people were seen moving
 
 
+def drive_beside(env, plain, shielded, seed: int, steps: int, after_step=None) -> tuple[int, int]:
+    """Drive ``env`` from ``reset(seed)`` with ``shielded``'s commands, asking ``plain`` (the same
+    controller without the filter) for its command on the same states: wherever the filter counts
+    no intervention the two agree, wherever it counts one they differ. Steps driven and changes."""
+    _, info = env.reset(seed=seed)
+    state = NavState(info["robot_pose"], np.zeros(2), np.zeros(2), env.ranges.copy(), info["goal"], info["time"])
+    plain.reset(state)
+    shielded.reset(state)
+    driven = changed = 0
+    for _ in range(steps):
+        before = shielded.interventions
+        want, got = plain.act(state), shielded.act(state)
+        if shielded.interventions == before:
+            np.testing.assert_array_equal(got, want)
+        else:
+            changed += 1
+            assert not np.array_equal(got, want)
+        _, _, terminated, truncated, info = env.step(got.astype(np.float32))
+        if after_step is not None:
+            after_step()
+        state = NavState(info["robot_pose"], env.wheels.copy(), np.zeros(2), env.ranges.copy(), info["goal"],
+                         info["time"])
+        driven += 1
+        if terminated or truncated:
+            break
+    assert changed == shielded.interventions
+    return driven, changed
+
+
 def test_the_shield_changes_sac_astar_only_where_it_intervenes(checkpoint):
     """sac_astar_shield sends sac_astar's command on every step where its filter lets it pass, and
     the policy sees the command actually sent; a shield without via-points is refused."""
@@ -101,26 +130,12 @@ def test_the_shield_changes_sac_astar_only_where_it_intervenes(checkpoint):
     plain = make_controller("sac_astar", policy.env_config, policy)
     shielded = make_controller("sac_astar_shield", policy.env_config, policy)
     assert shielded.name == "sac_astar_shield" and plain.interventions == 0
-    _, info = env.reset(seed=5)
-    state = NavState(info["robot_pose"], np.zeros(2), np.zeros(2), env.ranges.copy(), info["goal"])
-    plain.reset(state)
-    shielded.reset(state)
-    steps = 0
-    for _ in range(40):
-        before = shielded.interventions
-        want, got = plain.act(state), shielded.act(state)
-        if shielded.interventions == before:
-            np.testing.assert_array_equal(got, want)
-        else:
-            assert not np.array_equal(got, want)
+
+    def same_history():
         # Both drive the shielded command, so both policies see the same history.
-        _, _, terminated, truncated, info = env.step(got.astype(np.float32))
         np.testing.assert_array_equal(plain.observations.observation(), shielded.observations.observation())
-        state = NavState(info["robot_pose"], env.wheels.copy(), np.zeros(2), env.ranges.copy(), info["goal"])
-        steps += 1
-        if terminated or truncated:
-            break
-    assert steps >= 5
+    driven, _ = drive_beside(env, plain, shielded, seed=5, steps=40, after_step=same_history)
+    assert driven >= 5
     with pytest.raises(ConfigError, match="safety shield is built for sac_astar"):
         SACController(policy, None, SafetyShield(ShieldConfig(), cfg.robot, shielded.shield.scan))
 
@@ -135,27 +150,10 @@ def test_dwa_behind_the_filter_sends_dwas_command_wherever_the_filter_lets_it_pa
     plain = make_controller("dwa_astar", cfg)
     shielded = make_controller("dwa_astar_shield", cfg, shield=shield)
     assert shielded.name == "dwa_astar_shield" and plain.interventions == 0
-    _, info = env.reset(seed=3)
-    state = NavState(info["robot_pose"], np.zeros(2), np.zeros(2), env.ranges.copy(), info["goal"], info["time"])
-    plain.reset(state)
-    shielded.reset(state)
-    changed = 0
-    for _ in range(60):
-        before = shielded.interventions
-        want, got = plain.act(state), shielded.act(state)
-        if shielded.interventions == before:
-            np.testing.assert_array_equal(got, want)
-        else:
-            changed += 1
-            assert not np.array_equal(got, want)
-        _, _, terminated, truncated, info = env.step(got.astype(np.float32))
-        state = NavState(info["robot_pose"], env.wheels.copy(), np.zeros(2), env.ranges.copy(), info["goal"],
-                         info["time"])
-        if terminated or truncated:
-            break
-    assert changed == shielded.interventions > 0  # people in the way: the filter did act
-    shielded.reset(state)
-    assert shielded.interventions == 0
+    _, changed = drive_beside(env, plain, shielded, seed=3, steps=60)
+    assert changed > 0  # people in the way: the filter did act
+    shielded.reset(NavState(np.zeros(3), np.zeros(2), np.zeros(2), env.ranges.copy(), np.zeros(2)))
+    assert shielded.interventions == 0  # a new episode counts afresh
 
 
 def test_test_sets_are_fixed_and_long_range_crosses_the_door():
