@@ -146,6 +146,7 @@ def test_the_deployment_presets_compose_into_the_benchmarked_options(preset, cla
     rest of the filter and the recovery at their defaults."""
     from hydra import compose, initialize_config_dir
 
+    from sacnav.cliargs import UsageError
     from sacnav.conf_store import register_configs
     from sacnav.evaluate import config_from_hydra
     from sacnav.navigation.evaluation import EvaluateConfig, deploy_preset
@@ -179,8 +180,10 @@ def test_the_deployment_presets_compose_into_the_benchmarked_options(preset, cla
     berth = deploy_preset(preset, ["shield.moving_margin=0.45", "recovery.patience=4"])
     assert berth.shield == dataclasses.replace(read.shield, moving_margin=0.45)
     assert berth.recovery.patience == 4.0 and berth.navigator == read.navigator
-    with pytest.raises(ConfigError, match=r"'shield.moving_margin' is not key=value"):
+    with pytest.raises(UsageError, match=r"'shield.moving_margin' is not of the form key=value"):
         deploy_preset(preset, ["shield.moving_margin"])
+    with pytest.raises(ConfigError, match=r"unknown option 'deploy.shield.berth'"):
+        deploy_preset(preset, ["shield.berth=0.4"])
     with pytest.raises(ConfigError, match=r"shield\.moving_margin"):
         deploy_preset(preset, ["shield.moving_margin=-1"])
 

@@ -22,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from sacnav.cliargs import parse_key_values
 from sacnav.config import ConfigError, EnvConfig, env_config_from_dict, from_dict
 from sacnav.envs.rollout import rollout
 from sacnav.navigation.controllers import CONTROLLERS, SAC_CONTROLLERS, Controller, make_controller
@@ -94,7 +95,8 @@ class EvaluateConfig:
 def deploy_preset(name: str, overrides: Sequence[str] = ()) -> EvaluateConfig:
     """The options of ``conf/deploy/<name>.yaml`` (e.g. ``hybrid``) over the defaults, as
     ``python -m sacnav.evaluate +deploy=<name>`` composes them, then ``overrides`` as
-    ``key.sub=value`` (e.g. ``shield.moving_horizon=4.0``; values read as YAML): for scripts
+    ``key.sub=value`` (e.g. ``shield.moving_horizon=4.0``, read by
+    :func:`sacnav.cliargs.parse_key_values`): for scripts
     that drive a controller the way the benchmark claims deploy it."""
     import yaml
 
@@ -104,22 +106,19 @@ def deploy_preset(name: str, overrides: Sequence[str] = ()) -> EvaluateConfig:
     if not path.is_file():
         known = sorted(p.stem for p in (CONF / "deploy").glob("*.yaml"))
         raise ConfigError(f"unknown deploy preset {name!r}; valid choices: {', '.join(known)}")
-    values = yaml.safe_load(path.read_text())
-    for item in overrides:
-        key, eq, text = item.partition("=")
-        if not eq or not key:
-            raise ConfigError(f"override {item!r} is not key=value (e.g. shield.horizon=2.0)")
-        *parents, leaf = key.split(".")
-        node = values
-        for part in parents:
-            node = node.setdefault(part, {})
-            if not isinstance(node, dict):
-                raise ConfigError(f"override {item!r}: {part!r} is not a group of options")
-        node[leaf] = yaml.safe_load(text)
+    values = _merged(yaml.safe_load(path.read_text()) or {}, parse_key_values(overrides))
     config = from_dict(EvaluateConfig, values, prefix="deploy.")
     for part in (config.navigator, config.dwa, config.pure_pursuit, config.shield, config.recovery):
         part.validate()  # not validate(): a preset names no checkpoint
     return config
+
+
+def _merged(base: dict, over: dict) -> dict:
+    """``base`` with the nested mapping ``over`` laid over it, group by group."""
+    out = dict(base)
+    for key, value in over.items():
+        out[key] = _merged(out[key], value) if isinstance(value, dict) and isinstance(out.get(key), dict) else value
+    return out
 
 
 # ---------------------------------------------------------------------- one episode

@@ -164,15 +164,26 @@ class SafetyShield:
     def _longest(self, pose: np.ndarray, candidates: np.ndarray, points: np.ndarray,
                  moving: list[MovingCluster], within: np.ndarray, berth: bool) -> np.ndarray:
         """Of the ``candidates`` in mask ``within`` (K,), those that keep clear for the most checked
-        poses, or if none does for one, the clearest: a boolean (K,)."""
-        clear = None
-        for steps in range(len(self.times) - 1, 0, -1):
+        poses (fewer than all: the caller found none for the whole horizon), or if none does for
+        one, the clearest: a boolean (K,)."""
+        def keeping(steps: int) -> tuple[np.ndarray, np.ndarray]:
             clear, start = self.clearances(pose, candidates, points, moving, steps, berth)
-            ok = self._keeps_clear(clear, start) & within
+            return self._keeps_clear(clear, start) & within, clear
+
+        # A command clear for k poses is clear for fewer (the clearance is a running minimum and
+        # the start does not change), so the most poses any keeps clear is found by bisection.
+        # Some keep clear for lo poses (0: trivially), none for more than hi.
+        lo, hi, best = 0, len(self.times) - 1, None
+        while lo < hi:
+            mid = (lo + hi + 1) // 2
+            ok, _ = keeping(mid)
             if ok.any():
-                return ok
-        if clear is None:  # a horizon of one checked pose: nothing shorter to try
-            clear, _ = self.clearances(pose, candidates, points, moving, berth=berth)
+                lo, best = mid, ok
+            else:
+                hi = mid - 1
+        if best is not None:
+            return best
+        _, clear = keeping(1)  # not even for one pose: the clearest over it
         return within & (clear >= clear[within].max() - 1e-9)
 
     def filter(self, state: NavState, wheels: np.ndarray, count: bool = True) -> np.ndarray:
