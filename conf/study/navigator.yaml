@@ -35,7 +35,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         restaurant_smooth, bench_restaurant_smooth_hybrid_via05, bench_restaurant_smooth_hybrid_sf_via05,
         restaurant_turn, bench_restaurant_turn_hybrid_via05, bench_restaurant_turn_hybrid_sf_via05,
         bench_restaurant_thesis_berth_via05, bench_restaurant_thesis_berth_sf_via05, bench_thesis_berth_via05,
-        bench_restaurant_thesis_hybrid_dwa_shield_via05, bench_restaurant_thesis_hybrid_dwa_shield_sf_via05]
+        bench_restaurant_thesis_hybrid_dwa_shield_via05, bench_restaurant_thesis_hybrid_dwa_shield_sf_via05,
+        bench_restaurant_thesis_berth_400, bench_restaurant_thesis_hybrid_400]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -722,3 +723,40 @@ claims:
     title: the turn-penalised restaurant policy in the hybrid, social-force people
     world: restaurant, social-force people, via-points 0.5 m apart, hybrid
     policies: restaurant_turn/nav_restaurant_turn
+  # A test set four times as large, drawn fresh (episodes from reset seed 4,000,000; validation
+  # is 3,000,000, the 100-episode test set 2,000,000), fixed before it ran: 100 episodes give
+  # +-0.04 per contrast, and validation and test disagreed by 0.04-0.05 for the settings chosen
+  # on validation. Both classic references run once on the same 400 episodes.
+  bench_restaurant_thesis_berth_400:
+    template: restaurant_hybrid_bench
+    thesis: the hybrid with the berth ahead of dwa_astar, and of DWA behind the same filter, in success and in pedestrian collisions
+    seeds: [0, 1, 2, 3, 4]
+    title: the thesis's restaurant policy in the hybrid with a 0.45 m berth, 400 fresh episodes, random-walk people
+    world: restaurant, random-walk people, via-points 0.5 m apart, hybrid, berth 0.45 m; 400 episodes from reset seed 4,000,000
+    policies: thesis:claim4/transfer_from_5hz
+    controller_overrides: [shield.predict_moving=true, shield.horizon=2.0, shield.moving_margin=0.45,
+                           recovery.patience=10.0, recovery.min_progress=0.5, recovery.handover=5.0]
+    references_from: ""
+    references: [dwa_astar, dwa_astar_shield]
+    overrides: [env=restaurant, episodes=400, seed=4000000, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
+    contrasts:
+      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar,
+         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
+      - {better: sac_astar_shield, worse: dwa_astar_shield, label: sac_astar_shield - dwa_astar_shield,
+         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
+  # +deploy=hybrid as shipped (no berth) on the same 400 episodes, against the same references.
+  bench_restaurant_thesis_hybrid_400:
+    template: restaurant_hybrid_bench
+    thesis: the hybrid ahead of dwa_astar, and of DWA behind the same filter, in success and in pedestrian collisions
+    seeds: [0, 1, 2, 3, 4]
+    title: the thesis's restaurant policy in the hybrid (+deploy=hybrid), 400 fresh episodes, random-walk people
+    world: restaurant, random-walk people, via-points 0.5 m apart, hybrid; 400 episodes from reset seed 4,000,000
+    policies: thesis:claim4/transfer_from_5hz
+    references_from: bench_restaurant_thesis_berth_400
+    references: []
+    overrides: [env=restaurant, episodes=400, seed=4000000, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
+    contrasts:
+      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar,
+         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
+      - {better: sac_astar_shield, worse: dwa_astar_shield, label: sac_astar_shield - dwa_astar_shield,
+         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
