@@ -7,7 +7,7 @@ import pytest
 
 from sacnav.config import RobotConfig
 from sacnav.sim.geometry import Shapes
-from sacnav.sim.kinematics import action_to_wheels, body_velocity, wheel_speeds
+from sacnav.sim.kinematics import action_to_wheels, body_velocity, wheel_speeds, wheels_to_action
 from sacnav.sim.physics import PhysicsWorld
 
 ROBOT = RobotConfig()
@@ -44,6 +44,18 @@ def test_coupled_and_decoupled_mappings():
     np.testing.assert_allclose(action_to_wheels([9.0, -9.0], "decoupled", 5.0), [5.0, -5.0])
     with pytest.raises(ValueError, match="decoupled, coupled"):
         action_to_wheels([0, 0], "tank", 5.0)
+
+
+@pytest.mark.parametrize("mode", ["coupled", "decoupled"])
+def test_wheels_to_action_inverts_the_mapping_within_the_limit(mode):
+    wheels = np.random.default_rng(1).uniform(-5, 5, (50, 2))
+    for w in wheels:
+        action = wheels_to_action(w, mode)
+        assert np.all(np.abs(action) <= 5.0)
+        np.testing.assert_allclose(action_to_wheels(action, mode, 5.0), w, atol=1e-12)
+    np.testing.assert_allclose(wheels_to_action([3.0, 1.0], "coupled"), [2.0, 1.0])
+    with pytest.raises(ValueError, match="decoupled, coupled"):
+        wheels_to_action([0, 0], "tank")
 
 
 def _free_world(x=5.0, y=5.0, heading=0.0, robot=ROBOT):

@@ -63,6 +63,8 @@ def test_thesis_defaults_and_experiment_rates():
     (["total_steps=-5"], "total_steps"),
     (["env.world=mars"], "valid choices"),
     (["agent.hidden=[]"], "agent.hidden"),
+    (["env=gym", "shield.enabled=true"], "sacnav worlds only"),
+    (["shield.enabled=true", "shield.horizon=0"], "shield.horizon"),
 ])
 def test_bad_config_fails_before_training(overrides, match):
     with pytest.raises(ConfigError, match=match):

@@ -36,7 +36,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         restaurant_turn, bench_restaurant_turn_hybrid_via05, bench_restaurant_turn_hybrid_sf_via05,
         bench_restaurant_thesis_berth_via05, bench_restaurant_thesis_berth_sf_via05, bench_thesis_berth_via05,
         bench_restaurant_thesis_hybrid_dwa_shield_via05, bench_restaurant_thesis_hybrid_dwa_shield_sf_via05,
-        bench_restaurant_thesis_berth_400, bench_restaurant_thesis_hybrid_400]
+        bench_restaurant_thesis_berth_400, bench_restaurant_thesis_hybrid_400,
+        restaurant_shielded, bench_restaurant_shielded_hybrid_via05, bench_restaurant_shielded_hybrid_sf_via05]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -723,6 +724,29 @@ claims:
     title: the turn-penalised restaurant policy in the hybrid, social-force people
     world: restaurant, social-force people, via-points 0.5 m apart, hybrid
     policies: restaurant_turn/nav_restaurant_turn
+  restaurant_shielded:
+    title: the restaurant transfer trained behind the deployed safety filter
+    thesis: >-
+      ours (train in the MDP the policy is deployed in: behind the filter, the contacts left to
+      learn from are those the filter cannot prevent, people walking into the robot)
+    world: restaurant, 5 Hz, behind the hybrid's filter (predicting people over 2 s)
+    budget: 56000
+    seeds: [0, 1, 2]
+    milestones: 4
+    arms: [thesis:claim4/transfer_from_5hz, nav_restaurant_shielded]
+    starts_from: {nav_restaurant_shielded: thesis:claim3/action_freq_5hz}
+    contrasts:
+      - {better: nav_restaurant_shielded, worse: thesis:claim4/transfer_from_5hz, label: behind the filter - alone}
+  bench_restaurant_shielded_hybrid_via05:
+    template: restaurant_hybrid_bench
+    title: the restaurant policy trained behind the filter, in the hybrid, random-walk people
+    world: restaurant, random-walk people, via-points 0.5 m apart, hybrid
+    policies: restaurant_shielded/nav_restaurant_shielded
+  bench_restaurant_shielded_hybrid_sf_via05:
+    template: restaurant_hybrid_bench_sf
+    title: the restaurant policy trained behind the filter, in the hybrid, social-force people
+    world: restaurant, social-force people, via-points 0.5 m apart, hybrid
+    policies: restaurant_shielded/nav_restaurant_shielded
   # A test set four times as large, drawn fresh (episodes from reset seed 4,000,000; validation
   # is 3,000,000, the 100-episode test set 2,000,000), fixed before it ran: 100 episodes give
   # +-0.04 per contrast, and validation and test disagreed by 0.04-0.05 for the settings chosen

@@ -54,3 +54,15 @@ def action_to_wheels(action: np.ndarray, mode: str, limit: float) -> np.ndarray:
     elif mode != "decoupled":
         raise ValueError(f"unknown action mode {mode!r}; valid choices: decoupled, coupled")
     return np.array([min(max(a0, -limit), limit), min(max(a1, -limit), limit)])
+
+
+def wheels_to_action(wheels: np.ndarray, mode: str) -> np.ndarray:
+    """The action that :func:`action_to_wheels` maps to ``wheels`` (left, right, rad/s, within the
+    limit): ``decoupled`` the wheels themselves, ``coupled`` A1 = (left + right) / 2,
+    A2 = (left - right) / 2."""
+    left, right = (float(w) for w in np.asarray(wheels, dtype=np.float64))
+    if mode == "coupled":
+        return np.array([0.5 * (left + right), 0.5 * (left - right)])
+    if mode != "decoupled":
+        raise ValueError(f"unknown action mode {mode!r}; valid choices: decoupled, coupled")
+    return np.array([left, right])

@@ -12,6 +12,7 @@ import torch
 
 from sacnav.agents.sac import SACConfig
 from sacnav.config import ConfigError, EnvConfig, env_config_from_dict, from_dict, plain_dict
+from sacnav.navigation.shield import ShieldConfig
 from sacnav.training.curriculum import CurriculumConfig
 
 
@@ -28,6 +29,22 @@ class HeldOutEvalConfig:
     # training env's task.goal_distance. Set it when training goals differ from the task that the
     # learning curve should measure (e.g. nav_goal_4m trains on 1-4 m, evaluates anywhere).
     goal_distance: list[float] | None = None
+
+
+@dataclass
+class TrainingShieldConfig(ShieldConfig):
+    """The safety filter in the training loop (``shield.*``; :mod:`sacnav.training.shielded_env`):
+    off unless ``enabled``; the other keys are the evaluation's ``shield.*``
+    (:class:`~sacnav.navigation.shield.ShieldConfig`), so a policy can be trained behind the filter
+    it is deployed behind. The held-out evaluation (eval.csv) measures the policy alone."""
+
+    enabled: bool = False
+
+    def validate(self) -> TrainingShieldConfig:
+        if not isinstance(self.enabled, bool):
+            raise ConfigError(f"shield.enabled must be true or false, got {self.enabled!r}")
+        super().validate()
+        return self
 
 
 @dataclass
@@ -70,6 +87,7 @@ class TrainConfig:
     eval: HeldOutEvalConfig = field(default_factory=HeldOutEvalConfig)
     logging: LoggingConfig = field(default_factory=LoggingConfig)
     curriculum: CurriculumConfig = field(default_factory=CurriculumConfig)  # off unless stages are given
+    shield: TrainingShieldConfig = field(default_factory=TrainingShieldConfig)  # off unless enabled
 
     def validate(self) -> TrainConfig:
         if self.total_steps < 1:
@@ -93,6 +111,7 @@ class TrainConfig:
             raise ConfigError(f"device must be 'cpu' or 'cuda[:N]', got {self.device!r}")
         if self.device.startswith("cuda") and not torch.cuda.is_available():
             raise ConfigError(f"device {self.device!r} asked for but CUDA is not available")
+        self.shield.validate()
         return self
 
 
@@ -120,6 +139,8 @@ def run_config_from_hydra(cfg: Any) -> RunConfig:
     else:
         env = env_config_from_dict(env_raw)
     train.curriculum.validate(env)
+    if train.shield.enabled and not isinstance(env, EnvConfig):
+        raise ConfigError("shield.enabled applies to the sacnav worlds only (the filter reads their lidar)")
     if train.eval.goal_distance is not None and not isinstance(env, EnvConfig):
         raise ConfigError("eval.goal_distance applies to the sacnav worlds only; leave it null for a Gymnasium env")
     unknown = set(raw) - TRAIN_KEYS - {"agent", "env"}

@@ -111,6 +111,10 @@ class Workspace:
         torch.manual_seed(tc.seed)
 
         self.env = make_env(config.env)
+        if tc.shield.enabled:
+            from sacnav.training.shielded_env import ShieldedEnv
+
+            self.env = ShieldedEnv(self.env, tc.shield)
         self.eval_env = make_env(evaluation_env_config(config.env, tc.eval.goal_distance))
         obs_space, act_space = self.env.observation_space, self.env.action_space
         assert isinstance(act_space, gym.spaces.Box) and obs_space.shape is not None  # checked by make_env
@@ -368,8 +372,11 @@ class Workspace:
         self.episode += 1
         row = self._episode_row(self._ep_return, self._ep_length, terminated, truncated, info)
         self.logger.train.write(row)
-        self.logger.scalars({"episode/return": row["return"], "episode/length": row["length"],
-                             "episode/success": row["success"], "episode/collision": row["collision"]}, self.step)
+        scalars = {"episode/return": row["return"], "episode/length": row["length"],
+                   "episode/success": row["success"], "episode/collision": row["collision"]}
+        if "shield_interventions" in info:  # shield.enabled: the share of steps the filter changed
+            scalars["episode/shield_share"] = info["shield_interventions"] / max(self._ep_length, 1)
+        self.logger.scalars(scalars, self.step)
         self._recent = ([*self._recent, row])[-20:]
         if self.curriculum is not None:
             rate = self.curriculum.record(bool(row["success"]))
