@@ -180,6 +180,26 @@ def test_references_from_a_claim_with_other_overrides_is_refused(tmp_path):
         load_study("navigator", conf=conf)
 
 
+def test_references_behind_another_filter_are_refused(tmp_path):
+    """dwa_astar_shield run behind a filter with a 0.45 m berth is not the reference of a hybrid
+    without one: reading it through references_from is refused, naming the claim."""
+    import shutil
+
+    conf = tmp_path / "conf"
+    shutil.copytree(CONF / "arm", conf / "arm")
+    (conf / "study").mkdir()
+    text = (CONF / "study" / "navigator.yaml").read_text()
+    old = ("policies: thesis:claim4/transfer_from_5hz\n    references_from: \"\"\n"
+           "    references: [dwa_astar, dwa_astar_shield]\n    overrides: [env=restaurant, episodes=400")
+    assert text.count(old) == 1  # bench_restaurant_thesis_hybrid_400, with references of its own
+    edited = text.replace(old, old.replace('references_from: ""', "references_from: bench_restaurant_thesis_berth_400")
+                          .replace("[dwa_astar, dwa_astar_shield]", "[]"))
+    (conf / "study" / "navigator.yaml").write_text(edited)
+    with pytest.raises(ConfigError, match=r"claims.bench_restaurant_thesis_hybrid_400 reads \['dwa_astar_shield'\] "
+                                          r"from references_from 'bench_restaurant_thesis_berth_400'"):
+        load_study("navigator", conf=conf)
+
+
 def test_claim_template_fills_keys_the_claim_leaves_out(tmp_path):
     """A bench claim takes its template's keys, its own win, and an unknown template is named."""
     import shutil

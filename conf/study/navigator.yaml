@@ -768,7 +768,8 @@ claims:
          metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
       - {better: sac_astar_shield, worse: dwa_astar_shield, label: sac_astar_shield - dwa_astar_shield,
          metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
-  # +deploy=hybrid as shipped (no berth) on the same 400 episodes, against the same references.
+  # +deploy=hybrid as shipped (no berth) on the same 400 episodes. Its references run again: DWA
+  # behind the same filter means one without the berth here (dwa_astar reruns to the same rows).
   bench_restaurant_thesis_hybrid_400:
     template: restaurant_hybrid_bench
     thesis: the hybrid ahead of dwa_astar, and of DWA behind the same filter, in success and in pedestrian collisions
@@ -776,8 +777,8 @@ claims:
     title: the thesis's restaurant policy in the hybrid (+deploy=hybrid), 400 fresh episodes, random-walk people
     world: restaurant, random-walk people, via-points 0.5 m apart, hybrid; 400 episodes from reset seed 4,000,000
     policies: thesis:claim4/transfer_from_5hz
-    references_from: bench_restaurant_thesis_berth_400
-    references: []
+    references_from: ""
+    references: [dwa_astar, dwa_astar_shield]
     overrides: [env=restaurant, episodes=400, seed=4000000, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
     contrasts:
       - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar,

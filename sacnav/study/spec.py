@@ -39,8 +39,10 @@ class Contrast:
     metrics: tuple[str, ...] = ("final", "mean")
 
 
-# Evaluation options read only by the SAC controllers: a claim may change them and still read the
-# references (DWA, pure pursuit) of another claim.
+# Evaluation options of the deployment (the filter, the recovery) rather than of the world: a
+# claim may change them and still read another claim's references, except that a reference
+# behind the filter (dwa_astar_shield) reads shield.* too, so that one must have run under the
+# same shield.* (checked below).
 CONTROLLER_ONLY_KEYS = ("shield.", "recovery.")
 
 
@@ -64,8 +66,9 @@ class Claim:
     references_from: str = ""  # or read another evaluation claim's references (same test sets)
     scenarios: list[str] = field(default_factory=lambda: ["standard"])  # test sets, each evaluated
     overrides: list[str] = field(default_factory=list)
-    # Options of this claim's own controllers only (shield.*, recovery.*): they leave the episodes
-    # and the policy-free references unchanged, so references_from still holds.
+    # Options of the deployment only (shield.*, recovery.*): they leave the episodes and the
+    # references without a filter unchanged, so references_from still holds (a filtered reference
+    # needs the same shield.*). They apply to this claim's references as well.
     controller_overrides: list[str] = field(default_factory=list)
     # The seeds this claim runs and judges (a subset of the study's; empty: all of them), for a
     # claim too costly for every seed, such as a long-budget curve.
@@ -218,6 +221,14 @@ def _check(study: Study, conf: Path, path: Path) -> None:
                     raise ConfigError(f"{path}: claims.{c.key}.overrides {c.overrides} differ from those of "
                                       f"references_from {c.references_from!r} ({other.overrides}); the references "
                                       f"must have run under the same overrides")
+                shield = sorted(o for o in c.controller_overrides if o.startswith("shield."))
+                behind = [r for r in other.references if r.endswith("_shield")]
+                if behind and shield != sorted(o for o in other.controller_overrides if o.startswith("shield.")):
+                    # Those references ran behind the other claim's filter: read beside another
+                    # filter they would not be the same controllers.
+                    raise ConfigError(f"{path}: claims.{c.key} reads {behind} from references_from "
+                                      f"{c.references_from!r}, which ran behind a filter set otherwise "
+                                      f"({shield} here); give it references of its own")
                 refs += other.references
             if not names <= set(c.controllers) | set(refs):
                 raise ConfigError(f"{path}: claims.{c.key} contrasts name controllers outside "
