@@ -1,0 +1,16 @@
+- controller=[sac_astar_shield]
+- env=restaurant
+- episodes=400
+- seed=4000000
+- navigator.via_spacing=0.5
+- navigator.reach_radius=0.25
+- shield.predict_moving=true
+- shield.horizon=2.0
+- recovery.patience=10.0
+- recovery.min_progress=0.5
+- recovery.handover=5.0
+- scenario=standard
+- out=/work/main/results/navigator/bench_restaurant_thesis_hybrid_400/seed2
+- figures=false
+- workers=1
+- checkpoint=/work/main/results/thesis/claim4/transfer_from_5hz/seed2/actor.npz
