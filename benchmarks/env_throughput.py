@@ -3,6 +3,9 @@
 Random actions from a seeded generator, episodes reset as they end (reset time included), the
 configurations interleaved round-robin so that machine noise hits them alike; medians over
 ``--repeats``. Run: ``python benchmarks/env_throughput.py`` (add ``--json FILE`` to save).
+``--shield`` also runs each world behind the training-time safety filter (``shield.enabled=true``
+with ``+deploy=hybrid``'s filter, as ``nav_restaurant_shielded`` trains), interleaved with the
+plain world, for what the filter costs per step.
 """
 
 from __future__ import annotations
@@ -47,6 +50,15 @@ def run_vector(vec, steps: int, rng: np.random.Generator) -> float:
     return (steps // n) * n / (time.perf_counter() - start)
 
 
+def make_world(world: str, control_hz: float, shielded: bool) -> gym.Env:
+    env = gym.make(ENV_IDS[world], control_hz=control_hz)
+    if shielded:
+        from sacnav.training import ShieldedEnv, TrainingShieldConfig
+
+        env = ShieldedEnv(env, TrainingShieldConfig(enabled=True, predict_moving=True, horizon=2.0))
+    return env
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=4000, help="control steps per measurement")
@@ -54,12 +66,14 @@ def main() -> None:
     parser.add_argument("--worlds", nargs="+", default=list(ENV_IDS))
     parser.add_argument("--rates", nargs="+", type=float, default=[5.0, 20.0])
     parser.add_argument("--vector-envs", type=int, default=4, help="sub-envs of the vector benchmark (0: skip)")
+    parser.add_argument("--shield", action="store_true", help="also each world behind the training shield")
     parser.add_argument("--json", help="write the results to this file")
     args = parser.parse_args()
 
     rng = np.random.default_rng(0)
-    configs = [(w, hz) for w in args.worlds for hz in args.rates]
-    envs = {c: gym.make(ENV_IDS[c[0]], control_hz=c[1]) for c in configs}
+    filters = (False, True) if args.shield else (False,)
+    configs = [(w, hz, f) for w in args.worlds for hz in args.rates for f in filters]
+    envs = {c: make_world(*c) for c in configs}
     for env in envs.values():  # warm-up
         run_single(env, 200, rng)
     samples: dict = {c: [] for c in configs}
@@ -75,14 +89,15 @@ def main() -> None:
                     "cpus": os.cpu_count()},
         "steps": args.steps, "repeats": args.repeats, "single": [], "vector": [],
     }
-    print(f"| world | control Hz | steps/s (median of {args.repeats}) | min | max | episodes |")
-    print("|---|---|---|---|---|---|")
+    print(f"| world | control Hz | filter | steps/s (median of {args.repeats}) | min | max | episodes |")
+    print("|---|---|---|---|---|---|---|")
     for c in configs:
         s = samples[c]
         med = statistics.median(s)
-        results["single"].append({"world": c[0], "control_hz": c[1], "median_sps": med, "samples": s,
-                                  "episodes": resets[c]})
-        print(f"| {c[0]} | {c[1]:g} | {med:,.0f} | {min(s):,.0f} | {max(s):,.0f} | {resets[c]} |")
+        results["single"].append({"world": c[0], "control_hz": c[1], "shield": c[2], "median_sps": med,
+                                  "samples": s, "episodes": resets[c]})
+        print(f"| {c[0]} | {c[1]:g} | {'yes' if c[2] else 'no'} | {med:,.0f} | {min(s):,.0f} | {max(s):,.0f} | "
+              f"{resets[c]} |")
 
     if args.vector_envs:
         n = args.vector_envs
