@@ -312,6 +312,23 @@ def test_parallel_workers_give_the_same_episodes(checkpoint, tmp_path):
     assert one == two
 
 
+def test_only_runs_those_episodes_of_the_same_test_set(checkpoint, tmp_path):
+    """``only`` re-runs chosen episodes of a test set: each row is the one the full set gives
+    (the same episode index, seed, start and goal), long range included."""
+    env = {"world": "two_rooms", "task": {"max_episode_steps": 40}}
+    def run(**kw):
+        config = EvaluateConfig(controller=["sac_astar", "dwa_astar"], scenario="long_range", episodes=4,
+                                checkpoint=str(checkpoint), figures=False, **kw)
+        return {(r.controller, r.episode): r.row() for r in evaluate(config, env, progress=False)["records"]}
+    full = run(out=str(tmp_path / "full"))
+    part = run(out=str(tmp_path / "part"), only=[3, 1])
+    assert sorted(part) == [("dwa_astar", 1), ("dwa_astar", 3), ("sac_astar", 1), ("sac_astar", 3)]
+    assert all(part[key] == full[key] for key in part)
+    for only in ([4], [], [1, 1], [-1]):
+        with pytest.raises(ConfigError, match=r"only must list distinct episode indices in \[0, 3\]"):
+            EvaluateConfig(controller=["dwa_astar"], episodes=4, only=only).validate()
+
+
 def test_evaluation_env_uses_wheel_speed_actions():
     from sacnav.navigation.evaluation import evaluation_env_config
 

@@ -23,6 +23,7 @@ from sacnav.study.stats import (
     verdict,
     welch_difference,
 )
+from sacnav.study.verify import episodes_to_check, row_differences
 
 # ---------------------------------------------------------------------- verdicts
 
@@ -460,6 +461,25 @@ def test_bad_command_line_exits_2(capsys):
     assert exit_info.value.code == 2
     assert capsys.readouterr().err.strip() == ("sacnav.study: error: unknown claims 9; valid: claim3, claim4, claim5, "
                                                "claim1, claim2, claim1_extended")
+    with pytest.raises(SystemExit) as exit_info:
+        study_main(["thesis", "--verify", "-1"])
+    assert exit_info.value.code == 2
+    assert "--verify takes the number of first episodes to re-run (>= 0), got -1" in capsys.readouterr().err
+
+
+def test_verify_compares_outcome_and_steps_exactly_and_numbers_to_1e6():
+    old = {"controller": "sac_astar", "episode": "3", "outcome": "timeout", "steps": "800", "time": "160.0",
+           "path_length": "28.23334478854295", "min_pedestrian_distance": "inf", "spl": "0.0"}
+    assert row_differences(old, dict(old)) == []
+    near = dict(old, path_length="28.233344788543", spl="1e-12")  # within 1e-6 relative (spl: absolute 1e-9)
+    assert row_differences(old, near) == []
+    new = dict(old, outcome="success", steps="270", path_length="10.04", min_pedestrian_distance="1.5")
+    assert row_differences(old, new) == ["outcome timeout -> success", "steps 800 -> 270",
+                                         "path_length 28.23334478854295 -> 10.04", "min_pedestrian_distance inf -> 1.5"]
+    assert row_differences(old, {k: v for k, v in old.items() if k != "spl"}) == []  # an older file's columns
+    rows = {("sac", k): {"outcome": "success"} for k in range(6)} | {("dwa_astar", 4): {"outcome": "collision_static"}}
+    assert episodes_to_check(rows, 2) == [0, 1, 4]
+    assert episodes_to_check(rows, 0) == [4]
 
 
 # ---------------------------------------------------------------------- the report
@@ -571,9 +591,10 @@ def test_evaluation_contrasts_read_collisions_as_lower_is_better(tmp_path):
     assert "Pending, no verdict yet: `planner_in_loop`, " in text
 
 
-def test_miniature_study_end_to_end(tmp_path):
+def test_miniature_study_end_to_end(tmp_path, capsys):
     """The smoke study through the joblib launcher: train 2 arms x 2 seeds, continue from another
-    arm's weights, evaluate each seed's policy, write the report; a second call runs nothing."""
+    arm's weights, evaluate each seed's policy, write the report; a second call runs nothing;
+    ``--verify`` finds the committed rows reproduced, and names a row that was edited."""
     results, report = tmp_path / "results", tmp_path / "report.md"
     args = ["smoke", "--results", str(results), "--report", str(report), "--jobs", "2"]
     assert study_main(args) == 0
@@ -594,6 +615,23 @@ def test_miniature_study_end_to_end(tmp_path):
     mtimes = {p: p.stat().st_mtime_ns for p in results.rglob("eval.csv")}
     assert study_main(args) == 0
     assert {p: p.stat().st_mtime_ns for p in results.rglob("eval.csv")} == mtimes
+
+    capsys.readouterr()
+    verify = ["smoke", "--results", str(results), "--claims", "claim3", "--verify", "2"]
+    assert study_main(verify) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert [line.split(":")[0] for line in lines] == ["claim3/seed0 standard", "claim3/seed1 standard"]
+    assert all(line.endswith("every row reproduces") for line in lines)
+    path = results / "smoke" / "claim3" / "seed1" / "episodes.csv"
+    rows = list(csv.DictReader(path.open()))
+    edited = next(r for r in rows if r["controller"] == "sac_astar" and r["episode"] == "0")
+    edited["path_length"] = str(float(edited["path_length"]) + 0.01)
+    _write_csv(path, rows)
+    assert study_main(verify) == 1
+    out = capsys.readouterr().out
+    assert "claim3/seed0 standard: 2 episode(s) re-run" in out and "claim3/seed1 standard: 2 episode(s) re-run" in out
+    assert f"episode 0, sac_astar: path_length {edited['path_length']} -> " in out
+    assert out.count("row(s) differ") == 1
 
 
 def test_submitit_local_launcher_runs_the_same_jobs(tmp_path):

@@ -59,6 +59,10 @@ class EvaluateConfig:
     figures: bool = True
     figure_episodes: int = 2  # trajectory figures for the first this many episodes
     workers: int = 1  # processes running episodes side by side (results do not depend on it)
+    # Run only these episodes of the test set (indices 0 .. episodes - 1), each as in the full
+    # set: to re-check recorded rows (``python -m sacnav.study <study> --verify``). The summary
+    # is then over these episodes alone.
+    only: list[int] | None = None
     navigator: NavigatorConfig = field(default_factory=NavigatorConfig)
     dwa: DWAConfig = field(default_factory=DWAConfig)
     pure_pursuit: PurePursuitConfig = field(default_factory=PurePursuitConfig)
@@ -78,6 +82,11 @@ class EvaluateConfig:
             raise ConfigError(f"episodes must be >= 1, got {self.episodes!r}")
         if self.workers < 1:
             raise ConfigError(f"workers must be >= 1, got {self.workers!r}")
+        if self.only is not None:
+            bad = [k for k in self.only if not 0 <= k < self.episodes]
+            if bad or not self.only or len(set(self.only)) != len(self.only):
+                raise ConfigError(f"only must list distinct episode indices in [0, {self.episodes - 1}] "
+                                  f"(episodes={self.episodes}), got {self.only!r}")
         if self.scenario not in SCENARIOS:
             raise ConfigError(f"unknown scenario {self.scenario!r}; valid choices: {', '.join(SCENARIOS)}")
         needs_policy = [c for c in self.controller if c in SAC_CONTROLLERS]
@@ -226,6 +235,8 @@ def evaluate(config: EvaluateConfig, env_raw: dict[str, Any], progress: bool = T
     env_config = evaluation_env_config(env_raw, policy)
     env = SkidSteerNavEnv(config=env_config)
     specs = make_test_set(env, config.scenario, config.episodes, config.seed, config.min_distance)
+    if config.only is not None:
+        specs = [specs[k] for k in sorted(config.only)]
     refs = []
     for spec in specs:
         env.reset(seed=spec.seed, options=spec.options or None)
@@ -264,8 +275,9 @@ def evaluate(config: EvaluateConfig, env_raw: dict[str, Any], progress: bool = T
             assert env.layout is not None  # set by reset()
             plot_trajectories(env.layout, {n: {"trajectory": rs[k].trajectory, "via_points": rs[k].via_points,
                                                "outcome": rs[k].record.outcome} for n, rs in runs.items()},
-                              fig_dir / f"trajectories_{tag}_ep{k}.png",
-                              f"{env_config.world}, {config.scenario}, episode {k} (seed {specs[k].seed})")
+                              fig_dir / f"trajectories_{tag}_ep{specs[k].index}.png",
+                              f"{env_config.world}, {config.scenario}, episode {specs[k].index} "
+                              f"(seed {specs[k].seed})")
         plot_summary(summary, fig_dir / f"summary_{tag}.png",
                      f"{env_config.world}, {config.scenario}, {len(specs)} episodes (95 % intervals)")
     return {"records": records, "summary": summary, "runs": runs}

@@ -4,12 +4,15 @@
     python -m sacnav.study thesis --claims 3,4 --seeds 0-2
     python -m sacnav.study thesis --dry-run            # what would run, with the estimated time
     python -m sacnav.study thesis --report-only        # docs/reproduction.md from results/ alone
+    python -m sacnav.study navigator --claims bench_thesis_hybrid_via05 --verify   # rows still this code's?
     python -m sacnav.study thesis --launcher submitit_slurm -- hydra.launcher.partition=gpu
 
 Complete runs are skipped and never redone, so the study can be carried forward over several
 sittings and machines; partial ones continue from their last checkpoint. Extra arguments after
-``--`` go to every Hydra multirun (e.g. launcher options). Exit codes: 0 done, 2 bad input,
-1 a run failed.
+``--`` go to every Hydra multirun (e.g. launcher options). ``--verify`` runs nothing new: it
+re-runs some episodes of each complete evaluation and says whether the committed rows are still
+what this code gives (:mod:`sacnav.study.verify`). Exit codes: 0 done, 2 bad input, 1 a run failed
+(or, with ``--verify``, a row differs).
 """
 
 from __future__ import annotations
@@ -102,6 +105,25 @@ def run(results: Path, study: Study, claims: list[str], seeds: list[int], launch
     return 0
 
 
+def verify(results: Path, study: Study, claims: list[str], seeds: list[int], first: int, jobs: int) -> int:
+    """Print each evaluation's verification; 1 if any committed row is not what this code gives."""
+    from sacnav.study.verify import verify_claim
+
+    log = results / study.name / "verify.log"
+    differ = 0
+    for key in claims:
+        claim = study.claims[key]
+        if claim.kind != "evaluate":
+            continue
+        for check in verify_claim(results, study, claim, _claim_seeds(claim, seeds), first, jobs, log):
+            print(check.line(), flush=True)
+            differ += bool(check.differences)
+    if differ:
+        print(f"{differ} evaluation(s) differ from this code; delete their folders and run their claims again",
+              file=sys.stderr)
+    return int(differ > 0)
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     extra: list[str] = []
@@ -121,10 +143,15 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--threads", type=int, default=1, help="torch threads per run (default 1)")
     parser.add_argument("--dry-run", action="store_true", help="list what would run, with the estimated time")
     parser.add_argument("--report-only", action="store_true", help="only rebuild the report from results")
+    parser.add_argument("--verify", type=int, nargs="?", const=3, metavar="FIRST",
+                        help="re-run each complete evaluation's failed episodes and its first FIRST (default 3) "
+                             "and compare with the committed rows; runs and writes nothing else")
     args = parser.parse_args(argv)
     try:
         if args.jobs < 1 or args.threads < 1:
             raise ConfigError(f"--jobs and --threads must be >= 1, got {args.jobs} and {args.threads}")
+        if args.verify is not None and args.verify < 0:
+            raise ConfigError(f"--verify takes the number of first episodes to re-run (>= 0), got {args.verify}")
         study = load_study(args.study)
         order = [k for k in study.order] + [k for k in study.claims if k not in study.order]
         claims = parse_selection(args.claims, order, "claims")
@@ -134,6 +161,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.dry_run:
         print("\n".join(plan(args.results, study, claims, seeds, args.jobs)))
         return 0
+    if args.verify is not None:
+        return verify(args.results, study, claims, seeds, args.verify, args.jobs)
     code = 0
     if not args.report_only:
         code = run(args.results, study, claims, seeds, args.launcher, args.jobs, args.threads, extra)

@@ -55,9 +55,13 @@ def evaluation_status(results: Path, study: Study, claim: Claim, seeds: list[int
     return out
 
 
-def evaluate_command(claim: Claim, status: EvaluationStatus, scenario: str, workers: int) -> list[str]:
+def evaluate_command(claim: Claim, status: EvaluationStatus, scenario: str, workers: int,
+                     out: Path | None = None) -> list[str]:
+    """The ``sacnav.evaluate`` command of one scenario, writing into ``out`` (default: the
+    status's own folder)."""
+    out = status.path if out is None else out
     cmd = [sys.executable, "-m", "sacnav.evaluate", f"controller=[{','.join(status.controllers)}]",
-           *claim.overrides, *claim.controller_overrides, f"scenario={scenario}", f"out={status.path.resolve()}",
+           *claim.overrides, *claim.controller_overrides, f"scenario={scenario}", f"out={out.resolve()}",
            "figures=false", f"workers={workers}"]
     if status.policy is not None:
         cmd.append(f"checkpoint={status.policy.resolve()}")
