@@ -548,10 +548,10 @@ def test_report_from_fixture_results(tmp_path):
 # ---------------------------------------------------------------------- end to end
 
 
-def _summary(controller: str, scenario: str, **rates: float) -> dict:
+def _summary(controller: str, scenario: str, commit: str = "", **rates: float) -> dict:
     return {"controller": controller, "world": "restaurant", "scenario": scenario,
             "metrics": {k: {"value": v, "low": max(v - 0.05, 0.0), "high": min(v + 0.05, 1.0), "n": 100}
-                        for k, v in rates.items()}}
+                        for k, v in rates.items()}, "code": {"commit": commit, "dirty": False}}
 
 
 def test_evaluation_contrasts_read_collisions_as_lower_is_better(tmp_path):
@@ -562,16 +562,16 @@ def test_evaluation_contrasts_read_collisions_as_lower_is_better(tmp_path):
     base = tmp_path / "navigator" / claim.key
     (base / "references").mkdir(parents=True)
     (base / "references" / "summary.json").write_text(json.dumps([
-        _summary("dwa_astar", "standard", success_rate=0.70, collision_rate=0.25, collision_pedestrian_rate=0.20,
-                 min_pedestrian_distance=0.4),
-        _summary("pure_pursuit_astar", "standard", success_rate=0.6, collision_rate=0.3, collision_pedestrian_rate=0.3,
-                 min_pedestrian_distance=0.3)]))
+        _summary("dwa_astar", "standard", "a" * 40, success_rate=0.70, collision_rate=0.25,
+                 collision_pedestrian_rate=0.20, min_pedestrian_distance=0.4),
+        _summary("pure_pursuit_astar", "standard", "a" * 40, success_rate=0.6, collision_rate=0.3,
+                 collision_pedestrian_rate=0.3, min_pedestrian_distance=0.3)]))
     for seed, (success, ped) in enumerate([(0.75, 0.10), (0.62, 0.08), (0.71, 0.12)]):
         (base / f"seed{seed}").mkdir()
         (base / f"seed{seed}" / "summary.json").write_text(json.dumps([
-            _summary("sac", "standard", success_rate=0.5, collision_rate=0.4, collision_pedestrian_rate=0.3,
-                     min_pedestrian_distance=0.2),
-            _summary("sac_astar", "standard", success_rate=success, collision_rate=ped + 0.05,
+            _summary("sac", "standard", "bc"[seed // 2] * 40, success_rate=0.5, collision_rate=0.4,
+                     collision_pedestrian_rate=0.3, min_pedestrian_distance=0.2),
+            _summary("sac_astar", "standard", "bc"[seed // 2] * 40, success_rate=success, collision_rate=ped + 0.05,
                      collision_pedestrian_rate=ped, min_pedestrian_distance=0.5)]))
     result = collect(tmp_path, study)[claim.key]
     rows = {r.metric: r for r in result.rows}
@@ -589,6 +589,9 @@ def test_evaluation_contrasts_read_collisions_as_lower_is_better(tmp_path):
             "sac_astar - dwa_astar | standard | -0.01 [") in text
     assert "**inconclusive** | -0.10 [" in text
     assert "Pending, no verdict yet: `planner_in_loop`, " in text
+    # Which code wrote each folder, so a stale one can be found (--verify).
+    assert ("Evaluated by the code at commits aaaaaaa (references); bbbbbbb (seed0, seed1); ccccccc (seed2). "
+            "`python -m sacnav.study navigator --claims bench_restaurant_thesis --verify`") in text
 
 
 def test_miniature_study_end_to_end(tmp_path, capsys):

@@ -4,7 +4,8 @@ Writes ``docs/reproduction.md`` (a summary table, then per claim: the thesis's s
 curves with 95 % bands over seeds against env steps, training episodes and simulated seconds, the
 final metrics per arm, every contrast with its interval and verdict, the budget and the command)
 and its figures beside it in ``docs/reproduction/``. Claims whose runs are not all there are listed
-as pending with what is missing; their verdicts are not computed.
+as pending with what is missing; their verdicts are not computed. Evaluation claims name the code
+commit that wrote each of their folders (``--verify`` checks them against today's code).
 """
 
 from __future__ import annotations
@@ -59,6 +60,7 @@ class ClaimResult:
     pending: list[str] = field(default_factory=list)
     evaluations: dict[int, dict] = field(default_factory=dict)  # seed -> {"summary": ..., "pairs": ...}
     references: dict = field(default_factory=dict)
+    commits: dict[str, set[str]] = field(default_factory=dict)  # evaluation folder -> short commits that wrote it
 
 
 def _control_hz(run: Path) -> float:
@@ -129,7 +131,11 @@ def collect_evaluation(results: Path, study: Study, claim: Claim) -> ClaimResult
     def summaries(path: Path) -> dict[tuple[str, str], dict]:
         if not (path / "summary.json").exists():
             return {}
-        return {(e["controller"], e["scenario"]): e["metrics"] for e in json.loads((path / "summary.json").read_text())}
+        entries = json.loads((path / "summary.json").read_text())
+        commits = {e.get("code", {}).get("commit", "")[:7] for e in entries if e["scenario"] in claim.scenarios}
+        if commits - {""}:
+            out.commits[path.relative_to(results).as_posix()] = commits - {""}
+        return {(e["controller"], e["scenario"]): e["metrics"] for e in entries}
 
     ref_dir = results / study.name / (claim.references_from or claim.key) / "references"
     refs, ref_eps = summaries(ref_dir), _episodes(ref_dir)
@@ -275,6 +281,19 @@ def _evaluation_table(result: ClaimResult) -> list[str]:
     return lines
 
 
+def _provenance(commits: dict[str, set[str]], study: str, claim: str) -> str:
+    """Which code wrote each evaluation folder, and how to check it against today's."""
+    by_commit: dict[str, list[str]] = {}
+    for folder, cs in sorted(commits.items()):
+        _, owner, name = folder.split("/", 2)
+        by_commit.setdefault(" and ".join(sorted(cs)), []).append(name if owner == claim else f"{owner}/{name}")
+    parts = [f"{c} ({', '.join(folders)})" for c, folders in sorted(by_commit.items())]
+    return (f"Evaluated by the code at commit{'s' if len(parts) > 1 else ''} {'; '.join(parts)}. "
+            f"`python -m sacnav.study {study} --claims {claim} --verify` re-runs the failed episodes of this "
+            "claim's own folders with today's code and names any row that differs (another claim's references: "
+            "verify that claim).")
+
+
 def _when(r: Reach | None) -> str:
     if r is None:
         return "not by its budget"
@@ -390,6 +409,8 @@ def render(results: Path, study: Study, figures: Path, report: Path) -> str:
             lines += ["", *_arm_table(r)]
         else:
             lines += ["", *_evaluation_table(r)]
+            if r.commits:
+                lines += ["", _provenance(r.commits, study.name, key)]
         lines += ["", "| contrast | metric | difference [95 % CI] | interval | verdict | note |",
                   "|---|---|---|---|---|---|"]
         for row in r.rows:
