@@ -635,6 +635,12 @@ def test_miniature_study_end_to_end(tmp_path, capsys):
     assert "claim3/seed0 standard: 2 episode(s) re-run" in out and "claim3/seed1 standard: 2 episode(s) re-run" in out
     assert f"episode 0, sac_astar: path_length {edited['path_length']} -> " in out
     assert out.count("row(s) differ") == 1
+    # Episodes that all succeeded and no first ones: nothing to re-run, said so, not a failure.
+    for seed in (0, 1):
+        path = results / "smoke" / "claim3" / f"seed{seed}" / "episodes.csv"
+        _write_csv(path, [dict(r, outcome="success") for r in csv.DictReader(path.open())])
+    assert study_main(verify[:-1] + ["0"]) == 0
+    assert capsys.readouterr().out.count("every episode succeeded, none chosen (--verify N re-runs the first N)") == 2
 
 
 def test_submitit_local_launcher_runs_the_same_jobs(tmp_path):

@@ -42,6 +42,8 @@ class Verification:
     def line(self) -> str:
         where = f" (recorded at {self.recorded_at})" if self.recorded_at else ""
         head = f"{self.label} {self.scenario}: {len(self.episodes)} episode(s) re-run{where}"
+        if not self.episodes:
+            return f"{head}: every episode succeeded, none chosen (--verify N re-runs the first N)"
         if not self.differences:
             return f"{head}: every row reproduces"
         return f"{head}: {len(self.differences)} row(s) differ\n" + "\n".join(f"    {d}" for d in self.differences)
@@ -99,6 +101,9 @@ def verify_status(claim: Claim, status: EvaluationStatus, first: int, workers: i
         rows = read_rows(status.path / "episodes.csv", scenario)
         episodes = episodes_to_check(rows, first)
         check = Verification(status.label, scenario, episodes, _recorded_at(status.path, scenario))
+        if not episodes:  # every episode a success and first = 0: nothing chosen to re-run
+            out.append(check)
+            continue
         with tempfile.TemporaryDirectory(prefix="sacnav-verify-") as scratch:
             cmd = evaluate_command(claim, status, scenario, workers, out=Path(scratch))
             cmd.append(f"only=[{','.join(map(str, episodes))}]")
