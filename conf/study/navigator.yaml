@@ -545,6 +545,11 @@ claims:
     seeds: [0, 1, 2, 3, 4]
     title: the thesis's restaurant policy behind a safety filter that predicts people's motion, random-walk people
     world: restaurant, random-walk people, via-points 0.5 m apart, safety filter predicting people
+    note: >-
+      Stale: these rows were written before the review of commit 0581791 changed the filter. On
+      2026-12-18, `--verify 0` re-ran seed 0's 29 failed episodes with commit 9602ae0, and 27 rows
+      differ (5 pedestrian collisions became successes). A re-run (delete the seed folders, run the
+      claim) is pending.
     policies: thesis:claim4/transfer_from_5hz
     controllers: [sac_astar_shield]
     controller_overrides: [shield.predict_moving=true, shield.horizon=2.0]
@@ -559,6 +564,10 @@ claims:
     seeds: [0, 1, 2, 3, 4]
     title: the thesis's restaurant policy behind a safety filter that predicts people's motion, social-force people
     world: restaurant, social-force people, via-points 0.5 m apart, safety filter predicting people
+    note: >-
+      Probably stale: these rows were written before the review of commit 0581791 changed the
+      filter, and the random-walk claim's rows from the same code do not reproduce. The claim is
+      not verified yet (`--verify 3`). A re-run is pending.
     policies: thesis:claim4/transfer_from_5hz
     controllers: [sac_astar_shield]
     controller_overrides: [shield.predict_moving=true, shield.horizon=2.0]
