@@ -119,8 +119,8 @@ def verify(results: Path, study: Study, claims: list[str], seeds: list[int], fir
             print(check.line(), flush=True)
             differ += bool(check.differences)
     if differ:
-        print(f"{differ} evaluation(s) differ from this code; delete their folders and run their claims again",
-              file=sys.stderr)
+        print(f"{differ} evaluation(s) differ from this code or could not be re-run (see above); delete the "
+              "folders that differ and run their claims again", file=sys.stderr)
     return int(differ > 0)
 
 
