@@ -639,7 +639,7 @@ def test_miniature_study_end_to_end(tmp_path, capsys):
     for seed in (0, 1):
         path = results / "smoke" / "claim3" / f"seed{seed}" / "episodes.csv"
         _write_csv(path, [dict(r, outcome="success") for r in csv.DictReader(path.open())])
-    assert study_main(verify[:-1] + ["0"]) == 0
+    assert study_main([*verify[:-1], "0"]) == 0
     assert capsys.readouterr().out.count("every episode succeeded, none chosen (--verify N re-runs the first N)") == 2
 
 
