@@ -546,10 +546,9 @@ claims:
     title: the thesis's restaurant policy behind a safety filter that predicts people's motion, random-walk people
     world: restaurant, random-walk people, via-points 0.5 m apart, safety filter predicting people
     note: >-
-      Stale: these rows were written before the review of commit 0581791 changed the filter. On
-      2026-12-18, `--verify 0` re-ran seed 0's 29 failed episodes with commit 9602ae0, and 27 rows
-      differ (5 pedestrian collisions became successes). A re-run (delete the seed folders, run the
-      claim) is pending.
+      Re-run on 2026-12-18 with commit 71c1daa: the first rows, written before the review of
+      commit 0581791 changed the filter, were stale (`--verify 0` on seed 0: 27 of 29 failed
+      episodes differed, 5 pedestrian collisions became successes). docs/benchmarks.md gives both.
     policies: thesis:claim4/transfer_from_5hz
     controllers: [sac_astar_shield]
     controller_overrides: [shield.predict_moving=true, shield.horizon=2.0]
@@ -565,9 +564,8 @@ claims:
     title: the thesis's restaurant policy behind a safety filter that predicts people's motion, social-force people
     world: restaurant, social-force people, via-points 0.5 m apart, safety filter predicting people
     note: >-
-      Probably stale: these rows were written before the review of commit 0581791 changed the
-      filter, and the random-walk claim's rows from the same code do not reproduce. The claim is
-      not verified yet (`--verify 3`). A re-run is pending.
+      Re-run on 2026-12-18 with commit ec626ac, as the random-walk claim was (its first rows,
+      written before commit 0581791, were stale); success moved by at most 0.02 per policy.
     policies: thesis:claim4/transfer_from_5hz
     controllers: [sac_astar_shield]
     controller_overrides: [shield.predict_moving=true, shield.horizon=2.0]

@@ -9,6 +9,7 @@ out: /work/main/results/navigator/bench_restaurant_thesis_predict_sf_via05/seed4
 figures: false
 figure_episodes: 2
 workers: 1
+only: null
 navigator:
   resolution: 0.05
   map_size:
@@ -63,11 +64,16 @@ shield:
   footprint: rectangle
   wheel_samples: 11
   predict_moving: true
+  moving_horizon: null
+  moving_margin: null
   tracking:
     gap: 0.15
     max_width: 0.6
     min_speed: 0.1
     max_speed: 2.0
+    min_points: 3
+    confirm: 1
+    agree: 0.3
 recovery:
   patience: 0.0
   min_progress: 0.5
@@ -100,14 +106,17 @@ env:
     lidar: true
     frame_stack: 4
     scale: false
+    motion: false
   action:
     mode: coupled
+    headroom: 1.0
   reward:
     mode: eq4_8
     distance_weight: 1.0
     terminal_reward: 10000.0
     action_weight: 1.0
     smoothness_weight: 1.0
+    turn_weight: 0.0
     collision_weight: 1.0
     front_back_a: 5.0
     front_back_b: 4.0
