@@ -3,13 +3,14 @@ controller:
 - sac_astar
 episodes: 100
 seed: 2000000
-scenario: long_range
+scenario: same_room
 min_distance: 8.0
 checkpoint: /work/main/results/navigator/headroom/nav_headroom/seed0/actor.npz
 out: /work/main/results/navigator/bench_headroom_via05/seed0
 figures: false
 figure_episodes: 2
-workers: 1
+workers: 2
+only: null
 navigator:
   resolution: 0.05
   map_size:

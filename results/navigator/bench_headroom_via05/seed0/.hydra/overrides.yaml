@@ -3,8 +3,8 @@
 - episodes=100
 - navigator.via_spacing=0.5
 - navigator.reach_radius=0.25
-- scenario=long_range
+- scenario=same_room
 - out=/work/main/results/navigator/bench_headroom_via05/seed0
 - figures=false
-- workers=1
+- workers=2
 - checkpoint=/work/main/results/navigator/headroom/nav_headroom/seed0/actor.npz
