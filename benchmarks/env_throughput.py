@@ -53,9 +53,14 @@ def run_vector(vec, steps: int, rng: np.random.Generator) -> float:
 def make_world(world: str, control_hz: float, shielded: bool) -> gym.Env:
     env = gym.make(ENV_IDS[world], control_hz=control_hz)
     if shielded:
+        import dataclasses
+
+        from sacnav.navigation.evaluation import deploy_preset
         from sacnav.training import ShieldedEnv, TrainingShieldConfig
 
-        env = ShieldedEnv(env, TrainingShieldConfig(enabled=True, predict_moving=True, horizon=2.0))
+        hybrid = deploy_preset("hybrid").shield  # the filter the hybrid deploys, read from its preset
+        keys = {f.name: getattr(hybrid, f.name) for f in dataclasses.fields(hybrid)}
+        env = ShieldedEnv(env, TrainingShieldConfig(enabled=True, **keys))
     return env
 
 

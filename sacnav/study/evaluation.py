@@ -28,6 +28,17 @@ class EvaluationStatus:
     state: str  # "complete", "missing", "blocked" (its policy is not trained yet)
 
 
+def recorded_commits(path: Path, scenarios: list[str]) -> set[str]:
+    """The short commits that wrote the ``summary.json`` entries of ``scenarios`` in ``path``
+    (empty where none is recorded)."""
+    summary = path / "summary.json"
+    if not summary.exists():
+        return set()
+    commits = {e.get("code", {}).get("commit", "")[:7] for e in json.loads(summary.read_text())
+               if e.get("scenario") in scenarios}
+    return commits - {""}
+
+
 def _done_scenarios(path: Path, controllers: list[str]) -> set[str]:
     summary = path / "summary.json"
     if not summary.exists():

@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 from omegaconf import OmegaConf
 
+from sacnav.study.evaluation import recorded_commits
 from sacnav.study.runs import run_status
 from sacnav.study.spec import EVAL_METRICS, Claim, Contrast, Study
 from sacnav.study.stats import (
@@ -131,11 +132,10 @@ def collect_evaluation(results: Path, study: Study, claim: Claim) -> ClaimResult
     def summaries(path: Path) -> dict[tuple[str, str], dict]:
         if not (path / "summary.json").exists():
             return {}
-        entries = json.loads((path / "summary.json").read_text())
-        commits = {e.get("code", {}).get("commit", "")[:7] for e in entries if e["scenario"] in claim.scenarios}
-        if commits - {""}:
-            out.commits[path.relative_to(results).as_posix()] = commits - {""}
-        return {(e["controller"], e["scenario"]): e["metrics"] for e in entries}
+        commits = recorded_commits(path, claim.scenarios)
+        if commits:
+            out.commits[path.relative_to(results).as_posix()] = commits
+        return {(e["controller"], e["scenario"]): e["metrics"] for e in json.loads((path / "summary.json").read_text())}
 
     ref_dir = results / study.name / (claim.references_from or claim.key) / "references"
     refs, ref_eps = summaries(ref_dir), _episodes(ref_dir)

@@ -15,13 +15,12 @@ last bits on another CPU, which a long episode can amplify.
 from __future__ import annotations
 
 import csv
-import json
 import math
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from sacnav.study.evaluation import EvaluationStatus, evaluate_command, evaluation_status
+from sacnav.study.evaluation import EvaluationStatus, evaluate_command, evaluation_status, recorded_commits
 from sacnav.study.runs import launch
 from sacnav.study.spec import Claim, Study
 
@@ -84,23 +83,14 @@ def row_differences(old: dict[str, str], new: dict[str, str]) -> list[str]:
     return out
 
 
-def _recorded_at(path: Path, scenario: str) -> str:
-    """The short commit(s) that wrote the summary entries of ``scenario`` in ``path``."""
-    summary = path / "summary.json"
-    if not summary.exists():
-        return ""
-    commits = {e.get("code", {}).get("commit", "") for e in json.loads(summary.read_text())
-               if e.get("scenario") == scenario}
-    return ", ".join(sorted(c[:7] for c in commits if c))
-
-
 def verify_status(claim: Claim, status: EvaluationStatus, first: int, workers: int, log: Path) -> list[Verification]:
     """Re-run the checked episodes of one complete evaluation folder, scenario by scenario."""
     out = []
     for scenario in claim.scenarios:
         rows = read_rows(status.path / "episodes.csv", scenario)
         episodes = episodes_to_check(rows, first)
-        check = Verification(status.label, scenario, episodes, _recorded_at(status.path, scenario))
+        recorded = ", ".join(sorted(recorded_commits(status.path, [scenario])))
+        check = Verification(status.label, scenario, episodes, recorded)
         if not episodes:  # every episode a success and first = 0: nothing chosen to re-run
             out.append(check)
             continue
