@@ -621,6 +621,17 @@ def test_miniature_study_end_to_end(tmp_path, capsys):
 
     capsys.readouterr()
     verify = ["smoke", "--results", str(results), "--claims", "claim3", "--verify", "2"]
+    # --dry-run with --verify: what it would re-run, and the steps the committed rows took, nothing run.
+    assert study_main([*verify, "--dry-run"]) == 0
+    plan = capsys.readouterr().out.splitlines()
+    for seed in (0, 1):
+        rows = list(csv.DictReader((results / "smoke" / "claim3" / f"seed{seed}" / "episodes.csv").open()))
+        chosen = {r["episode"] for r in rows if r["outcome"] != "success" or int(r["episode"]) < 2}
+        steps = sum(int(r["steps"]) for r in rows if r["episode"] in chosen)
+        assert plan[seed].startswith(f"claim3/seed{seed} standard: {len(chosen)} episode(s), {steps:,} controller "
+                                     "steps to re-run (recorded at ")
+    assert plan[-1].startswith("total: ") and " over 2 evaluation(s) and scenario(s)" in plan[-1]
+    assert not (results / "smoke" / "verify.log").exists()
     assert study_main(verify) == 0
     lines = capsys.readouterr().out.splitlines()
     assert [line.split(":")[0] for line in lines] == ["claim3/seed0 standard", "claim3/seed1 standard"]

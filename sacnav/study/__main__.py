@@ -5,6 +5,7 @@
     python -m sacnav.study thesis --dry-run            # what would run, with the estimated time
     python -m sacnav.study thesis --report-only        # docs/reproduction.md from results/ alone
     python -m sacnav.study navigator --claims bench_thesis_hybrid_via05 --verify   # rows still this code's?
+    python -m sacnav.study navigator --verify --dry-run   # what --verify would re-run, in steps
     python -m sacnav.study thesis --launcher submitit_slurm -- hydra.launcher.partition=gpu
 
 Complete runs are skipped and never redone, so the study can be carried forward over several
@@ -124,6 +125,25 @@ def verify(results: Path, study: Study, claims: list[str], seeds: list[int], fir
     return int(differ > 0)
 
 
+def verify_dry_run(results: Path, study: Study, claims: list[str], seeds: list[int], first: int) -> list[str]:
+    """What ``--verify`` would re-run, per evaluation folder and scenario, and in all."""
+    from sacnav.study.verify import verify_plan
+
+    lines, episodes, steps, folders = [], 0, 0, 0
+    for key in claims:
+        claim = study.claims[key]
+        if claim.kind != "evaluate":
+            continue
+        for check, n in verify_plan(results, study, claim, _claim_seeds(claim, seeds), first):
+            where = f" (recorded at {check.recorded_at})" if check.recorded_at else " (no commit recorded)"
+            lines.append(f"{check.label} {check.scenario}: {len(check.episodes)} episode(s), {n:,} controller "
+                         f"steps to re-run{where}")
+            episodes, steps, folders = episodes + len(check.episodes), steps + n, folders + 1
+    lines.append(f"total: {episodes:,} episode(s) over {folders} evaluation(s) and scenario(s), {steps:,} "
+                 "controller steps, as the committed rows took them")
+    return lines
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     extra: list[str] = []
@@ -141,7 +161,8 @@ def main(argv: list[str] | None = None) -> int:
                         "submitit_slurm, ray)")
     parser.add_argument("--jobs", type=int, default=2, help="runs side by side (joblib; default 2)")
     parser.add_argument("--threads", type=int, default=1, help="torch threads per run (default 1)")
-    parser.add_argument("--dry-run", action="store_true", help="list what would run, with the estimated time")
+    parser.add_argument("--dry-run", action="store_true",
+                        help="list what would run, with the estimated time (with --verify: what it would re-run)")
     parser.add_argument("--report-only", action="store_true", help="only rebuild the report from results")
     parser.add_argument("--verify", type=int, nargs="?", const=3, metavar="FIRST",
                         help="re-run each complete evaluation's failed episodes and its first FIRST (default 3) "
@@ -158,6 +179,9 @@ def main(argv: list[str] | None = None) -> int:
         seeds = parse_selection(args.seeds, study.seeds, "seeds")
     except ConfigError as err:
         fail("sacnav.study", err)
+    if args.dry_run and args.verify is not None:
+        print("\n".join(verify_dry_run(args.results, study, claims, seeds, args.verify)))
+        return 0
     if args.dry_run:
         print("\n".join(plan(args.results, study, claims, seeds, args.jobs)))
         return 0

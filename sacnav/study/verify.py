@@ -83,14 +83,28 @@ def row_differences(old: dict[str, str], new: dict[str, str]) -> list[str]:
     return out
 
 
-def verify_status(claim: Claim, status: EvaluationStatus, first: int, workers: int, log: Path) -> list[Verification]:
-    """Re-run the checked episodes of one complete evaluation folder, scenario by scenario."""
+def planned_checks(claim: Claim, status: EvaluationStatus, first: int
+                   ) -> list[tuple[Verification, dict[tuple[str, int], dict[str, str]]]]:
+    """Per scenario of one complete evaluation folder: what would be re-run, with its committed rows."""
     out = []
     for scenario in claim.scenarios:
         rows = read_rows(status.path / "episodes.csv", scenario)
-        episodes = episodes_to_check(rows, first)
         recorded = ", ".join(sorted(recorded_commits(status.path, [scenario])))
-        check = Verification(status.label, scenario, episodes, recorded)
+        out.append((Verification(status.label, scenario, episodes_to_check(rows, first), recorded), rows))
+    return out
+
+
+def committed_steps(check: Verification, rows: dict[tuple[str, int], dict[str, str]]) -> int:
+    """Controller steps the committed rows took over the episodes ``check`` re-runs (every controller)."""
+    chosen = set(check.episodes)
+    return sum(int(r["steps"]) for (_, k), r in rows.items() if k in chosen)
+
+
+def verify_status(claim: Claim, status: EvaluationStatus, first: int, workers: int, log: Path) -> list[Verification]:
+    """Re-run the checked episodes of one complete evaluation folder, scenario by scenario."""
+    out = []
+    for check, rows in planned_checks(claim, status, first):
+        scenario, episodes = check.scenario, check.episodes
         if not episodes:  # every episode a success and first = 0: nothing chosen to re-run
             out.append(check)
             continue
@@ -112,6 +126,15 @@ def verify_status(claim: Claim, status: EvaluationStatus, first: int, workers: i
                 check.differences.append(f"episode {k}, {name}: " + ", ".join(diff))
         out.append(check)
     return out
+
+
+def verify_plan(results: Path, study: Study, claim: Claim, seeds: list[int], first: int
+                ) -> list[tuple[Verification, int]]:
+    """What ``--verify`` would re-run for ``claim``, without running it: each complete evaluation
+    folder and scenario, with the controller steps its chosen episodes took when committed."""
+    return [(check, committed_steps(check, rows))
+            for status in evaluation_status(results, study, claim, seeds) if status.state == "complete"
+            for check, rows in planned_checks(claim, status, first)]
 
 
 def verify_claim(results: Path, study: Study, claim: Claim, seeds: list[int], first: int, workers: int,
