@@ -10,6 +10,7 @@ out: /work/main/results/thesis/claim5/seed1
 figures: false
 figure_episodes: 2
 workers: 1
+only: null
 navigator:
   resolution: 0.05
   map_size:
@@ -25,6 +26,7 @@ navigator:
   cost_weight: 2.0
   retry_min_steps: 1
   retry_max_steps: 32
+  lookahead: 0.0
 dwa:
   max_speed: null
   min_speed: 0.0
@@ -56,6 +58,27 @@ pure_pursuit:
   rotate_gain: 2.0
   slow_radius: 0.6
   goal_tolerance: 0.05
+shield:
+  horizon: 1.0
+  sim_dt: 0.1
+  safety_margin: 0.03
+  footprint: rectangle
+  wheel_samples: 11
+  predict_moving: false
+  moving_horizon: null
+  moving_margin: null
+  tracking:
+    gap: 0.15
+    max_width: 0.6
+    min_speed: 0.1
+    max_speed: 2.0
+    min_points: 3
+    confirm: 1
+    agree: 0.3
+recovery:
+  patience: 0.0
+  min_progress: 0.5
+  handover: 5.0
 env:
   world: two_rooms
   control_hz: 5.0
@@ -84,14 +107,17 @@ env:
     lidar: true
     frame_stack: 4
     scale: false
+    motion: false
   action:
     mode: coupled
+    headroom: 1.0
   reward:
     mode: eq4_8
     distance_weight: 1.0
     terminal_reward: 10000.0
     action_weight: 1.0
     smoothness_weight: 1.0
+    turn_weight: 0.0
     collision_weight: 1.0
     front_back_a: 5.0
     front_back_b: 4.0
@@ -129,6 +155,7 @@ env:
     terminate_on_collision: true
     via_point_spacing: 0.0
     via_point_reach: 0.5
+    via_point_distance: target
   map:
     arena_size:
     - 8.0
