@@ -260,6 +260,9 @@ def test_cli_end_to_end_every_controller(checkpoint, tmp_path):
                                             "timeout_rate"))
         assert total == pytest.approx(1.0)
         assert e["code"]["commit"] and e["machine"]["cpu"]  # which code on which machine
+        # The time its episodes took, for later plans (python -m sacnav.study --dry-run).
+        steps = sum(int(r["steps"]) for r in rows if r["controller"] == e["controller"])
+        assert e["compute"]["steps"] == steps and e["compute"]["seconds"] > 0
     assert (out / "figures" / "trajectories_two_rooms_standard_ep0.png").stat().st_size > 1000
     assert (out / "figures" / "summary_two_rooms_standard.png").stat().st_size > 1000
     assert "| sac_astar |" in proc.stdout

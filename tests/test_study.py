@@ -425,6 +425,43 @@ def test_estimates_use_the_claims_runs_then_the_studys_and_wall_time_is_a_makesp
            "of wall time with 2 job(s)" in out
 
 
+def test_evaluation_times_are_estimated_from_the_studys_recorded_ones(tmp_path, capsys):
+    """An evaluation's time is the median recorded seconds per episode of its controller, world and
+    test set, times its episodes; one with no recorded time is named, not guessed. ``--verify
+    --dry-run`` prices the chosen episodes' committed steps at the recorded seconds per step."""
+    base = tmp_path / "thesis" / "claim5"
+    for seed, sac_s in ((0, 100.0), (1, 200.0)):  # sac: 1.0 and 2.0 s per episode, sac_astar 3.0
+        folder = base / f"seed{seed}"
+        folder.mkdir(parents=True)
+        entries = [{"controller": name, "world": "two_rooms", "scenario": "long_range", "episodes": 100,
+                    "compute": {"seconds": t, "steps": steps}}
+                   for name, t, steps in (("sac", sac_s, 10_000), ("sac_astar", 300.0, 10_000))]
+        (folder / "summary.json").write_text(json.dumps(entries))
+        outcome = "timeout" if seed == 0 else "success"
+        _write_csv(folder / "episodes.csv", [
+            {"controller": "sac", "world": "two_rooms", "scenario": "long_range", "episode": 0, "outcome": outcome,
+             "steps": 5000},
+            {"controller": "sac_astar", "world": "two_rooms", "scenario": "long_range", "episode": 0,
+             "outcome": "success", "steps": 4000},
+            {"controller": "sac", "world": "two_rooms", "scenario": "long_range", "episode": 1, "outcome": "success",
+             "steps": 30}])
+    assert study_main(["thesis", "--claims", "5", "--results", str(tmp_path), "--dry-run"]) == 0
+    out = capsys.readouterr().out
+    # Seeds 2-4 (blocked: no policy yet) at (1.5 + 3.0) s x 100 episodes each; the references untimed.
+    assert ("claim5: 4 evaluation(s) to run: claim5/seed2 (blocked), claim5/seed3 (blocked), claim5/seed4 "
+            "(blocked), claim5/references (missing); about 22 min of compute (not counted: dwa_astar on two_rooms "
+            "long_range, pure_pursuit_astar on two_rooms long_range, no recorded time)") in out
+    assert "about 22 min of compute, 11 min of wall time with 2 job(s) side by side, plus evaluations not " \
+           "estimated" in out
+    # Seed 0's episode 0 (sac timed out): 5,000 sac steps at 0.015 s and 4,000 sac_astar steps at 0.03 s.
+    assert study_main(["thesis", "--claims", "5", "--results", str(tmp_path), "--verify", "0", "--dry-run"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0] == "claim5/seed0 long_range: 1 episode(s), 9,000 controller steps to re-run (no commit " \
+                       "recorded; about 3 min)"
+    assert lines[1].startswith("claim5/seed1 long_range: 0 episode(s), 0 controller steps")
+    assert lines[-1].endswith("; about 3 min of compute")
+
+
 def test_a_claim_with_its_own_seeds_runs_and_judges_only_those(tmp_path, capsys):
     """The 500k-step curve runs seed 0 only: the dry run lists that run, the report waits for no other."""
     import shutil

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import csv
 import json
+import time
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -136,6 +137,7 @@ class EpisodeRun:
     record: EpisodeRecord
     trajectory: np.ndarray  # (T, 3) poses, world frame
     via_points: np.ndarray  # (K, 2) every via-point handed out, in order
+    seconds: float = 0.0  # wall time of the episode on the process that drove it (s)
 
 
 def run_episode(env, controller: Controller, spec: EpisodeSpec, scenario: str, ref_length: float,
@@ -183,7 +185,9 @@ def run_episode(env, controller: Controller, spec: EpisodeSpec, scenario: str, r
         if on_step is not None:
             on_step(env, controller)
 
+    started = time.perf_counter()
     episode = rollout(env, act, seed=spec.seed, options=spec.options, on_step=observe)
+    seconds = time.perf_counter() - started
     info = episode.info
     trajectory = np.asarray(env.trajectory)
     layout = env.layout
@@ -199,7 +203,7 @@ def run_episode(env, controller: Controller, spec: EpisodeSpec, scenario: str, r
         plan_failures=navigator.plan_failures if navigator else 0,
         plan_retries=navigator.plan_retries if navigator else 0, pedestrian_contacts_active=int(active_contacts),
         shield_steps=controller.interventions, fallback_steps=controller.fallback_steps)
-    return EpisodeRun(record, trajectory, np.asarray(vias).reshape(-1, 2))
+    return EpisodeRun(record, trajectory, np.asarray(vias).reshape(-1, 2), seconds)
 
 
 # ---------------------------------------------------------------------- the evaluation
@@ -264,7 +268,9 @@ def evaluate(config: EvaluateConfig, env_raw: dict[str, Any], progress: bool = T
     names = list(runs)
     comparisons = [paired_success([r.record for r in runs[a]], [r.record for r in runs[b]])
                    for i, a in enumerate(names) for b in names[i + 1:]]
-    write_results(out, records, summary, env_config.world, config.scenario, comparisons)
+    compute = {name: {"seconds": sum(r.seconds for r in rs), "steps": sum(r.record.steps for r in rs)}
+               for name, rs in runs.items()}
+    write_results(out, records, summary, env_config.world, config.scenario, comparisons, compute)
     if config.figures:
         from sacnav.navigation.figures import plot_summary, plot_trajectories
 
@@ -356,9 +362,11 @@ def _write_json(path: Path, entries: list) -> None:
 
 
 def write_results(out: Path, records: list[EpisodeRecord], summary: dict[str, dict], world: str,
-                  scenario: str, comparisons=()) -> None:
+                  scenario: str, comparisons=(), compute: dict[str, dict] | None = None) -> None:
     """Merge into ``out/episodes.csv``, ``out/summary.json`` and ``out/comparisons.json``; append
-    the tables to ``summary.md``."""
+    the tables to ``summary.md``. ``compute`` gives per controller the wall seconds its episodes
+    took (summed over the processes that drove them) and their steps, recorded beside the metrics
+    so that later plans can estimate an evaluation's time (``python -m sacnav.study --dry-run``)."""
     out.mkdir(parents=True, exist_ok=True)
     keys = {(r.controller, r.world, r.scenario) for r in records}
     csv_path = out / "episodes.csv"
@@ -382,7 +390,9 @@ def write_results(out: Path, records: list[EpisodeRecord], summary: dict[str, di
     # commit decides every number).
     made = {"code": code_commit(), "machine": machine()}
     entries += [{"controller": name, "world": world, "scenario": scenario,
-                 "episodes": s["success_rate"]["n"], "metrics": s, **made} for name, s in summary.items()]
+                 "episodes": s["success_rate"]["n"], "metrics": s, **made,
+                 **({"compute": compute[name]} if compute and name in compute else {})}
+                for name, s in summary.items()]
     _write_json(json_path, entries)
 
     cmp_path = out / "comparisons.json"

@@ -47,18 +47,28 @@ def _hours(seconds: float) -> str:
 
 def plan(results: Path, study: Study, claims: list[str], seeds: list[int], jobs: int) -> list[str]:
     """Lines describing what would run and how long it would take."""
-    from sacnav.study.evaluation import evaluation_status
+    from sacnav.study.evaluation import estimated_evaluation_seconds, evaluation_status, recorded_rates
     from sacnav.study.runs import estimated_run_seconds, makespan
 
-    lines, total, wall, evaluations = [], 0.0, 0.0, 0
+    lines, total, wall = [], 0.0, 0.0
+    unestimated: set[str] = set()
+    rates = recorded_rates(results, study)
     for key in claims:
         claim = study.claims[key]
         if claim.kind == "evaluate":
             evals = [s for s in evaluation_status(results, study, claim, _claim_seeds(claim, seeds))
                      if s.state != "complete"]
+            seconds, unknown = 0.0, set[str]()
+            for s in evals:
+                t, missing_rates = estimated_evaluation_seconds(claim, s, rates)
+                seconds, unknown = seconds + t, unknown | set(missing_rates)
+            total, wall = total + seconds, wall + seconds / jobs  # one evaluation at a time, jobs workers
+            unestimated |= unknown
+            time = f"; about {_hours(seconds)} of compute" if evals else ""
+            if unknown:
+                time += f" (not counted: {', '.join(sorted(unknown))}, no recorded time)"
             lines.append(f"{key}: {len(evals)} evaluation(s) to run: "
-                         f"{', '.join(f'{s.label} ({s.state})' for s in evals) or 'none'}")
-            evaluations += sum(s.state != "blocked" for s in evals)
+                         f"{', '.join(f'{s.label} ({s.state})' for s in evals) or 'none'}{time}")
             continue
         statuses = _statuses(results, study, claim, seeds)
         todo = [s for s in statuses if s.state != "complete"]
@@ -72,7 +82,9 @@ def plan(results: Path, study: Study, claims: list[str], seeds: list[int], jobs:
                   for s in todo]
     lines.append(f"total: about {_hours(total)} of compute, {_hours(wall)} of wall time with "
                  f"{jobs} job(s) side by side"
-                 + (f", plus {evaluations} evaluation(s) (a few minutes each, not estimated)" if evaluations else ""))
+                 + (f", plus evaluations not estimated: no evaluation in this study has recorded the time of "
+                    f"{len(unestimated)} of their controller, world and test set triples (listed above)"
+                    if unestimated else ""))
     return lines
 
 
@@ -127,20 +139,26 @@ def verify(results: Path, study: Study, claims: list[str], seeds: list[int], fir
 
 def verify_dry_run(results: Path, study: Study, claims: list[str], seeds: list[int], first: int) -> list[str]:
     """What ``--verify`` would re-run, per evaluation folder and scenario, and in all."""
+    from sacnav.study.evaluation import recorded_rates
     from sacnav.study.verify import verify_plan
 
-    lines, episodes, steps, folders = [], 0, 0, 0
+    lines, episodes, steps, folders, seconds, unknown = [], 0, 0, 0, 0.0, 0
+    rates = recorded_rates(results, study)
     for key in claims:
         claim = study.claims[key]
         if claim.kind != "evaluate":
             continue
-        for check, n in verify_plan(results, study, claim, _claim_seeds(claim, seeds), first):
-            where = f" (recorded at {check.recorded_at})" if check.recorded_at else " (no commit recorded)"
+        for check, n, t in verify_plan(results, study, claim, _claim_seeds(claim, seeds), first, rates):
+            where = f"recorded at {check.recorded_at}" if check.recorded_at else "no commit recorded"
+            time = "time not estimated" if t is None else f"about {_hours(t)}"
             lines.append(f"{check.label} {check.scenario}: {len(check.episodes)} episode(s), {n:,} controller "
-                         f"steps to re-run{where}")
+                         f"steps to re-run ({where}; {time})")
             episodes, steps, folders = episodes + len(check.episodes), steps + n, folders + 1
+            seconds, unknown = seconds + (t or 0.0), unknown + (t is None and n > 0)
+    time = f"about {_hours(seconds)} of compute" + (
+        f", not counting {unknown} evaluation(s) and scenario(s) with no recorded time" if unknown else "")
     lines.append(f"total: {episodes:,} episode(s) over {folders} evaluation(s) and scenario(s), {steps:,} "
-                 "controller steps, as the committed rows took them")
+                 f"controller steps, as the committed rows took them; {time}")
     return lines
 
 

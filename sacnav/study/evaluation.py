@@ -10,6 +10,7 @@ An evaluation is complete when its ``summary.json`` holds every controller for e
 from __future__ import annotations
 
 import json
+import statistics
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -37,6 +38,55 @@ def recorded_commits(path: Path, scenarios: list[str]) -> set[str]:
     commits = {e.get("code", {}).get("commit", "")[:7] for e in json.loads(summary.read_text())
                if e.get("scenario") in scenarios}
     return commits - {""}
+
+
+@dataclass
+class RecordedRates:
+    """Median wall seconds per episode and per controller step, by (controller, world, scenario),
+    of every evaluation in a study that recorded its time (``summary.json``'s ``compute``)."""
+
+    per_episode: dict[tuple[str, str, str], float]
+    per_step: dict[tuple[str, str, str], float]
+
+
+def recorded_rates(results: Path, study: Study) -> RecordedRates:
+    episode: dict[tuple[str, str, str], list[float]] = {}
+    step: dict[tuple[str, str, str], list[float]] = {}
+    for path in sorted((results / study.name).glob("*/*/summary.json")):
+        for e in json.loads(path.read_text()):
+            compute = e.get("compute")
+            if not compute or not e.get("episodes") or not compute.get("steps"):
+                continue
+            key = (e["controller"], e["world"], e["scenario"])
+            episode.setdefault(key, []).append(compute["seconds"] / e["episodes"])
+            step.setdefault(key, []).append(compute["seconds"] / compute["steps"])
+    return RecordedRates({k: statistics.median(v) for k, v in episode.items()},
+                         {k: statistics.median(v) for k, v in step.items()})
+
+
+def _override(claim: Claim, key: str) -> str | None:
+    """The value of the last ``key=...`` among the claim's overrides."""
+    values = [o.split("=", 1)[1] for o in claim.overrides if o.split("=", 1)[0] == key]
+    return values[-1] if values else None
+
+
+def estimated_evaluation_seconds(claim: Claim, status: EvaluationStatus, rates: RecordedRates
+                                 ) -> tuple[float, list[str]]:
+    """Wall time (s, one process) the missing scenarios of ``status`` need, at the recorded rates,
+    and the (controller, world, scenario) of each that has no recorded rate (not counted)."""
+    from sacnav.navigation.evaluation import EvaluateConfig
+
+    world = _override(claim, "env") or ""
+    episodes = int(_override(claim, "episodes") or EvaluateConfig.episodes)
+    seconds, unknown = 0.0, []
+    for scenario in status.missing:
+        for controller in status.controllers:
+            rate = rates.per_episode.get((controller, world, scenario))
+            if rate is None:
+                unknown.append(f"{controller} on {world} {scenario}")
+            else:
+                seconds += rate * episodes
+    return seconds, unknown
 
 
 def _done_scenarios(path: Path, controllers: list[str]) -> set[str]:

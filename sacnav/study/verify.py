@@ -20,7 +20,13 @@ import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from sacnav.study.evaluation import EvaluationStatus, evaluate_command, evaluation_status, recorded_commits
+from sacnav.study.evaluation import (
+    EvaluationStatus,
+    RecordedRates,
+    evaluate_command,
+    evaluation_status,
+    recorded_commits,
+)
 from sacnav.study.runs import launch
 from sacnav.study.spec import Claim, Study
 
@@ -94,10 +100,15 @@ def planned_checks(claim: Claim, status: EvaluationStatus, first: int
     return out
 
 
-def committed_steps(check: Verification, rows: dict[tuple[str, int], dict[str, str]]) -> int:
-    """Controller steps the committed rows took over the episodes ``check`` re-runs (every controller)."""
-    chosen = set(check.episodes)
-    return sum(int(r["steps"]) for (_, k), r in rows.items() if k in chosen)
+def committed_steps(check: Verification, rows: dict[tuple[str, int], dict[str, str]]
+                    ) -> dict[tuple[str, str], int]:
+    """Controller steps the committed rows took over the episodes ``check`` re-runs, by
+    (controller, world)."""
+    chosen, steps = set(check.episodes), dict[tuple[str, str], int]()
+    for (name, k), r in rows.items():
+        if k in chosen:
+            steps[(name, r["world"])] = steps.get((name, r["world"]), 0) + int(r["steps"])
+    return steps
 
 
 def verify_status(claim: Claim, status: EvaluationStatus, first: int, workers: int, log: Path) -> list[Verification]:
@@ -128,13 +139,22 @@ def verify_status(claim: Claim, status: EvaluationStatus, first: int, workers: i
     return out
 
 
-def verify_plan(results: Path, study: Study, claim: Claim, seeds: list[int], first: int
-                ) -> list[tuple[Verification, int]]:
+def verify_plan(results: Path, study: Study, claim: Claim, seeds: list[int], first: int, rates: RecordedRates
+                ) -> list[tuple[Verification, int, float | None]]:
     """What ``--verify`` would re-run for ``claim``, without running it: each complete evaluation
-    folder and scenario, with the controller steps its chosen episodes took when committed."""
-    return [(check, committed_steps(check, rows))
-            for status in evaluation_status(results, study, claim, seeds) if status.state == "complete"
-            for check, rows in planned_checks(claim, status, first)]
+    folder and scenario, with the controller steps its chosen episodes took when committed and the
+    wall time (s) they would take at the study's recorded rates (None where a rate is missing)."""
+    out: list[tuple[Verification, int, float | None]] = []
+    for status in evaluation_status(results, study, claim, seeds):
+        if status.state != "complete":
+            continue
+        for check, rows in planned_checks(claim, status, first):
+            steps = committed_steps(check, rows)
+            per_step = [rates.per_step.get((name, world, check.scenario)) for name, world in steps]
+            seconds = None if None in per_step else sum(
+                r * n for r, n in zip(per_step, steps.values(), strict=True) if r is not None)
+            out.append((check, sum(steps.values()), seconds))
+    return out
 
 
 def verify_claim(results: Path, study: Study, claim: Claim, seeds: list[int], first: int, workers: int,
