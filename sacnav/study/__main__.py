@@ -5,7 +5,7 @@
     python -m sacnav.study thesis --dry-run            # what would run, with the estimated time
     python -m sacnav.study thesis --report-only        # docs/reproduction.md from results/ alone
     python -m sacnav.study navigator --claims bench_thesis_hybrid_via05 --verify   # rows still this code's?
-    python -m sacnav.study navigator --verify --dry-run   # what --verify would re-run, in steps
+    python -m sacnav.study navigator --verify --dry-run   # what --verify would re-run, and how long
     python -m sacnav.study thesis --launcher submitit_slurm -- hydra.launcher.partition=gpu
 
 Complete runs are skipped and never redone, so the study can be carried forward over several

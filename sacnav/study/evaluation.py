@@ -50,6 +50,7 @@ class RecordedRates:
 
 
 def recorded_rates(results: Path, study: Study) -> RecordedRates:
+    """The rates recorded by every evaluation folder of ``study`` under ``results``."""
     episode: dict[tuple[str, str, str], list[float]] = {}
     step: dict[tuple[str, str, str], list[float]] = {}
     for path in sorted((results / study.name).glob("*/*/summary.json")):
