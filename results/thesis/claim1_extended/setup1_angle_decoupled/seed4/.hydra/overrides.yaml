@@ -1,0 +1,9 @@
+- +arm=thesis/claim1_extended/setup1_angle_decoupled
+- seed=4
+- total_steps=240000
+- eval.every=30000
+- eval.episodes=100
+- eval.seed=1000000
+- threads=1
+- logging.progress=False
+- resume=auto
