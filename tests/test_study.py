@@ -460,6 +460,18 @@ def test_evaluation_times_are_estimated_from_the_studys_recorded_ones(tmp_path, 
                        "recorded; about 3 min)"
     assert lines[1].startswith("claim5/seed1 long_range: 0 episode(s), 0 controller steps")
     assert lines[-1].endswith("; about 3 min of compute")
+    # Nothing timed: said so, not "about 0 min".
+    for seed in (0, 1):
+        (base / f"seed{seed}" / "summary.json").write_text(json.dumps([
+            {"controller": name, "world": "two_rooms", "scenario": "long_range", "episodes": 100}
+            for name in ("sac", "sac_astar")]))
+    assert study_main(["thesis", "--claims", "5", "--results", str(tmp_path), "--verify", "0", "--dry-run"]) == 0
+    assert capsys.readouterr().out.splitlines()[-1].endswith("; time not estimated (none of them has a recorded "
+                                                             "time)")
+    assert study_main(["thesis", "--claims", "5", "--results", str(tmp_path), "--dry-run"]) == 0
+    assert "(blocked), claim5/references (missing); time not estimated (no recorded time for dwa_astar on " \
+           "two_rooms long_range, pure_pursuit_astar on two_rooms long_range, sac on two_rooms long_range, " \
+           "sac_astar on two_rooms long_range)" in capsys.readouterr().out
 
 
 def test_a_claim_with_its_own_seeds_runs_and_judges_only_those(tmp_path, capsys):

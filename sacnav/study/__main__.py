@@ -64,9 +64,14 @@ def plan(results: Path, study: Study, claims: list[str], seeds: list[int], jobs:
                 seconds, unknown = seconds + t, unknown | set(missing_rates)
             total, wall = total + seconds, wall + seconds / jobs  # one evaluation at a time, jobs workers
             unestimated |= unknown
-            time = f"; about {_hours(seconds)} of compute" if evals else ""
-            if unknown:
-                time += f" (not counted: {', '.join(sorted(unknown))}, no recorded time)"
+            untimed = ", ".join(sorted(unknown))
+            if not evals:
+                time = ""
+            elif unknown and not seconds:
+                time = f"; time not estimated (no recorded time for {untimed})"
+            else:
+                time = f"; about {_hours(seconds)} of compute" + (f" (not counted: {untimed}, no recorded time)"
+                                                                  if unknown else "")
             lines.append(f"{key}: {len(evals)} evaluation(s) to run: "
                          f"{', '.join(f'{s.label} ({s.state})' for s in evals) or 'none'}{time}")
             continue
@@ -142,7 +147,7 @@ def verify_dry_run(results: Path, study: Study, claims: list[str], seeds: list[i
     from sacnav.study.evaluation import recorded_rates
     from sacnav.study.verify import verify_plan
 
-    lines, episodes, steps, folders, seconds, unknown = [], 0, 0, 0, 0.0, 0
+    lines, episodes, steps, folders, seconds, unknown, timed = [], 0, 0, 0, 0.0, 0, 0
     rates = recorded_rates(results, study)
     for key in claims:
         claim = study.claims[key]
@@ -155,8 +160,12 @@ def verify_dry_run(results: Path, study: Study, claims: list[str], seeds: list[i
                          f"steps to re-run ({where}; {time})")
             episodes, steps, folders = episodes + len(check.episodes), steps + n, folders + 1
             seconds, unknown = seconds + (t or 0.0), unknown + (t is None and n > 0)
-    time = f"about {_hours(seconds)} of compute" + (
-        f", not counting {unknown} evaluation(s) and scenario(s) with no recorded time" if unknown else "")
+            timed += t is not None and n > 0
+    if unknown and not timed:
+        time = "time not estimated (none of them has a recorded time)"
+    else:
+        time = f"about {_hours(seconds)} of compute" + (
+            f", not counting {unknown} evaluation(s) and scenario(s) with no recorded time" if unknown else "")
     lines.append(f"total: {episodes:,} episode(s) over {folders} evaluation(s) and scenario(s), {steps:,} "
                  f"controller steps, as the committed rows took them; {time}")
     return lines
