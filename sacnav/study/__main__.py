@@ -159,8 +159,8 @@ def verify_dry_run(results: Path, study: Study, claims: list[str], seeds: list[i
             lines.append(f"{check.label} {check.scenario}: {len(check.episodes)} episode(s), {n:,} controller "
                          f"steps to re-run ({where}; {time})")
             episodes, steps, folders = episodes + len(check.episodes), steps + n, folders + 1
-            seconds, unknown = seconds + (t or 0.0), unknown + (t is None and n > 0)
-            timed += t is not None and n > 0
+            if n:
+                seconds, unknown, timed = seconds + (t or 0.0), unknown + (t is None), timed + (t is not None)
     if unknown and not timed:
         time = "time not estimated (none of them has a recorded time)"
     else:

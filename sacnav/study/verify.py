@@ -150,9 +150,10 @@ def verify_plan(results: Path, study: Study, claim: Claim, seeds: list[int], fir
             continue
         for check, rows in planned_checks(claim, status, first):
             steps = committed_steps(check, rows)
-            per_step = [rates.per_step.get((name, world, check.scenario)) for name, world in steps]
-            seconds = None if None in per_step else sum(
-                r * n for r, n in zip(per_step, steps.values(), strict=True) if r is not None)
+            seconds: float | None = 0.0
+            for (name, world), n in steps.items():
+                rate = rates.per_step.get((name, world, check.scenario))
+                seconds = None if rate is None or seconds is None else seconds + rate * n
             out.append((check, sum(steps.values()), seconds))
     return out
 
