@@ -27,7 +27,7 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         restaurant_goal_4m, bench_restaurant_goal_4m_via05, bench_restaurant_goal_4m_sf_via05,
         bench_thesis_shield_via05, bench_restaurant_thesis_shield_via05, bench_restaurant_thesis_shield_sf_via05,
         bench_thesis_shield_recovery_via05, bench_restaurant_thesis_predict_via05, bench_restaurant_thesis_predict_sf_via05,
-        bench_restaurant_thesis_hybrid_via05, bench_restaurant_thesis_hybrid_sf_via05, bench_thesis_hybrid_via05,
+        bench_restaurant_thesis_hybrid_via05, bench_restaurant_thesis_hybrid_sf_via05, bench_thesis_hybrid_via05, bench_smooth_hybrid_via05,
         bench_restaurant_social_hybrid_via05, bench_restaurant_social_hybrid_sf_via05,
         headroom, restaurant_headroom, bench_headroom_via05,
         bench_restaurant_headroom_hybrid_via05, bench_restaurant_headroom_hybrid_sf_via05,
@@ -56,6 +56,17 @@ templates:
     world: two_rooms, via-points 0.5 m apart
     references_from: bench_thesis_via05
     overrides: [env=two_rooms, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
+  # The hybrid in two_rooms: the filter predicting people over 2 s and the DWA recovery, with the
+  # settings conf/deploy/hybrid.yaml ships.
+  two_rooms_hybrid_bench:
+    template: two_rooms_bench_via05
+    thesis: "the hybrid (filter predicting people, DWA recovery) at or above dwa_astar (the target, by a hybrid)"
+    world: two_rooms, via-points 0.5 m apart, hybrid
+    controllers: [sac_astar_shield]
+    controller_overrides: [shield.predict_moving=true, shield.horizon=2.0, recovery.patience=10.0,
+                           recovery.min_progress=0.5, recovery.handover=5.0]
+    contrasts:
+      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar, metrics: [success_rate, collision_rate]}
   restaurant_bench:
     thesis: sac_astar ahead of dwa_astar in success and in pedestrian collisions (the target)
     kind: evaluate
@@ -525,17 +536,16 @@ claims:
     contrasts:
       - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar, metrics: [success_rate, collision_rate]}
   bench_thesis_hybrid_via05:
-    template: two_rooms_bench_via05
-    thesis: "the hybrid (filter predicting people, DWA recovery) at or above dwa_astar (the target, by a hybrid)"
+    template: two_rooms_hybrid_bench
     seeds: [0, 1, 2, 3, 4]
     title: the thesis's policy in the hybrid (filter predicting people over 2 s, DWA recovery), via-points 0.5 m apart
-    world: two_rooms, via-points 0.5 m apart, hybrid
     policies: thesis:claim3/action_freq_5hz
-    controllers: [sac_astar_shield]
-    controller_overrides: [shield.predict_moving=true, shield.horizon=2.0, recovery.patience=10.0,
-                           recovery.min_progress=0.5, recovery.handover=5.0]
-    contrasts:
-      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar, metrics: [success_rate, collision_rate]}
+  # The smooth policies are the most even plain sac_astar set at 0.5 m (docs/benchmarks.md): the
+  # hybrid is where a lever has to beat the thesis's policy to be the one deployed.
+  bench_smooth_hybrid_via05:
+    template: two_rooms_hybrid_bench
+    title: the smooth policy in the hybrid (filter predicting people over 2 s, DWA recovery), via-points 0.5 m apart
+    policies: smooth/nav_smooth
   # The filter with people's motion (shield.predict_moving: scan clusters tracked from one scan to
   # the next, checked where their velocity takes them) and a 2 s horizon, both chosen on 40
   # validation episodes (seed 3,000,000, policy seed 0), not on these test sets.
