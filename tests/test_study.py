@@ -227,7 +227,7 @@ def test_claim_template_fills_keys_the_claim_leaves_out(tmp_path):
                                                                 "    template: two_room_bench\n", 1))
     with pytest.raises(ConfigError, match=r"template 'two_room_bench' is not in templates \(restaurant_bench, "
                                           r"restaurant_hybrid_bench, restaurant_hybrid_bench_sf, two_rooms_bench, "
-                                          r"two_rooms_bench_via05\)"):
+                                          r"two_rooms_bench_via05, two_rooms_hybrid_bench\)"):
         load_study("navigator", conf=conf)
     # The social-force hybrid bench takes the hybrid bench's controller and options, its own people.
     hybrid_sf = load_study("navigator").claims["bench_restaurant_thesis_hybrid_sf_via05"]
@@ -641,6 +641,58 @@ def test_evaluation_contrasts_read_collisions_as_lower_is_better(tmp_path):
     # Which code wrote each folder, so a stale one can be found (--verify).
     assert ("Evaluated by the code at commits aaaaaaa (references); bbbbbbb (seed0, seed1); ccccccc (seed2). "
             "`python -m sacnav.study navigator --claims bench_restaurant_thesis --verify`") in text
+
+
+def test_a_contrast_between_two_claims_policies_is_welch_over_their_seeds(tmp_path):
+    """The smooth policies against the thesis's in the same hybrid: each side read from its own
+    claim's folders, its own seeds (3 against 5), Welch rather than paired; a missing seed of the
+    other claim leaves the row pending, naming it."""
+    study = load_study("navigator")
+    claim = study.claims["bench_smooth_hybrid_via05"]
+    contrast = next(c for c in claim.contrasts if c.worse == "bench_thesis_hybrid_via05/sac_astar_shield")
+    assert contrast.better == "bench_smooth_hybrid_via05/sac_astar_shield"
+    spl = {"bench_smooth_hybrid_via05": [0.92, 0.93, 0.90], "bench_thesis_hybrid_via05": [0.86, 0.88, 0.87, 0.87, 0.87]}
+    for key, values in spl.items():
+        for seed, v in enumerate(values):
+            path = tmp_path / "navigator" / key / f"seed{seed}"
+            path.mkdir(parents=True)
+            path.joinpath("summary.json").write_text(json.dumps(
+                [_summary("sac_astar_shield", s, "d" * 40, success_rate=0.97, collision_rate=0.0, spl=v)
+                 for s in claim.scenarios]))
+    rows = [r for r in collect(tmp_path, study)[claim.key].rows
+            if r.contrast == contrast and r.scenario == "long_range"]
+    by_metric = {r.metric: r for r in rows}
+    expected = welch_difference(spl["bench_smooth_hybrid_via05"], spl["bench_thesis_hybrid_via05"])
+    assert by_metric["spl"].diff.value == pytest.approx(expected.value)
+    assert (by_metric["spl"].diff.low, by_metric["spl"].diff.high) == pytest.approx((expected.low, expected.high))
+    assert by_metric["spl"].diff.method == expected.method != paired_difference([0.1, 0.2]).method
+    assert by_metric["spl"].verdict == "holds" and by_metric["spl"].note == "3 against 5 policies"
+    (tmp_path / "navigator" / "bench_thesis_hybrid_via05" / "seed4" / "summary.json").unlink()
+    rows = [r for r in collect(tmp_path, study)[claim.key].rows if r.contrast == contrast]
+    assert {r.verdict for r in rows} == {"pending"}
+    assert "bench_thesis_hybrid_via05/sac_astar_shield (long_range, spl): seed(s) 4 missing" in rows[2].note
+
+
+def test_a_contrast_with_another_claims_policies_must_share_its_episodes(tmp_path):
+    """Another claim's controller is only comparable on the same episodes: a claim with other
+    overrides, or a controller it does not run, is refused by name."""
+    import shutil
+
+    conf = tmp_path / "conf"
+    shutil.copytree(CONF / "arm", conf / "arm")
+    (conf / "study").mkdir()
+    text = (CONF / "study" / "navigator.yaml").read_text()
+    old = "worse: bench_thesis_hybrid_via05/sac_astar_shield"
+    assert text.count(old) == 1
+    for other, message in [("bench_restaurant_thesis_hybrid_via05/sac_astar_shield",
+                            r"names bench_restaurant_thesis_hybrid_via05/sac_astar_shield, whose claim ran other "
+                            r"episodes \(scenarios \['standard'\]"),
+                           ("bench_thesis_hybrid_via05/sac_astar", r"names bench_thesis_hybrid_via05/sac_astar; "
+                            r"'bench_thesis_hybrid_via05' evaluates its policies with \['sac_astar_shield'\] only"),
+                           ("smooth/nav_smooth", r"names smooth/nav_smooth, but 'smooth' is not an evaluation claim")]:
+        (conf / "study" / "navigator.yaml").write_text(text.replace(old, f"worse: {other}"))
+        with pytest.raises(ConfigError, match=r"claims.bench_smooth_hybrid_via05 contrast " + message):
+            load_study("navigator", conf=conf)
 
 
 def test_miniature_study_end_to_end(tmp_path, capsys):

@@ -546,6 +546,11 @@ claims:
     template: two_rooms_hybrid_bench
     title: the smooth policy in the hybrid (filter predicting people over 2 s, DWA recovery), via-points 0.5 m apart
     policies: smooth/nav_smooth
+    contrasts:
+      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar, metrics: [success_rate, collision_rate]}
+      # The lever where it is deployed: against the thesis's five policies in the same hybrid.
+      - {better: sac_astar_shield, worse: bench_thesis_hybrid_via05/sac_astar_shield,
+         label: smooth - thesis policies in the hybrid, metrics: [success_rate, collision_rate, spl]}
   # The filter with people's motion (shield.predict_moving: scan clusters tracked from one scan to
   # the next, checked where their velocity takes them) and a 2 s horizon, both chosen on 40
   # validation episodes (seed 3,000,000, policy seed 0), not on these test sets.

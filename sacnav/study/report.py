@@ -149,6 +149,9 @@ def collect_evaluation(results: Path, study: Study, claim: Claim) -> ClaimResult
         if summary:
             out.evaluations[seed] = {"summary": summary, "episodes": _episodes(path)}
     for c in claim.contrasts:
+        if any(side.split("/", 1)[0] != claim.key for side in (c.better, c.worse)):
+            out.rows += _policy_contrast(results, study, claim, out, c)
+            continue
         a, b = c.better.split("/", 1)[1], c.worse.split("/", 1)[1]
         for scenario in claim.scenarios:
             for metric in c.metrics:
@@ -174,6 +177,41 @@ def collect_evaluation(results: Path, study: Study, claim: Claim) -> ClaimResult
                 judged = d if EVAL_METRICS[metric] > 0 else d.negated()
                 out.rows.append(Row(claim.key, c, metric, d, verdict(judged, c.direction), note, scenario))
     return out
+
+
+def _policy_contrast(results: Path, study: Study, claim: Claim, out: ClaimResult, c: Contrast) -> list[Row]:
+    """Rows of a contrast between two claims' policies on the same episodes (e.g. two levers
+    under the same controller): Welch over the policies, each side's seeds its own claim's."""
+
+    def values(side: str, scenario: str, metric: str) -> tuple[dict[int, float], list[int]]:
+        owner, controller = side.split("/", 1)
+        if owner == claim.key:
+            found = {s: e["summary"].get((controller, scenario)) for s, e in out.evaluations.items()}
+            seeds = claim.seeds
+        else:
+            seeds = study.claims[owner].seeds
+            found = {}
+            for s in seeds:
+                path = results / study.name / owner / f"seed{s}" / "summary.json"
+                rows = json.loads(path.read_text()) if path.exists() else []
+                found[s] = next((e["metrics"] for e in rows
+                                 if e["controller"] == controller and e["scenario"] == scenario), None)
+        return {s: m[metric]["value"] for s, m in found.items() if m and m.get(metric, {}).get("n")}, seeds
+
+    rows = []
+    for scenario in claim.scenarios:
+        for metric in c.metrics:
+            try:
+                better = seeded_values(f"{c.better} ({scenario}, {metric})", *values(c.better, scenario, metric))
+                worse = seeded_values(f"{c.worse} ({scenario}, {metric})", *values(c.worse, scenario, metric))
+            except StudyError as err:
+                rows.append(Row(claim.key, c, metric, None, "pending", str(err), scenario))
+                continue
+            d = welch_difference(better, worse)
+            judged = d if EVAL_METRICS[metric] > 0 else d.negated()
+            rows.append(Row(claim.key, c, metric, d, verdict(judged, c.direction),
+                            f"{len(better)} against {len(worse)} policies", scenario))
+    return rows
 
 
 def collect(results: Path, study: Study) -> dict[str, ClaimResult]:

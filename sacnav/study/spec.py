@@ -28,7 +28,10 @@ class Contrast:
     """``better - worse`` on each metric; the thesis's direction is positive unless ``none``
     (a contrast the thesis makes no claim about, reported without a verdict)."""
 
-    better: str  # arm key, "<claim>/<arm>"
+    # Training claims: arm keys, "<claim>/<arm>". Evaluation claims: "<claim>/<controller>", this
+    # claim's controller or reference; or another evaluation claim's controller on the same
+    # episodes, which compares two sets of policies (Welch over seeds, not paired).
+    better: str
     worse: str
     label: str
     direction: str = "positive"
@@ -202,8 +205,11 @@ def _check(study: Study, conf: Path, path: Path) -> None:
             trained_here = owner != study.name or c.policies in every_arm
             if not trained_here or not (conf / "arm" / owner / f"{key}.yaml").exists():
                 raise ConfigError(f"{path}: claims.{c.key}.policies {c.policies!r} is trained by no claim")
-            names = {x for k in c.contrasts for x in (k.better, k.worse)}
-            names = {n.split("/", 1)[1] for n in names}
+            sides = [x.split("/", 1) for k in c.contrasts for x in (k.better, k.worse)]
+            names = {name for owner_claim, name in sides if owner_claim == c.key}
+            for owner_claim, name in sides:
+                if owner_claim != c.key:
+                    _check_policy_side(study, c, owner_claim, name, path)
             refs = list(c.references)
             bad = [o for o in c.controller_overrides if not o.startswith(CONTROLLER_ONLY_KEYS)]
             if bad:
@@ -245,6 +251,23 @@ def _check(study: Study, conf: Path, path: Path) -> None:
     unknown = set(study.order) - set(study.claims)
     if unknown:
         raise ConfigError(f"{path}: order names unknown claims {sorted(unknown)}")
+
+
+def _check_policy_side(study: Study, c: Claim, other_key: str, controller: str, path: Path) -> None:
+    """A contrast side ``<other claim>/<controller>``: that claim's policies under the same
+    controller, on the same episodes (same scenarios and overrides), so that two levers' policies
+    can be compared where they are deployed."""
+    other = study.claims.get(other_key)
+    if other is None or other.kind != "evaluate":
+        raise ConfigError(f"{path}: claims.{c.key} contrast names {other_key}/{controller}, but {other_key!r} is "
+                          f"not an evaluation claim")
+    if controller not in other.controllers:
+        raise ConfigError(f"{path}: claims.{c.key} contrast names {other_key}/{controller}; {other_key!r} "
+                          f"evaluates its policies with {other.controllers} only")
+    if other.scenarios != c.scenarios or other.overrides != c.overrides:
+        raise ConfigError(f"{path}: claims.{c.key} contrast names {other_key}/{controller}, whose claim ran other "
+                          f"episodes (scenarios {other.scenarios}, overrides {other.overrides}; here "
+                          f"{c.scenarios}, {c.overrides})")
 
 
 def parse_selection(text: str | None, valid: list[Any], what: str) -> list[Any]:
