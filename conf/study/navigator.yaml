@@ -19,7 +19,7 @@ eval:
 # answers the likeliest first.
 order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_loop_path_1m, planner_in_loop_1m, smooth, collision_discounted, curriculum, frame_stack1, obs_scaled,
         bench_thesis, bench_planner_in_loop, bench_planner_in_loop_path, bench_thesis_via1m, bench_thesis_via05, bench_goal_4m_via1m,
-        bench_planner_in_loop_path_via1m, bench_planner_in_loop_path_1m, bench_planner_in_loop_1m, bench_smooth_via05, bench_goal_4m, bench_collision_discounted, bench_curriculum_via05,
+        bench_planner_in_loop_path_via1m, bench_planner_in_loop_path_1m, bench_planner_in_loop_1m, bench_smooth_via05, bench_smooth, bench_goal_4m, bench_collision_discounted, bench_curriculum_via05,
         bench_frame_stack1_via05, bench_obs_scaled_via05, restaurant_social,
         bench_restaurant_thesis, bench_restaurant_thesis_sf, bench_restaurant_social, bench_restaurant_social_sf,
         bench_restaurant_thesis_via05, bench_restaurant_thesis_sf_via05, bench_planner_in_loop_1m_via05,
@@ -240,6 +240,13 @@ claims:
     template: two_rooms_bench_via05
     title: the smooth policy with via-points 0.5 m apart, reached at 0.25 m
     policies: smooth/nav_smooth
+  bench_smooth:
+    template: two_rooms_bench
+    title: the smooth policy on the navigation benchmark (the thesis's 4 m via-points)
+    world: two_rooms
+    policies: smooth/nav_smooth
+    references_from: bench_thesis
+    overrides: [env=two_rooms, episodes=100]
   bench_goal_4m:
     template: two_rooms_bench
     title: the goal_4m policy on the navigation benchmark
