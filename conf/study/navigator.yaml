@@ -85,7 +85,7 @@ templates:
     controller_overrides: [shield.predict_moving=true, shield.horizon=2.0, recovery.patience=10.0,
                            recovery.min_progress=0.5, recovery.handover=5.0]
     contrasts:
-      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar,
+      - &hybrid_vs_dwa {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar,
          metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
     references_from: bench_restaurant_thesis_via05
     overrides: [env=restaurant, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
@@ -94,6 +94,20 @@ templates:
     references_from: bench_restaurant_thesis_sf_via05
     overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100, navigator.via_spacing=0.5,
                 navigator.reach_radius=0.25]
+  # A lever's restaurant policies in the hybrid: against dwa_astar, and against the thesis's five
+  # policies in the same hybrid on the same episodes (Welch over the policies).
+  restaurant_lever_hybrid_bench:
+    template: restaurant_hybrid_bench
+    contrasts:
+      - *hybrid_vs_dwa
+      - {better: sac_astar_shield, worse: bench_restaurant_thesis_hybrid_via05/sac_astar_shield,
+         label: lever - thesis policies in the hybrid, metrics: [success_rate, collision_pedestrian_rate, spl]}
+  restaurant_lever_hybrid_bench_sf:
+    template: restaurant_hybrid_bench_sf
+    contrasts:
+      - *hybrid_vs_dwa
+      - {better: sac_astar_shield, worse: bench_restaurant_thesis_hybrid_sf_via05/sac_astar_shield,
+         label: lever - thesis policies in the hybrid, metrics: [success_rate, collision_pedestrian_rate, spl]}
 claims:
   collision_discounted:
     title: a crash costs at least hovering for ever
@@ -673,42 +687,42 @@ claims:
   # The levers' restaurant policies in the hybrid, the deployment that did most for the thesis's
   # (bench_restaurant_thesis_hybrid_via05), against the same references.
   bench_restaurant_social_hybrid_via05:
-    template: restaurant_hybrid_bench
+    template: restaurant_lever_hybrid_bench
     title: the social-force-trained restaurant policy in the hybrid, random-walk people
     world: restaurant, random-walk people, via-points 0.5 m apart, hybrid
     policies: restaurant_social/nav_restaurant_social
   bench_restaurant_social_hybrid_sf_via05:
-    template: restaurant_hybrid_bench_sf
+    template: restaurant_lever_hybrid_bench_sf
     title: the social-force-trained restaurant policy in the hybrid, social-force people
     world: restaurant, social-force people, via-points 0.5 m apart, hybrid
     policies: restaurant_social/nav_restaurant_social
   bench_restaurant_headroom_hybrid_via05:
-    template: restaurant_hybrid_bench
+    template: restaurant_lever_hybrid_bench
     title: the headroom restaurant policy in the hybrid, random-walk people
     world: restaurant, random-walk people, via-points 0.5 m apart, hybrid
     policies: restaurant_headroom/nav_restaurant_headroom
   bench_restaurant_headroom_hybrid_sf_via05:
-    template: restaurant_hybrid_bench_sf
+    template: restaurant_lever_hybrid_bench_sf
     title: the headroom restaurant policy in the hybrid, social-force people
     world: restaurant, social-force people, via-points 0.5 m apart, hybrid
     policies: restaurant_headroom/nav_restaurant_headroom
   bench_restaurant_motion_hybrid_via05:
-    template: restaurant_hybrid_bench
+    template: restaurant_lever_hybrid_bench
     title: the motion-observing restaurant policy in the hybrid, random-walk people
     world: restaurant, random-walk people, via-points 0.5 m apart, hybrid
     policies: restaurant_motion/nav_restaurant_motion
   bench_restaurant_motion_hybrid_sf_via05:
-    template: restaurant_hybrid_bench_sf
+    template: restaurant_lever_hybrid_bench_sf
     title: the motion-observing restaurant policy in the hybrid, social-force people
     world: restaurant, social-force people, via-points 0.5 m apart, hybrid
     policies: restaurant_motion/nav_restaurant_motion
   bench_restaurant_smooth_hybrid_via05:
-    template: restaurant_hybrid_bench
+    template: restaurant_lever_hybrid_bench
     title: the smooth restaurant policy in the hybrid, random-walk people
     world: restaurant, random-walk people, via-points 0.5 m apart, hybrid
     policies: restaurant_smooth/nav_restaurant_smooth
   bench_restaurant_smooth_hybrid_sf_via05:
-    template: restaurant_hybrid_bench_sf
+    template: restaurant_lever_hybrid_bench_sf
     title: the smooth restaurant policy in the hybrid, social-force people
     world: restaurant, social-force people, via-points 0.5 m apart, hybrid
     policies: restaurant_smooth/nav_restaurant_smooth
@@ -744,12 +758,12 @@ claims:
     overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100, navigator.via_spacing=0.5,
                 navigator.reach_radius=0.25]
   bench_restaurant_turn_hybrid_via05:
-    template: restaurant_hybrid_bench
+    template: restaurant_lever_hybrid_bench
     title: the turn-penalised restaurant policy in the hybrid, random-walk people
     world: restaurant, random-walk people, via-points 0.5 m apart, hybrid
     policies: restaurant_turn/nav_restaurant_turn
   bench_restaurant_turn_hybrid_sf_via05:
-    template: restaurant_hybrid_bench_sf
+    template: restaurant_lever_hybrid_bench_sf
     title: the turn-penalised restaurant policy in the hybrid, social-force people
     world: restaurant, social-force people, via-points 0.5 m apart, hybrid
     policies: restaurant_turn/nav_restaurant_turn
@@ -767,12 +781,12 @@ claims:
     contrasts:
       - {better: nav_restaurant_shielded, worse: thesis:claim4/transfer_from_5hz, label: behind the filter - alone}
   bench_restaurant_shielded_hybrid_via05:
-    template: restaurant_hybrid_bench
+    template: restaurant_lever_hybrid_bench
     title: the restaurant policy trained behind the filter, in the hybrid, random-walk people
     world: restaurant, random-walk people, via-points 0.5 m apart, hybrid
     policies: restaurant_shielded/nav_restaurant_shielded
   bench_restaurant_shielded_hybrid_sf_via05:
-    template: restaurant_hybrid_bench_sf
+    template: restaurant_lever_hybrid_bench_sf
     title: the restaurant policy trained behind the filter, in the hybrid, social-force people
     world: restaurant, social-force people, via-points 0.5 m apart, hybrid
     policies: restaurant_shielded/nav_restaurant_shielded
