@@ -218,17 +218,20 @@ def test_claim_template_fills_keys_the_claim_leaves_out(tmp_path):
     shutil.copytree(CONF / "arm", conf / "arm")
     (conf / "study").mkdir()
     text = (CONF / "study" / "navigator.yaml").read_text()
-    own = text.replace("  bench_obs_scaled_via05:\n    template: two_rooms_bench_via05\n",
-                       "  bench_obs_scaled_via05:\n    template: two_rooms_bench_via05\n    controllers: [sac_astar]\n")
+    own = text.replace("  bench_thesis_hybrid_via05:\n    template: two_rooms_hybrid_bench\n",
+                       "  bench_thesis_hybrid_via05:\n    template: two_rooms_hybrid_bench\n"
+                       "    controllers: [sac_astar, sac_astar_shield]\n")
     assert own != text
     (conf / "study" / "navigator.yaml").write_text(own)
-    assert load_study("navigator", conf=conf).claims["bench_obs_scaled_via05"].controllers == ["sac_astar"]
+    hybrid = load_study("navigator", conf=conf).claims["bench_thesis_hybrid_via05"]
+    assert hybrid.controllers == ["sac_astar", "sac_astar_shield"]
+    assert hybrid.controller_overrides[0] == "shield.predict_moving=true"  # two templates down
     (conf / "study" / "navigator.yaml").write_text(text.replace("    template: two_rooms_bench\n",
                                                                 "    template: two_room_bench\n", 1))
     with pytest.raises(ConfigError, match=r"template 'two_room_bench' is not in templates \(restaurant_bench, "
                                           r"restaurant_hybrid_bench, restaurant_hybrid_bench_sf, restaurant_lever_hybrid_bench, "
                                           r"restaurant_lever_hybrid_bench_sf, two_rooms_bench, "
-                                          r"two_rooms_bench_via05, two_rooms_hybrid_bench\)"):
+                                          r"two_rooms_bench_via05, two_rooms_hybrid_bench, two_rooms_lever_bench_via05\)"):
         load_study("navigator", conf=conf)
     # The social-force hybrid bench takes the hybrid bench's controller and options, its own people.
     hybrid_sf = load_study("navigator").claims["bench_restaurant_thesis_hybrid_sf_via05"]
@@ -239,6 +242,9 @@ def test_claim_template_fills_keys_the_claim_leaves_out(tmp_path):
     # A template may name another: the 0.5 m bench takes the two_rooms bench's keys and adds its own.
     via05 = load_study("navigator").claims["bench_smooth_via05"]
     assert via05.controllers == ["sac", "sac_astar"] and via05.references_from == "bench_thesis_via05"
+    # A lever's bench (two_rooms_lever_bench_via05) also reads the thesis policies' rows there.
+    assert [c.worse for c in via05.contrasts] == ["bench_smooth_via05/dwa_astar", "bench_thesis_via05/sac_astar",
+                                                  "bench_thesis_via05/sac"]
     assert "navigator.via_spacing=0.5" in via05.overrides and via05.seeds == [0, 1, 2]
     looped = text.replace("  two_rooms_bench:\n", "  two_rooms_bench:\n    template: two_rooms_bench_via05\n", 1)
     assert looped != text

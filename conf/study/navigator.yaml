@@ -48,7 +48,8 @@ templates:
     controllers: [sac, sac_astar]
     scenarios: [long_range, standard, same_room]
     contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar, metrics: [success_rate, collision_rate]}
+      - &plain_vs_dwa {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar,
+                       metrics: [success_rate, collision_rate]}
   # The deployment setting that did most for the thesis policy (docs/benchmarks.md): levers are
   # benchmarked there, against the references of bench_thesis_via05.
   two_rooms_bench_via05:
@@ -56,6 +57,16 @@ templates:
     world: two_rooms, via-points 0.5 m apart
     references_from: bench_thesis_via05
     overrides: [env=two_rooms, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
+  # A lever's policies there: against dwa_astar, and against the thesis's five policies on the same
+  # episodes, with A* via-points and alone (Welch over the policies).
+  two_rooms_lever_bench_via05:
+    template: two_rooms_bench_via05
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_thesis_via05/sac_astar, label: lever - thesis policies (sac_astar),
+         metrics: [success_rate, collision_rate, spl]}
+      - {better: sac, worse: bench_thesis_via05/sac, label: lever - thesis policies (alone),
+         metrics: [success_rate, collision_rate]}
   # The hybrid in two_rooms: the filter predicting people over 2 s and the DWA recovery, with the
   # settings conf/deploy/hybrid.yaml ships.
   two_rooms_hybrid_bench:
@@ -251,7 +262,7 @@ claims:
     references_from: bench_thesis
     overrides: [env=two_rooms, episodes=100]
   bench_smooth_via05:
-    template: two_rooms_bench_via05
+    template: two_rooms_lever_bench_via05
     title: the smooth policy with via-points 0.5 m apart, reached at 0.25 m
     policies: smooth/nav_smooth
   bench_smooth:
@@ -319,15 +330,15 @@ claims:
     references_from: bench_thesis_via1m
     overrides: [env=two_rooms, episodes=100, navigator.via_spacing=1.0]
   bench_curriculum_via05:
-    template: two_rooms_bench_via05
+    template: two_rooms_lever_bench_via05
     title: the curriculum policy with via-points 0.5 m apart, reached at 0.25 m
     policies: curriculum/nav_curriculum
   bench_frame_stack1_via05:
-    template: two_rooms_bench_via05
+    template: two_rooms_lever_bench_via05
     title: the frame_stack1 policy with via-points 0.5 m apart, reached at 0.25 m
     policies: frame_stack1/nav_frame_stack1
   bench_obs_scaled_via05:
-    template: two_rooms_bench_via05
+    template: two_rooms_lever_bench_via05
     title: the obs_scaled policy with via-points 0.5 m apart, reached at 0.25 m
     policies: obs_scaled/nav_obs_scaled
   restaurant_social:
@@ -491,15 +502,15 @@ claims:
     overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100, navigator.via_spacing=0.5,
                 navigator.reach_radius=0.25]
   bench_planner_in_loop_1m_via05:
-    template: two_rooms_bench_via05
+    template: two_rooms_lever_bench_via05
     title: the planner_in_loop_1m policy with via-points 0.5 m apart, reached at 0.25 m
     policies: planner_in_loop_1m/nav_planner_in_loop_1m
   bench_collision_discounted_via05:
-    template: two_rooms_bench_via05
+    template: two_rooms_lever_bench_via05
     title: the collision_discounted policy with via-points 0.5 m apart, reached at 0.25 m
     policies: collision_discounted/nav_collision_discounted
   bench_goal_4m_via05:
-    template: two_rooms_bench_via05
+    template: two_rooms_lever_bench_via05
     title: the goal_4m policy with via-points 0.5 m apart, reached at 0.25 m
     policies: goal_4m/nav_goal_4m
     seeds: [0, 1, 2, 3, 4]  # as goal_4m
@@ -727,7 +738,7 @@ claims:
     world: restaurant, social-force people, via-points 0.5 m apart, hybrid
     policies: restaurant_smooth/nav_restaurant_smooth
   bench_headroom_via05:
-    template: two_rooms_bench_via05
+    template: two_rooms_lever_bench_via05
     title: the headroom policy with via-points 0.5 m apart, reached at 0.25 m
     policies: headroom/nav_headroom
   bench_restaurant_thesis_shield_via05:
