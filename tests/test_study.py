@@ -229,9 +229,10 @@ def test_claim_template_fills_keys_the_claim_leaves_out(tmp_path):
     (conf / "study" / "navigator.yaml").write_text(text.replace("    template: two_rooms_bench\n",
                                                                 "    template: two_room_bench\n", 1))
     with pytest.raises(ConfigError, match=r"template 'two_room_bench' is not in templates \(restaurant_bench, "
-                                          r"restaurant_hybrid_bench, restaurant_hybrid_bench_sf, restaurant_lever_hybrid_bench, "
-                                          r"restaurant_lever_hybrid_bench_sf, two_rooms_bench, "
-                                          r"two_rooms_bench_via05, two_rooms_hybrid_bench, two_rooms_lever_bench_via05\)"):
+                                          r"restaurant_hybrid_bench, restaurant_hybrid_bench_sf, "
+                                          r"restaurant_lever_hybrid_bench, restaurant_lever_hybrid_bench_sf, "
+                                          r"two_rooms_bench, two_rooms_bench_via05, two_rooms_hybrid_bench, "
+                                          r"two_rooms_lever_bench_via05\)"):
         load_study("navigator", conf=conf)
     # The social-force hybrid bench takes the hybrid bench's controller and options, its own people.
     hybrid_sf = load_study("navigator").claims["bench_restaurant_thesis_hybrid_sf_via05"]
