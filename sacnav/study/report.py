@@ -423,8 +423,10 @@ def render(results: Path, study: Study, figures: Path, report: Path) -> str:
              f"{study.eval_episodes} held-out episodes (reset seeds {study.eval_seed} to "
              f"{study.eval_seed + study.eval_episodes - 1}) at each milestone. Differences are between arm means "
              "with Welch's 95 % interval over seeds (evaluation claims: Student's t on the differences paired by "
-             "policy); the verdict is read from the interval: **holds** if it excludes 0 in the thesis's "
-             "direction, **contradicted** if it excludes 0 the other way, **inconclusive** otherwise.", "",
+             "policy; Welch's over the policies where a contrast names another claim's, e.g. a lever's policies "
+             "against the thesis's on the same episodes); the verdict is read from the interval: **holds** if it "
+             "excludes 0 in the thesis's direction, **contradicted** if it excludes 0 the other way, "
+             "**inconclusive** otherwise.", "",
              "## Summary", ""]
     lines += _summary(study, collected)
     for key in study.order:
