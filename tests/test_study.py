@@ -701,6 +701,14 @@ def test_a_contrast_with_another_claims_policies_must_share_its_episodes(tmp_pat
         (conf / "study" / "navigator.yaml").write_text(text.replace(old, f"worse: {other}"))
         with pytest.raises(ConfigError, match=r"claims.bench_smooth_hybrid_via05 contrast " + message):
             load_study("navigator", conf=conf)
+    # A reference runs no policy, so it is not set against another claim's policies.
+    reference = text.replace("{better: sac_astar_shield, worse: bench_thesis_hybrid_via05/sac_astar_shield",
+                             "{better: dwa_astar, worse: bench_thesis_hybrid_via05/sac_astar_shield")
+    assert reference != text
+    (conf / "study" / "navigator.yaml").write_text(reference)
+    with pytest.raises(ConfigError, match=r"contrast 'smooth - thesis policies in the hybrid' sets dwa_astar against "
+                                          r"another claim's policies; expected one of this claim's controllers"):
+        load_study("navigator", conf=conf)
 
 
 def test_miniature_study_end_to_end(tmp_path, capsys):

@@ -207,9 +207,16 @@ def _check(study: Study, conf: Path, path: Path) -> None:
                 raise ConfigError(f"{path}: claims.{c.key}.policies {c.policies!r} is trained by no claim")
             sides = [x.split("/", 1) for k in c.contrasts for x in (k.better, k.worse)]
             names = {name for owner_claim, name in sides if owner_claim == c.key}
-            for owner_claim, name in sides:
-                if owner_claim != c.key:
-                    _check_policy_side(study, c, owner_claim, name, path)
+            for k in c.contrasts:
+                pair = [x.split("/", 1) for x in (k.better, k.worse)]
+                for owner_claim, name in pair:
+                    if owner_claim != c.key:
+                        _check_policy_side(study, c, owner_claim, name, path)
+                own = [name for owner_claim, name in pair if owner_claim == c.key]
+                if len(own) == 1 and own[0] not in c.controllers:
+                    # A reference runs no policy: there is nothing to set beside another claim's policies.
+                    raise ConfigError(f"{path}: claims.{c.key} contrast {k.label!r} sets {own[0]} against another "
+                                      f"claim's policies; expected one of this claim's controllers {c.controllers}")
             refs = list(c.references)
             bad = [o for o in c.controller_overrides if not o.startswith(CONTROLLER_ONLY_KEYS)]
             if bad:
