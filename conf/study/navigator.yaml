@@ -272,6 +272,10 @@ claims:
     policies: smooth/nav_smooth
     references_from: bench_thesis
     overrides: [env=two_rooms, episodes=100]
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_thesis/sac_astar, label: lever - thesis policies (sac_astar),
+         metrics: [success_rate, collision_rate, spl]}
   bench_goal_4m:
     template: two_rooms_bench
     title: the goal_4m policy on the navigation benchmark
