@@ -160,6 +160,15 @@ def test_unknown_study_and_bad_selection():
         parse_selection("7", [0, 1, 2], "seeds")
 
 
+def _refused(conf: Path, text: str, old: str, new: str, match: str) -> None:
+    """The navigator study with ``old`` (once in ``text``) replaced by ``new`` fails to load,
+    with a :class:`ConfigError` matching ``match``."""
+    assert text.count(old) == 1, old
+    (conf / "study" / "navigator.yaml").write_text(text.replace(old, new))
+    with pytest.raises(ConfigError, match=match):
+        load_study("navigator", conf=conf)
+
+
 def test_references_from_a_claim_with_other_overrides_is_refused(tmp_path):
     """A bench that reads another's references must share its overrides: dwa_astar with 4 m
     via-points is not the reference of a bench run with navigator.via_spacing=1.0."""
@@ -172,13 +181,10 @@ def test_references_from_a_claim_with_other_overrides_is_refused(tmp_path):
     assert load_study("navigator").claims["bench_goal_4m_via1m"].references_from == "bench_thesis_via1m"
     (conf / "study" / "navigator.yaml").write_text(text)
     load_study("navigator", conf=conf)  # the shipped study passes
-    edited = text.replace("policies: goal_4m/nav_goal_4m\n    references_from: bench_thesis_via1m",
-                          "policies: goal_4m/nav_goal_4m\n    references_from: bench_thesis")
-    assert edited != text
-    (conf / "study" / "navigator.yaml").write_text(edited)
-    with pytest.raises(ConfigError, match=r"claims.bench_goal_4m_via1m.overrides .*via_spacing=1.0.* differ from "
-                                          r"those of references_from 'bench_thesis'"):
-        load_study("navigator", conf=conf)
+    _refused(conf, text, "policies: goal_4m/nav_goal_4m\n    references_from: bench_thesis_via1m",
+             "policies: goal_4m/nav_goal_4m\n    references_from: bench_thesis",
+             r"claims.bench_goal_4m_via1m.overrides .*via_spacing=1.0.* differ from those of references_from "
+             r"'bench_thesis'")
 
 
 def test_references_behind_another_filter_are_refused(tmp_path):
@@ -192,13 +198,11 @@ def test_references_behind_another_filter_are_refused(tmp_path):
     text = (CONF / "study" / "navigator.yaml").read_text()
     old = ("policies: thesis:claim4/transfer_from_5hz\n    references_from: \"\"\n"
            "    references: [dwa_astar, dwa_astar_shield]\n    overrides: [env=restaurant, episodes=400")
-    assert text.count(old) == 1  # bench_restaurant_thesis_hybrid_400, with references of its own
-    edited = text.replace(old, old.replace('references_from: ""', "references_from: bench_restaurant_thesis_berth_400")
-                          .replace("[dwa_astar, dwa_astar_shield]", "[]"))
-    (conf / "study" / "navigator.yaml").write_text(edited)
-    with pytest.raises(ConfigError, match=r"claims.bench_restaurant_thesis_hybrid_400 reads \['dwa_astar_shield'\] "
-                                          r"from references_from 'bench_restaurant_thesis_berth_400'"):
-        load_study("navigator", conf=conf)
+    # bench_restaurant_thesis_hybrid_400, with references of its own
+    _refused(conf, text, old, old.replace('references_from: ""', "references_from: bench_restaurant_thesis_berth_400")
+             .replace("[dwa_astar, dwa_astar_shield]", "[]"),
+             r"claims.bench_restaurant_thesis_hybrid_400 reads \['dwa_astar_shield'\] from references_from "
+             r"'bench_restaurant_thesis_berth_400'")
 
 
 def test_claim_template_fills_keys_the_claim_leaves_out(tmp_path):
@@ -691,24 +695,18 @@ def test_a_contrast_with_another_claims_policies_must_share_its_episodes(tmp_pat
     (conf / "study").mkdir()
     text = (CONF / "study" / "navigator.yaml").read_text()
     old = "worse: bench_thesis_hybrid_via05/sac_astar_shield"
-    assert text.count(old) == 1
     for other, message in [("bench_restaurant_thesis_hybrid_via05/sac_astar_shield",
                             r"names bench_restaurant_thesis_hybrid_via05/sac_astar_shield, whose claim ran other "
                             r"episodes \(scenarios \['standard'\]"),
                            ("bench_thesis_hybrid_via05/sac_astar", r"names bench_thesis_hybrid_via05/sac_astar; "
                             r"'bench_thesis_hybrid_via05' evaluates its policies with \['sac_astar_shield'\] only"),
                            ("smooth/nav_smooth", r"names smooth/nav_smooth, but 'smooth' is not an evaluation claim")]:
-        (conf / "study" / "navigator.yaml").write_text(text.replace(old, f"worse: {other}"))
-        with pytest.raises(ConfigError, match=r"claims.bench_smooth_hybrid_via05 contrast " + message):
-            load_study("navigator", conf=conf)
+        _refused(conf, text, old, f"worse: {other}", r"claims.bench_smooth_hybrid_via05 contrast " + message)
     # A reference runs no policy, so it is not set against another claim's policies.
-    reference = text.replace("{better: sac_astar_shield, worse: bench_thesis_hybrid_via05/sac_astar_shield",
-                             "{better: dwa_astar, worse: bench_thesis_hybrid_via05/sac_astar_shield")
-    assert reference != text
-    (conf / "study" / "navigator.yaml").write_text(reference)
-    with pytest.raises(ConfigError, match=r"contrast 'smooth - thesis policies in the hybrid' sets dwa_astar against "
-                                          r"another claim's policies; expected one of this claim's controllers"):
-        load_study("navigator", conf=conf)
+    _refused(conf, text, "{better: sac_astar_shield, worse: bench_thesis_hybrid_via05/sac_astar_shield",
+             "{better: dwa_astar, worse: bench_thesis_hybrid_via05/sac_astar_shield",
+             r"contrast 'smooth - thesis policies in the hybrid' sets dwa_astar against another claim's policies; "
+             r"expected one of this claim's controllers")
 
 
 def test_miniature_study_end_to_end(tmp_path, capsys):
