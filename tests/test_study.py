@@ -705,8 +705,13 @@ def test_a_contrast_with_another_claims_policies_must_share_its_episodes(tmp_pat
     # A reference runs no policy, so it is not set against another claim's policies.
     _refused(conf, text, "{better: sac_astar_shield, worse: bench_thesis_hybrid_via05/sac_astar_shield",
              "{better: dwa_astar, worse: bench_thesis_hybrid_via05/sac_astar_shield",
-             r"contrast 'smooth - thesis policies in the hybrid' sets dwa_astar against another claim's policies; "
-             r"expected one of this claim's controllers")
+             r"contrast 'smooth - thesis policies in the hybrid' \(bench_smooth_hybrid_via05/dwa_astar - "
+             r"bench_thesis_hybrid_via05/sac_astar_shield\) must set one of this claim's controllers "
+             r"\['sac_astar_shield'\] against another claim's policies")
+    # Nor is a contrast of two other claims' policies this claim's.
+    _refused(conf, text, "{better: sac_astar_shield, worse: bench_thesis_hybrid_via05/sac_astar_shield",
+             "{better: bench_thesis_hybrid_via05/sac_astar_shield, worse: bench_thesis_hybrid_via05/sac_astar_shield",
+             r"\(bench_thesis_hybrid_via05/sac_astar_shield - bench_thesis_hybrid_via05/sac_astar_shield\) must set")
 
 
 def test_miniature_study_end_to_end(tmp_path, capsys):

@@ -77,7 +77,8 @@ templates:
     controller_overrides: [shield.predict_moving=true, shield.horizon=2.0, recovery.patience=10.0,
                            recovery.min_progress=0.5, recovery.handover=5.0]
     contrasts:
-      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar, metrics: [success_rate, collision_rate]}
+      - &two_rooms_hybrid_vs_dwa {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar,
+                                  metrics: [success_rate, collision_rate]}
   restaurant_bench:
     thesis: sac_astar ahead of dwa_astar in success and in pedestrian collisions (the target)
     kind: evaluate
@@ -583,7 +584,7 @@ claims:
     title: the smooth policy in the hybrid (filter predicting people over 2 s, DWA recovery), via-points 0.5 m apart
     policies: smooth/nav_smooth
     contrasts:
-      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar, metrics: [success_rate, collision_rate]}
+      - *two_rooms_hybrid_vs_dwa
       # The lever where it is deployed: against the thesis's five policies in the same hybrid.
       - {better: sac_astar_shield, worse: bench_thesis_hybrid_via05/sac_astar_shield,
          label: smooth - thesis policies in the hybrid, metrics: [success_rate, collision_rate, spl]}

@@ -205,18 +205,21 @@ def _check(study: Study, conf: Path, path: Path) -> None:
             trained_here = owner != study.name or c.policies in every_arm
             if not trained_here or not (conf / "arm" / owner / f"{key}.yaml").exists():
                 raise ConfigError(f"{path}: claims.{c.key}.policies {c.policies!r} is trained by no claim")
-            sides = [x.split("/", 1) for k in c.contrasts for x in (k.better, k.worse)]
-            names = {name for owner_claim, name in sides if owner_claim == c.key}
+            names = set()  # this claim's controllers and references the contrasts name
             for k in c.contrasts:
                 pair = [x.split("/", 1) for x in (k.better, k.worse)]
+                own = [name for owner_claim, name in pair if owner_claim == c.key]
+                names |= set(own)
+                if len(own) == 2:
+                    continue
                 for owner_claim, name in pair:
                     if owner_claim != c.key:
                         _check_policy_side(study, c, owner_claim, name, path)
-                own = [name for owner_claim, name in pair if owner_claim == c.key]
-                if len(own) == 1 and own[0] not in c.controllers:
-                    # A reference runs no policy: there is nothing to set beside another claim's policies.
-                    raise ConfigError(f"{path}: claims.{c.key} contrast {k.label!r} sets {own[0]} against another "
-                                      f"claim's policies; expected one of this claim's controllers {c.controllers}")
+                if not own or own[0] not in c.controllers:
+                    # A reference runs no policy, and a contrast of two other claims belongs to neither.
+                    raise ConfigError(f"{path}: claims.{c.key} contrast {k.label!r} ({k.better} - {k.worse}) must set "
+                                      f"one of this claim's controllers {c.controllers} against another claim's "
+                                      f"policies")
             refs = list(c.references)
             bad = [o for o in c.controller_overrides if not o.startswith(CONTROLLER_ONLY_KEYS)]
             if bad:
