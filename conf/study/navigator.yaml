@@ -17,7 +17,7 @@ eval:
 # Levers in the order the failure analysis ranks them (docs/benchmarks.md: sac_astar's long-range
 # failures are collisions at short range and hovering), so a study run over several sittings
 # answers the likeliest first.
-order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_loop_path_1m, planner_in_loop_1m, smooth, collision_discounted, curriculum, frame_stack1, obs_scaled,
+order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_loop_path_1m, planner_in_loop_1m, smooth, collision_discounted, curriculum, frame_stack1, obs_scaled, smooth_scaled,
         bench_thesis, bench_planner_in_loop, bench_planner_in_loop_path, bench_thesis_via1m, bench_thesis_via05, bench_goal_4m_via1m,
         bench_planner_in_loop_path_via1m, bench_planner_in_loop_path_1m, bench_planner_in_loop_1m, bench_smooth_via05, bench_smooth, bench_goal_4m, bench_collision_discounted, bench_curriculum_via05,
         bench_frame_stack1_via05, bench_obs_scaled_via05, restaurant_social,
@@ -28,6 +28,7 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         bench_thesis_shield_via05, bench_restaurant_thesis_shield_via05, bench_restaurant_thesis_shield_sf_via05,
         bench_thesis_shield_recovery_via05, bench_restaurant_thesis_predict_via05, bench_restaurant_thesis_predict_sf_via05,
         bench_restaurant_thesis_hybrid_via05, bench_restaurant_thesis_hybrid_sf_via05, bench_thesis_hybrid_via05, bench_smooth_hybrid_via05,
+        bench_obs_scaled_hybrid_via05, bench_smooth_scaled_via05, bench_smooth_scaled_hybrid_via05,
         bench_restaurant_social_hybrid_via05, bench_restaurant_social_hybrid_sf_via05,
         headroom, restaurant_headroom, bench_headroom_via05,
         bench_restaurant_headroom_hybrid_via05, bench_restaurant_headroom_hybrid_sf_via05,
@@ -79,6 +80,15 @@ templates:
     contrasts:
       - &two_rooms_hybrid_vs_dwa {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar,
                                   metrics: [success_rate, collision_rate]}
+  # A lever's two_rooms policies in the hybrid: against dwa_astar, and against the thesis's five
+  # policies in the same hybrid on the same episodes (Welch over the policies). The hybrid is where
+  # a lever has to beat the thesis's policy to be the one deployed.
+  two_rooms_lever_hybrid_bench:
+    template: two_rooms_hybrid_bench
+    contrasts:
+      - *two_rooms_hybrid_vs_dwa
+      - &hybrid_lever_vs_thesis {better: sac_astar_shield, worse: bench_thesis_hybrid_via05/sac_astar_shield,
+                                 label: lever - thesis policies in the hybrid, metrics: [success_rate, collision_rate, spl]}
   restaurant_bench:
     thesis: sac_astar ahead of dwa_astar in success and in pedestrian collisions (the target)
     kind: evaluate
@@ -230,6 +240,21 @@ claims:
     arms: [thesis:claim3/action_freq_5hz, nav_obs_scaled]
     contrasts:
       - {better: nav_obs_scaled, worse: thesis:claim3/action_freq_5hz, label: scaled - metres}
+  # The two levers measured alone first (3 seeds each), then together: smooth is the first to beat
+  # the thesis's policies where they are deployed (SPL in the hybrid), obs_scaled the most even
+  # alone and the earliest learner (docs/training.md).
+  smooth_scaled:
+    title: the smoothness penalty and observations of order one together
+    thesis: ours (the two levers that did best alone, combined)
+    world: two_rooms, 5 Hz
+    budget: 80000
+    seeds: [0, 1, 2]
+    milestones: 4
+    arms: [thesis:claim3/action_freq_5hz, smooth/nav_smooth, obs_scaled/nav_obs_scaled, nav_smooth_scaled]
+    contrasts:
+      - {better: nav_smooth_scaled, worse: thesis:claim3/action_freq_5hz, label: both - neither}
+      - {better: nav_smooth_scaled, worse: smooth/nav_smooth, label: both - smooth alone}
+      - {better: nav_smooth_scaled, worse: obs_scaled/nav_obs_scaled, label: both - scaled alone}
   budget_500k:
     title: the thesis's 5 Hz configuration trained to 500,000 steps
     thesis: ours (the budget/benefit curve; published lidar-navigation MLPs went from 13 % at 100k transitions to 58 % at 500k)
@@ -346,6 +371,10 @@ claims:
     template: two_rooms_lever_bench_via05
     title: the obs_scaled policy with via-points 0.5 m apart, reached at 0.25 m
     policies: obs_scaled/nav_obs_scaled
+  bench_smooth_scaled_via05:
+    template: two_rooms_lever_bench_via05
+    title: the smooth_scaled policy with via-points 0.5 m apart, reached at 0.25 m
+    policies: smooth_scaled/nav_smooth_scaled
   restaurant_social:
     title: the restaurant trained among social-force people
     thesis: ours (the thesis trained among random walkers only; both policies are judged on both kinds of people by the benches below)
@@ -577,17 +606,28 @@ claims:
     seeds: [0, 1, 2, 3, 4]
     title: the thesis's policy in the hybrid (filter predicting people over 2 s, DWA recovery), via-points 0.5 m apart
     policies: thesis:claim3/action_freq_5hz
-  # The smooth policies are the most even plain sac_astar set at 0.5 m (docs/benchmarks.md): the
-  # hybrid is where a lever has to beat the thesis's policy to be the one deployed.
+  # The two_rooms levers where they would be deployed, the hybrid: smooth (the most even plain
+  # sac_astar set at 0.5 m, docs/benchmarks.md), obs_scaled (the most even alone) and both together.
   bench_smooth_hybrid_via05:
-    template: two_rooms_hybrid_bench
+    template: two_rooms_lever_hybrid_bench
     title: the smooth policy in the hybrid (filter predicting people over 2 s, DWA recovery), via-points 0.5 m apart
     policies: smooth/nav_smooth
+  bench_obs_scaled_hybrid_via05:
+    template: two_rooms_lever_hybrid_bench
+    title: the obs_scaled policy in the hybrid (filter predicting people over 2 s, DWA recovery), via-points 0.5 m apart
+    policies: obs_scaled/nav_obs_scaled
+  bench_smooth_scaled_hybrid_via05:
+    template: two_rooms_lever_hybrid_bench
+    title: the smooth_scaled policy in the hybrid (filter predicting people over 2 s, DWA recovery), via-points 0.5 m apart
+    policies: smooth_scaled/nav_smooth_scaled
     contrasts:
       - *two_rooms_hybrid_vs_dwa
-      # The lever where it is deployed: against the thesis's five policies in the same hybrid.
-      - {better: sac_astar_shield, worse: bench_thesis_hybrid_via05/sac_astar_shield,
-         label: smooth - thesis policies in the hybrid, metrics: [success_rate, collision_rate, spl]}
+      - *hybrid_lever_vs_thesis
+      # The combination against each lever alone, where they are deployed.
+      - {better: sac_astar_shield, worse: bench_smooth_hybrid_via05/sac_astar_shield,
+         label: both - smooth policies in the hybrid, metrics: [success_rate, collision_rate, spl]}
+      - {better: sac_astar_shield, worse: bench_obs_scaled_hybrid_via05/sac_astar_shield,
+         label: both - scaled policies in the hybrid, metrics: [success_rate, collision_rate, spl]}
   # The filter with people's motion (shield.predict_moving: scan clusters tracked from one scan to
   # the next, checked where their velocity takes them) and a 2 s horizon, both chosen on 40
   # validation episodes (seed 3,000,000, policy seed 0), not on these test sets.
