@@ -280,3 +280,22 @@ def test_turn_preset_composes_on_the_thesis_transfer():
     thesis = run_config_from_hydra(compose_run(["+experiment=transfer_restaurant"])).env
     assert (turn.world, turn.control_hz, turn.reward.mode, turn.reward.turn_weight) == ("restaurant", 5, "eq4_8", 0.2)
     assert thesis.reward.turn_weight == 0.0
+
+
+def test_the_combined_preset_is_exactly_the_two_levers():
+    from dataclasses import replace
+
+    from test_train import compose_run
+
+    from sacnav.training import run_config_from_hydra
+
+    def run(name):
+        return run_config_from_hydra(compose_run([f"+experiment={name}"]))
+
+    both, smooth, scaled, thesis = (run(n) for n in ("nav_smooth_scaled", "nav_smooth", "nav_obs_scaled",
+                                                      "action_freq_5hz"))
+    assert both.env.reward == smooth.env.reward != thesis.env.reward
+    assert both.env.observation == scaled.env.observation != thesis.env.observation
+    # Nothing else differs from either lever.
+    assert replace(both, env=replace(both.env, observation=smooth.env.observation)) == smooth
+    assert replace(both, env=replace(both.env, reward=scaled.env.reward)) == scaled
