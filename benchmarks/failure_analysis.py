@@ -4,7 +4,8 @@ Runs one controller (default ``sac_astar``) on the seeded test set of ``sacnav.e
 each episode that does not succeed, records the outcome, the obstacle nearest the chassis at the
 end (its class: outer wall, door frame, dividing wall, thin leg, other furniture, pedestrian), the
 seconds since the last via-point switch, whether the last command drove backwards, and the
-distance left to the goal; then tabulates the classes and draws the failed trajectories. Over
+distance left to the goal; then tabulates the classes (collisions, and timeouts split into stalled
+and slow ones) and draws the failed trajectories. Over
 every episode it also counts the control steps driven backwards, the base rate of that column.
 
     python benchmarks/failure_analysis.py --checkpoint results/thesis/claim3/action_freq_5hz/seed0/weights.pt \\
@@ -94,6 +95,8 @@ def main() -> None:
     parser.add_argument("--lookahead", type=float, default=0.0, help="m, navigator.lookahead (0: via-points; > 0: "
                         "carrot following, a 'switch' is then a replan after progress)")
     parser.add_argument("--switch-window", type=float, default=2.0, help="s after a via-point switch")
+    parser.add_argument("--stall-window", type=float, default=30.0, help="s: a timeout with no via-point reached "
+                        "in its last this many seconds counts as stalled (deadlocked), not slow")
     parser.add_argument("--figures", type=int, default=6)
     parser.add_argument("--out", type=Path, default=Path("benchmarks/results/failures"))
     args = parser.parse_args()
@@ -174,7 +177,14 @@ def main() -> None:
     if timeouts:
         d = np.array([r["final_distance_m"] for r in timeouts])
         lines += ["", f"Timeouts: {len(timeouts)}, distance left to the goal median {np.median(d):.2f} m "
-                  f"(min {d.min():.2f}, max {d.max():.2f})."]
+                  f"(min {d.min():.2f}, max {d.max():.2f}).", "",
+                  "Timeouts by what the chassis was nearest to at the end:", "",
+                  f"| obstacle | timeouts | stalled (no via-point reached in the last {args.stall_window:g} s) | "
+                  "median clearance (m) |", "|---|---|---|---|"]
+        for name, count in Counter(r["nearest"] for r in timeouts).most_common():
+            mine = [r for r in timeouts if r["nearest"] == name]
+            lines.append(f"| {name} | {count} | {sum(r['since_switch_s'] > args.stall_window for r in mine)} | "
+                         f"{np.median([r['clearance_m'] for r in mine]):.2f} |")
     (args.out / "summary.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 
