@@ -78,8 +78,9 @@ templates:
     controller_overrides: [shield.predict_moving=true, shield.horizon=2.0, recovery.patience=10.0,
                            recovery.min_progress=0.5, recovery.handover=5.0]
     contrasts:
+      # SPL too: where the hybrids are level in success, path efficiency is what tells them apart.
       - &two_rooms_hybrid_vs_dwa {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar,
-                                  metrics: [success_rate, collision_rate]}
+                                  metrics: [success_rate, collision_rate, spl]}
   # A lever's two_rooms policies in the hybrid: against dwa_astar, and against the thesis's five
   # policies in the same hybrid on the same episodes (Welch over the policies). The hybrid is where
   # a lever has to beat the thesis's policy to be the one deployed.
