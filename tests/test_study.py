@@ -232,11 +232,13 @@ def test_claim_template_fills_keys_the_claim_leaves_out(tmp_path):
     assert hybrid.controller_overrides[0] == "shield.predict_moving=true"  # two templates down
     (conf / "study" / "navigator.yaml").write_text(text.replace("    template: two_rooms_bench\n",
                                                                 "    template: two_room_bench\n", 1))
-    with pytest.raises(ConfigError, match=r"template 'two_room_bench' is not in templates \(restaurant_bench, "
-                                          r"restaurant_hybrid_bench, restaurant_hybrid_bench_sf, "
-                                          r"restaurant_lever_hybrid_bench, restaurant_lever_hybrid_bench_sf, "
-                                          r"two_rooms_bench, two_rooms_bench_via05, two_rooms_hybrid_bench, "
-                                          r"two_rooms_lever_bench_via05\)"):
+    import re
+
+    from omegaconf import OmegaConf
+
+    names = ", ".join(sorted(OmegaConf.load(CONF / "study" / "navigator.yaml").templates))
+    assert "two_rooms_bench, " in names
+    with pytest.raises(ConfigError, match=rf"template 'two_room_bench' is not in templates \({re.escape(names)}\)"):
         load_study("navigator", conf=conf)
     # The social-force hybrid bench takes the hybrid bench's controller and options, its own people.
     hybrid_sf = load_study("navigator").claims["bench_restaurant_thesis_hybrid_sf_via05"]
@@ -705,7 +707,7 @@ def test_a_contrast_with_another_claims_policies_must_share_its_episodes(tmp_pat
     # A reference runs no policy, so it is not set against another claim's policies.
     _refused(conf, text, "{better: sac_astar_shield, worse: bench_thesis_hybrid_via05/sac_astar_shield",
              "{better: dwa_astar, worse: bench_thesis_hybrid_via05/sac_astar_shield",
-             r"contrast 'smooth - thesis policies in the hybrid' \(bench_smooth_hybrid_via05/dwa_astar - "
+             r"contrast 'lever - thesis policies in the hybrid' \(bench_smooth_hybrid_via05/dwa_astar - "
              r"bench_thesis_hybrid_via05/sac_astar_shield\) must set one of this claim's controllers "
              r"\['sac_astar_shield'\] against another claim's policies")
     # Nor is a contrast of two other claims' policies this claim's.
