@@ -3,10 +3,11 @@
 Runs one controller (default ``sac_astar``) on the seeded test set of ``sacnav.evaluate`` and, for
 each episode that does not succeed, records the outcome, the obstacle nearest the chassis at the
 end (its class: outer wall, door frame, dividing wall, thin leg, other furniture, pedestrian), the
-seconds since the last via-point switch, whether the last command drove backwards, and the
-distance left to the goal; then tabulates the classes (collisions, and timeouts split into stalled
-and slow ones) and draws the failed trajectories. Over
-every episode it also counts the control steps driven backwards, the base rate of that column.
+seconds since the last via-point switch, whether the last command drove backwards, the distance
+left to the goal and to the current via-point, and how far the robot moved over the last stall
+window; then tabulates the classes (collisions; timeouts split into stalled, standing and slow
+ones) and draws the failed trajectories. Over every episode it also counts the control steps
+driven backwards, the base rate of that column.
 
     python benchmarks/failure_analysis.py --checkpoint results/thesis/claim3/action_freq_5hz/seed0/weights.pt \\
         --scenario long_range --episodes 100 --out benchmarks/results/failures/long_range
@@ -28,6 +29,7 @@ from sacnav.sim.layouts import Layout
 
 THIN_LEG = 0.03  # m: circles up to this radius are table and chair legs
 DOOR_REACH = 0.5  # m: dividing-wall contacts this close to the door's centre count as the door frame
+STANDING = 0.05  # m: a stalled robot that moved less than this over the stall window stood still
 
 
 def chassis_outline(pose: np.ndarray, length: float, width: float, n: int = 8) -> np.ndarray:
@@ -138,10 +140,15 @@ def main() -> None:
         switches = [e.time for e in nav.events if e.reason == "reached"] if nav is not None else []
         since = rec.time - max(switches) if switches else np.inf
         backwards = float(np.sum(env.wheels)) < 0
+        traj = np.asarray(run.trajectory)
+        window = min(len(traj) - 1, round(args.stall_window * env_config.control_hz))
+        moved = float(np.hypot(*(traj[-1, :2] - traj[-1 - window, :2])))
+        to_via = float(np.hypot(*(pose[:2] - run.via_points[-1]))) if len(run.via_points) else np.nan
         rows.append({"episode": spec.index, "seed": spec.seed, "outcome": rec.outcome, "nearest": hit,
                      "clearance_m": round(clearance, 3), "time_s": rec.time,
                      "since_switch_s": round(since, 2), "backwards": int(backwards),
-                     "final_distance_m": round(rec.final_distance, 2), "x": round(pose[0], 2),
+                     "final_distance_m": round(rec.final_distance, 2), "to_via_m": round(to_via, 2),
+                     "moved_window_m": round(moved, 3), "x": round(pose[0], 2),
                      "y": round(pose[1], 2)})
         if drawn < args.figures:
             plot_trajectories(env.layout, {args.controller: {"trajectory": run.trajectory, "via_points": run.via_points,
@@ -180,11 +187,14 @@ def main() -> None:
                   f"(min {d.min():.2f}, max {d.max():.2f}).", "",
                   "Timeouts by what the chassis was nearest to at the end:", "",
                   f"| obstacle | timeouts | stalled (no via-point reached in the last {args.stall_window:g} s) | "
-                  "median clearance (m) |", "|---|---|---|---|"]
+                  f"standing (moved under {STANDING:g} m in that time) | median clearance (m) | "
+                  "median distance to the current via-point (m) |", "|---|---|---|---|---|---|"]
         for name, count in Counter(r["nearest"] for r in timeouts).most_common():
             mine = [r for r in timeouts if r["nearest"] == name]
             lines.append(f"| {name} | {count} | {sum(r['since_switch_s'] > args.stall_window for r in mine)} | "
-                         f"{np.median([r['clearance_m'] for r in mine]):.2f} |")
+                         f"{sum(r['moved_window_m'] < STANDING for r in mine)} | "
+                         f"{np.median([r['clearance_m'] for r in mine]):.2f} | "
+                         f"{np.median([r['to_via_m'] for r in mine]):.2f} |")
     (args.out / "summary.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 
