@@ -3,7 +3,7 @@ controller:
 - sac_astar
 episodes: 100
 seed: 2000000
-scenario: standard
+scenario: same_room
 min_distance: 8.0
 checkpoint: /work/main/results/navigator/smooth_scaled/nav_smooth_scaled/seed2/actor.npz
 out: /work/main/results/navigator/bench_smooth_scaled_via05/seed2

@@ -3,7 +3,7 @@
 - episodes=100
 - navigator.via_spacing=0.5
 - navigator.reach_radius=0.25
-- scenario=standard
+- scenario=same_room
 - out=/work/main/results/navigator/bench_smooth_scaled_via05/seed2
 - figures=false
 - workers=1
