@@ -283,6 +283,8 @@ def test_turn_preset_composes_on_the_thesis_transfer():
 
 
 def test_the_combined_preset_is_exactly_the_two_levers():
+    """nav_smooth_scaled is nav_smooth's reward with nav_obs_scaled's observation, and nothing else
+    differs: the combination measures the two levers, not a third change."""
     from dataclasses import replace
 
     from test_train import compose_run

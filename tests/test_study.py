@@ -6,10 +6,12 @@ from __future__ import annotations
 import csv
 import dataclasses
 import json
+import re
 from pathlib import Path
 
 import numpy as np
 import pytest
+from omegaconf import OmegaConf
 
 from sacnav.config import ConfigError
 from sacnav.study.__main__ import main as study_main
@@ -232,10 +234,6 @@ def test_claim_template_fills_keys_the_claim_leaves_out(tmp_path):
     assert hybrid.controller_overrides[0] == "shield.predict_moving=true"  # two templates down
     (conf / "study" / "navigator.yaml").write_text(text.replace("    template: two_rooms_bench\n",
                                                                 "    template: two_room_bench\n", 1))
-    import re
-
-    from omegaconf import OmegaConf
-
     names = ", ".join(sorted(OmegaConf.load(CONF / "study" / "navigator.yaml").templates))
     assert "two_rooms_bench, " in names
     with pytest.raises(ConfigError, match=rf"template 'two_room_bench' is not in templates \({re.escape(names)}\)"):
