@@ -270,7 +270,6 @@ def _compose(*overrides: str):
     """The composed Hydra config and its unresolved ``init_from`` (set to None: Hydra resolves
     ``hydra:sweep.dir`` only at run time)."""
     from hydra import compose, initialize_config_dir
-    from omegaconf import OmegaConf
 
     from sacnav.conf_store import register_configs
 
