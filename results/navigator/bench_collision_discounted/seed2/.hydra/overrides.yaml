@@ -1,0 +1,8 @@
+- controller=[sac,sac_astar]
+- env=two_rooms
+- episodes=100
+- scenario=same_room
+- out=/work/main/results/navigator/bench_collision_discounted/seed2
+- figures=false
+- workers=1
+- checkpoint=/work/main/results/navigator/collision_discounted/nav_collision_discounted/seed2/actor.npz
