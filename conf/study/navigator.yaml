@@ -28,7 +28,7 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         bench_thesis_shield_via05, bench_restaurant_thesis_shield_via05, bench_restaurant_thesis_shield_sf_via05,
         bench_thesis_shield_recovery_via05, bench_restaurant_thesis_predict_via05, bench_restaurant_thesis_predict_sf_via05,
         bench_restaurant_thesis_hybrid_via05, bench_restaurant_thesis_hybrid_sf_via05, bench_thesis_hybrid_via05, bench_smooth_hybrid_via05,
-        bench_obs_scaled_hybrid_via05, bench_smooth_scaled_via05, bench_smooth_scaled_hybrid_via05,
+        bench_obs_scaled_hybrid_via05, bench_obs_scaled, bench_smooth_scaled_via05, bench_smooth_scaled_hybrid_via05,
         bench_restaurant_social_hybrid_via05, bench_restaurant_social_hybrid_sf_via05,
         headroom, restaurant_headroom, bench_headroom_via05,
         bench_restaurant_headroom_hybrid_via05, bench_restaurant_headroom_hybrid_sf_via05,
@@ -58,6 +58,17 @@ templates:
     world: two_rooms, via-points 0.5 m apart
     references_from: bench_thesis_via05
     overrides: [env=two_rooms, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
+  # A lever's policies at the thesis's 4 m via-points: against dwa_astar and the thesis's policies
+  # on the references and episodes of bench_thesis.
+  two_rooms_lever_bench:
+    template: two_rooms_bench
+    world: two_rooms
+    references_from: bench_thesis
+    overrides: [env=two_rooms, episodes=100]
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_thesis/sac_astar, label: lever - thesis policies (sac_astar),
+         metrics: [success_rate, collision_rate, spl]}
   # A lever's policies there: against dwa_astar, and against the thesis's five policies on the same
   # episodes, with A* via-points and alone (Welch over the policies).
   two_rooms_lever_bench_via05:
@@ -293,16 +304,13 @@ claims:
     title: the smooth policy with via-points 0.5 m apart, reached at 0.25 m
     policies: smooth/nav_smooth
   bench_smooth:
-    template: two_rooms_bench
+    template: two_rooms_lever_bench
     title: the smooth policy on the navigation benchmark (the thesis's 4 m via-points)
-    world: two_rooms
     policies: smooth/nav_smooth
-    references_from: bench_thesis
-    overrides: [env=two_rooms, episodes=100]
-    contrasts:
-      - *plain_vs_dwa
-      - {better: sac_astar, worse: bench_thesis/sac_astar, label: lever - thesis policies (sac_astar),
-         metrics: [success_rate, collision_rate, spl]}
+  bench_obs_scaled:
+    template: two_rooms_lever_bench
+    title: the obs_scaled policy on the navigation benchmark (the thesis's 4 m via-points)
+    policies: obs_scaled/nav_obs_scaled
   bench_goal_4m:
     template: two_rooms_bench
     title: the goal_4m policy on the navigation benchmark
