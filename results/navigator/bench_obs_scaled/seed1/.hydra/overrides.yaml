@@ -1,0 +1,8 @@
+- controller=[sac,sac_astar]
+- env=two_rooms
+- episodes=100
+- scenario=same_room
+- out=/work/main/results/navigator/bench_obs_scaled/seed1
+- figures=false
+- workers=2
+- checkpoint=/work/main/results/navigator/obs_scaled/nav_obs_scaled/seed1/actor.npz
