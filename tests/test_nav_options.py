@@ -301,3 +301,21 @@ def test_the_combined_preset_is_exactly_the_two_levers():
     # Nothing else differs from either lever.
     assert replace(both, env=replace(both.env, observation=smooth.env.observation)) == smooth
     assert replace(both, env=replace(both.env, reward=scaled.env.reward)) == scaled
+
+
+def test_the_restaurant_obs_scaled_preset_is_the_transfer_with_the_two_rooms_observation():
+    """nav_restaurant_obs_scaled is the thesis's restaurant transfer observed as nav_obs_scaled
+    observes two_rooms, so the weights it starts from read the entries they were trained on."""
+    from dataclasses import replace
+
+    from test_train import compose_run
+
+    from sacnav.training import run_config_from_hydra
+
+    def run(name):
+        return run_config_from_hydra(compose_run([f"+experiment={name}"]))
+
+    lever, transfer, scaled = (run(n) for n in ("nav_restaurant_obs_scaled", "transfer_restaurant",
+                                                "nav_obs_scaled"))
+    assert lever.env.observation == scaled.env.observation != transfer.env.observation
+    assert replace(lever, env=replace(lever.env, observation=transfer.env.observation)) == transfer

@@ -38,7 +38,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         bench_restaurant_thesis_berth_via05, bench_restaurant_thesis_berth_sf_via05, bench_thesis_berth_via05,
         bench_restaurant_thesis_hybrid_dwa_shield_via05, bench_restaurant_thesis_hybrid_dwa_shield_sf_via05,
         bench_restaurant_thesis_berth_400, bench_restaurant_thesis_hybrid_400,
-        restaurant_shielded, bench_restaurant_shielded_hybrid_via05, bench_restaurant_shielded_hybrid_sf_via05]
+        restaurant_shielded, bench_restaurant_shielded_hybrid_via05, bench_restaurant_shielded_hybrid_sf_via05,
+        restaurant_obs_scaled, bench_restaurant_obs_scaled_hybrid_via05, bench_restaurant_obs_scaled_hybrid_sf_via05]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -457,6 +458,20 @@ claims:
     starts_from: {nav_restaurant_smooth: smooth/nav_smooth}
     contrasts:
       - {better: nav_restaurant_smooth, worse: thesis:claim4/transfer_from_5hz, label: smoothness penalty - none}
+  # obs_scaled's gain in the two_rooms hybrid is shorter, quicker paths (SPL +0.06 over the thesis's
+  # policies), and in the restaurant the time driven among people is exposure (docs/benchmarks.md,
+  # "the restaurant on 400 fresh episodes"): the same observation through the restaurant stage.
+  restaurant_obs_scaled:
+    title: the restaurant transfer with the scaled observation, from the obs_scaled two_rooms policies
+    thesis: "ours (observation entries of order one: the lidar's 8 m range and 5 rad/s as units)"
+    world: restaurant, 5 Hz
+    budget: 56000
+    seeds: [0, 1, 2]
+    milestones: 4
+    arms: [thesis:claim4/transfer_from_5hz, nav_restaurant_obs_scaled]
+    starts_from: {nav_restaurant_obs_scaled: obs_scaled/nav_obs_scaled}
+    contrasts:
+      - {better: nav_restaurant_obs_scaled, worse: thesis:claim4/transfer_from_5hz, label: scaled - thesis observation}
   # The direct lever on the hard turning: a penalty on the size of the turn command, not its changes
   # (conf/experiment/nav_restaurant_turn.yaml derives w_t = 0.2). Chosen from the policy_actions
   # diagnostics, before any run.
@@ -832,6 +847,16 @@ claims:
     title: the turn-penalised restaurant policy in the hybrid, social-force people
     world: restaurant, social-force people, via-points 0.5 m apart, hybrid
     policies: restaurant_turn/nav_restaurant_turn
+  bench_restaurant_obs_scaled_hybrid_via05:
+    template: restaurant_lever_hybrid_bench
+    title: the obs_scaled restaurant policy in the hybrid, random-walk people
+    world: restaurant, random-walk people, via-points 0.5 m apart, hybrid
+    policies: restaurant_obs_scaled/nav_restaurant_obs_scaled
+  bench_restaurant_obs_scaled_hybrid_sf_via05:
+    template: restaurant_lever_hybrid_bench_sf
+    title: the obs_scaled restaurant policy in the hybrid, social-force people
+    world: restaurant, social-force people, via-points 0.5 m apart, hybrid
+    policies: restaurant_obs_scaled/nav_restaurant_obs_scaled
   restaurant_shielded:
     title: the restaurant transfer trained behind the deployed safety filter
     thesis: >-
