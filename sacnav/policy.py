@@ -100,8 +100,35 @@ class TorchPolicy:
         """Deterministic action in the env's units (wheel speeds, rad/s) for ``obs``."""
         return self.normalised(obs) * self._scale + self._bias
 
+    def gaussian(self, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The actor's pre-tanh Gaussian for one observation: mean and std, each (act_dim,)."""
+        obs = np.asarray(obs, dtype=np.float32)
+        if obs.shape != (self.obs_dim,):
+            raise ValueError(f"observation has shape {obs.shape}, the policy expects ({self.obs_dim},)")
+        with torch.no_grad():
+            mean, log_std = self.actor.distribution(torch.from_numpy(obs)[None])
+        return mean.numpy()[0].astype(np.float64), log_std.exp().numpy()[0].astype(np.float64)
+
 
 POLICY_SUFFIXES = (".pt", ".npz", ".onnx")
+
+
+def can_sample(policy: Policy) -> bool:
+    """Whether :func:`sample_action` can draw from ``policy``: torch checkpoints and ``.npz``
+    files carry the actor's log-std; the ONNX export computes the mean only."""
+    return callable(getattr(policy, "gaussian", None))
+
+
+def sample_action(policy: Policy, obs: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """An action drawn as in training, ``tanh(mean + std * z)`` with ``z ~ N(0, 1)``, in the env's
+    units (wheel speeds, rad/s) for one observation."""
+    if not can_sample(policy):
+        raise CheckpointError(f"{policy.path}: sampling actions needs the actor's std, which a .pt checkpoint "
+                              "or an .npz file holds; the ONNX export has the mean only")
+    mean, std = policy.gaussian(obs)  # type: ignore[attr-defined]
+    a = np.tanh(mean + std * rng.standard_normal(mean.shape))
+    low, high = np.asarray(policy.action_low, np.float64), np.asarray(policy.action_high, np.float64)
+    return a * (high - low) / 2 + (high + low) / 2
 
 
 def load_policy(path: str | Path) -> Policy:

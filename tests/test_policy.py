@@ -69,3 +69,38 @@ def test_evaluate_runs_the_exported_file_like_the_checkpoint(files, tmp_path):
         rows[name] = [(r.controller, r.seed, r.outcome, r.steps) for r in evaluate(ec, {"world": "two_rooms"},
                                                                                    progress=False)["records"]]
     assert rows["pt"] == rows["npz"] and len(rows["pt"]) == 6
+
+
+def test_torch_and_numpy_give_the_same_gaussian_and_onnx_cannot_sample(files):
+    """The sample fallback's Gaussian: the numpy file reproduces the torch actor's mean and bounded
+    std, its tanh(mean) is the deterministic action, and the ONNX export (mean only) is refused."""
+    from sacnav.agents.networks import LOG_STD_MAX, LOG_STD_MIN
+    from sacnav.policy import can_sample, sample_action
+    from sacnav.robot import exported
+
+    assert (exported.LOG_STD_MIN, exported.LOG_STD_MAX) == (LOG_STD_MIN, LOG_STD_MAX)
+    torch_policy, numpy_policy, onnx_policy = (load_policy(p) for p in files)
+    for obs in sample_observations(torch_policy, 8, seed=5):
+        (m_t, s_t), (m_n, s_n) = torch_policy.gaussian(obs), numpy_policy.gaussian(obs)
+        np.testing.assert_allclose(m_n, m_t, atol=1e-5)
+        np.testing.assert_allclose(s_n, s_t, rtol=1e-5)
+        assert np.all((s_t >= np.exp(LOG_STD_MIN)) & (s_t <= np.exp(LOG_STD_MAX)))
+        np.testing.assert_allclose(np.tanh(m_n), numpy_policy.normalised(obs), atol=1e-5)
+    assert can_sample(torch_policy) and can_sample(numpy_policy) and not can_sample(onnx_policy)
+    with pytest.raises(CheckpointError, match="ONNX export has the mean only"):
+        sample_action(onnx_policy, obs, np.random.default_rng(0))
+
+
+def test_sampled_actions_follow_the_squashed_gaussian(files):
+    """tanh(mean + std z) in env units: within the bounds, and its pre-tanh spread is the std."""
+    from sacnav.policy import sample_action
+
+    policy = load_policy(files[1])
+    obs = sample_observations(policy, 1, seed=6)[0]
+    mean, std = policy.gaussian(obs)
+    rng = np.random.default_rng(7)
+    a = np.stack([sample_action(policy, obs, rng) for _ in range(4000)])
+    assert np.all(a >= policy.action_low) and np.all(a <= policy.action_high)
+    u = np.arctanh(np.clip(a / policy.action_high, -1 + 1e-12, 1 - 1e-12))
+    np.testing.assert_allclose(u.mean(0), mean, atol=4 * std.max() / np.sqrt(4000) + 1e-3)
+    np.testing.assert_allclose(u.std(0), std, rtol=0.08)

@@ -58,7 +58,8 @@ def test_a_detour_that_lengthens_the_path_is_not_progress():
     assert drive(monitor, [5.5, 6.0, 6.5, 7.0]) == [False, False, False, True]
 
 
-@pytest.mark.parametrize("key,value", [("patience", -1.0), ("min_progress", 0.0), ("handover", -0.1)])
+@pytest.mark.parametrize("key,value", [("patience", -1.0), ("min_progress", 0.0), ("handover", -0.1),
+                                       ("fallback", "classic"), ("seed", -1), ("seed", 1.5)])
 def test_bad_values_name_the_key(key, value):
     with pytest.raises(ConfigError, match=f"recovery.{key}"):
         RecoveryConfig(**{key: value}).validate()
@@ -194,3 +195,42 @@ def test_make_controller_refuses_a_bad_recovery_instead_of_turning_it_off():
     policy = load_policy(ROOT / "policies" / "thesis_5hz_two_rooms.npz")
     with pytest.raises(ConfigError, match=r"recovery\.patience"):
         make_controller("sac_astar", policy.env_config, policy, recovery=RecoveryConfig(patience=-1.0))
+
+
+def test_the_sample_fallback_lets_a_parked_policy_drive_itself_out():
+    """A policy whose mean command is zero everywhere (a park by construction) but whose Gaussian
+    is the shipped policy's: sac_astar with recovery.fallback=sample stays still for patience, then
+    sends the policy's sampled commands, the same ones each time the episode is replayed, other
+    ones with another recovery.seed."""
+    from sacnav.envs import SkidSteerNavEnv
+    from sacnav.policy import load_policy
+
+    policy = load_policy(ROOT / "policies" / "thesis_5hz_two_rooms.npz")
+    w, b = policy.head
+    policy.head = (np.concatenate([np.zeros_like(w[:2]), w[2:]]), np.concatenate([np.zeros(2, b.dtype), b[2:]]))
+    cfg = policy.env_config
+    env = SkidSteerNavEnv(config=dataclasses.replace(cfg, action=dataclasses.replace(cfg.action, mode="decoupled")))
+    rescue = RecoveryConfig(patience=1.0, min_progress=0.5, handover=1.0, fallback="sample")
+    patience = round(rescue.patience * cfg.control_hz)
+
+    def run(controller, steps: int) -> list[np.ndarray]:
+        _, info = env.reset(seed=3)
+        state = NavState(info["robot_pose"], np.zeros(2), np.zeros(2), env.ranges.copy(), info["goal"])
+        controller.reset(state)
+        sent = []
+        for _ in range(steps):
+            wheels = controller.act(state)
+            sent.append(wheels)
+            _, _, terminated, truncated, info = env.step(wheels.astype(np.float32))
+            state = NavState(info["robot_pose"], env.wheels.copy(), np.zeros(2), env.ranges.copy(), info["goal"])
+            assert not (terminated or truncated)
+        return sent
+
+    controller = make_controller("sac_astar", cfg, policy, recovery=rescue)
+    sent = run(controller, patience + 3)
+    assert all(np.allclose(w, 0.0, atol=1e-6) for w in sent[:patience])
+    assert controller.fallback_steps == 3 and all(np.abs(w).max() > 1e-3 for w in sent[patience:])
+    again = run(controller, patience + 3)
+    assert all(np.array_equal(x, y) for x, y in zip(sent, again, strict=True))
+    other = run(make_controller("sac_astar", cfg, policy, recovery=dataclasses.replace(rescue, seed=1)), patience + 3)
+    assert not np.allclose(other[patience], sent[patience])

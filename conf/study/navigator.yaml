@@ -39,7 +39,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         bench_restaurant_thesis_hybrid_dwa_shield_via05, bench_restaurant_thesis_hybrid_dwa_shield_sf_via05,
         bench_restaurant_thesis_berth_400, bench_restaurant_thesis_hybrid_400,
         restaurant_shielded, bench_restaurant_shielded_hybrid_via05, bench_restaurant_shielded_hybrid_sf_via05,
-        restaurant_obs_scaled, bench_restaurant_obs_scaled_hybrid_via05, bench_restaurant_obs_scaled_hybrid_sf_via05]
+        restaurant_obs_scaled, bench_restaurant_obs_scaled_hybrid_via05, bench_restaurant_obs_scaled_hybrid_sf_via05,
+        bench_obs_scaled_via05_sample, bench_smooth_via05_sample, bench_thesis_via05_sample]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -102,6 +103,17 @@ templates:
       - *two_rooms_hybrid_vs_dwa
       - &hybrid_lever_vs_thesis {better: sac_astar_shield, worse: bench_thesis_hybrid_via05/sac_astar_shield,
                                  label: lever - thesis policies in the hybrid, metrics: [success_rate, collision_rate, spl]}
+  # sac_astar with the policy's own recovery (docs/benchmarks.md, "where the obs_scaled policies
+  # fail"): when the A* path left has not shrunk by 0.5 m in 10 s, 5 s of actions drawn from the
+  # policy's Gaussian, as in training, instead of its mean; the hybrid's monitor settings, fixed
+  # before any run. No classic controller drives, no filter.
+  two_rooms_sample_recovery_bench:
+    template: two_rooms_bench_via05
+    thesis: "sac_astar with sampled actions when stuck at or above dwa_astar (the target)"
+    world: two_rooms, via-points 0.5 m apart, sampled when stuck
+    controllers: [sac_astar]
+    controller_overrides: [recovery.patience=10.0, recovery.min_progress=0.5, recovery.handover=5.0,
+                           recovery.fallback=sample]
   restaurant_bench:
     thesis: sac_astar ahead of dwa_astar in success and in pedestrian collisions (the target)
     kind: evaluate
@@ -847,6 +859,31 @@ claims:
     title: the turn-penalised restaurant policy in the hybrid, social-force people
     world: restaurant, social-force people, via-points 0.5 m apart, hybrid
     policies: restaurant_turn/nav_restaurant_turn
+  bench_obs_scaled_via05_sample:
+    template: two_rooms_sample_recovery_bench
+    title: the obs_scaled policy with via-points 0.5 m apart, its own samples when stuck
+    policies: obs_scaled/nav_obs_scaled
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_obs_scaled_via05/sac_astar, label: sampled when stuck - mean always,
+         metrics: [success_rate, collision_rate, spl]}
+  bench_smooth_via05_sample:
+    template: two_rooms_sample_recovery_bench
+    title: the smooth policy with via-points 0.5 m apart, its own samples when stuck
+    policies: smooth/nav_smooth
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_smooth_via05/sac_astar, label: sampled when stuck - mean always,
+         metrics: [success_rate, collision_rate, spl]}
+  bench_thesis_via05_sample:
+    template: two_rooms_sample_recovery_bench
+    seeds: [0, 1, 2, 3, 4]
+    title: the thesis's policy with via-points 0.5 m apart, its own samples when stuck
+    policies: thesis:claim3/action_freq_5hz
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_thesis_via05/sac_astar, label: sampled when stuck - mean always,
+         metrics: [success_rate, collision_rate, spl]}
   bench_restaurant_obs_scaled_hybrid_via05:
     template: restaurant_lever_hybrid_bench
     title: the obs_scaled restaurant policy in the hybrid, random-walk people

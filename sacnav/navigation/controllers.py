@@ -12,7 +12,8 @@ them sees the map or the people directly: the planners build their map from the 
   command that keeps the robot clear of the current scan for a second. A hybrid, reported apart.
   Either SAC controller with a navigator can also take a recovery
   (:class:`~sacnav.navigation.recovery.RecoveryConfig`, off by default): when the path left to the
-  goal stops shrinking, DWA drives for a few seconds (``fallback_steps`` counts those steps).
+  goal stops shrinking, DWA drives for a few seconds, or (``recovery.fallback=sample``) the policy
+  drives them with actions drawn from its own Gaussian (``fallback_steps`` counts those steps).
 - ``dwa_astar``: the same A* and via-points with a Dynamic Window Approach local controller that
   avoids the obstacles in the current scan.
 - ``dwa_astar_shield``: ``dwa_astar`` behind the same safety filter (``shield.*``), so that what
@@ -23,6 +24,7 @@ them sees the map or the people directly: the planners build their map from the 
 
 from __future__ import annotations
 
+import hashlib
 from abc import ABC, abstractmethod
 
 import numpy as np
@@ -34,7 +36,7 @@ from sacnav.navigation.recovery import ProgressMonitor, RecoveryConfig
 from sacnav.navigation.shield import SafetyShield, ShieldConfig
 from sacnav.navigation.state import NavState, ScanGeometry
 from sacnav.planning import DWAConfig, DWAController, PurePursuit, PurePursuitConfig, scan_to_points
-from sacnav.policy import Policy
+from sacnav.policy import Policy, can_sample, sample_action
 from sacnav.sim.kinematics import action_to_wheels, command_to_wheels
 
 CONTROLLERS = ("sac", "sac_astar", "sac_astar_shield", "dwa_astar", "dwa_astar_shield", "pure_pursuit_astar")
@@ -84,18 +86,26 @@ class SACController(Controller):
 
     With a ``recovery`` (a progress monitor and a DWA on the navigator's path), the steps the
     monitor calls stuck are driven by the DWA; the policy's observation stack still takes every
-    step, so it resumes from what the robot actually did.
+    step, so it resumes from what the robot actually did. With a monitor and no DWA (``None``), the
+    policy drives those steps itself with actions sampled from its Gaussian, from a generator
+    seeded by the episode's start (pose and goal) and ``sample_seed``, so a test-set episode draws
+    the same actions in any order and in any worker.
     """
 
     def __init__(self, policy: Policy, navigator: ViaPointNavigator | None = None,
                  shield: SafetyShield | None = None,
-                 recovery: tuple[ProgressMonitor, DWAController] | None = None):
+                 recovery: tuple[ProgressMonitor, DWAController | None] | None = None, sample_seed: int = 0):
         if policy.env_config is None:
             raise ConfigError(f"checkpoint {policy.path} was trained on a Gymnasium env, not a sacnav world")
         if shield is not None and navigator is None:
             raise ConfigError("the safety shield is built for sac_astar (a policy with A* via-points)")
         if recovery is not None and navigator is None:
             raise ConfigError("the recovery follows the A* path: it needs sac_astar or sac_astar_shield, not sac")
+        if recovery is not None and recovery[1] is None and not can_sample(policy):
+            raise ConfigError(f"recovery.fallback=sample draws from the actor's Gaussian, which {policy.path} does "
+                              "not hold (the ONNX export has the mean only): pass the .npz or .pt file")
+        self.sample_seed = sample_seed
+        self._rng = np.random.default_rng(sample_seed)
         cfg = policy.env_config
         self.name = "sac" if navigator is None else "sac_astar_shield" if shield is not None else "sac_astar"
         self.policy, self.navigator, self.shield, self.recovery = policy, navigator, shield, recovery
@@ -121,13 +131,17 @@ class SACController(Controller):
 
     @property
     def fallback_steps(self) -> int:
-        """Steps of this episode driven by the recovery's DWA (0 without one)."""
+        """Steps of this episode driven by the recovery, DWA or sampled (0 without one)."""
         return self.recovery[0].fallback_steps if self.recovery is not None else 0
 
     def reset(self, state: NavState) -> None:
         self.observations.reset(self._frame(state, self._target(state, first=True)))
         if self.shield is not None:
             self.shield.reset()
+        if self.recovery is not None and self.recovery[1] is None:
+            start = np.concatenate([np.asarray(state.pose, np.float64), np.asarray(state.goal, np.float64)])
+            digest = hashlib.blake2b(start.tobytes(), digest_size=8).digest()
+            self._rng = np.random.default_rng([self.sample_seed, int.from_bytes(digest, "little")])
         if self.recovery is not None:
             assert self.navigator is not None
             self.recovery[0].reset(self.navigator.remaining_length(state.pose), self.navigator.paths_found)
@@ -141,6 +155,10 @@ class SACController(Controller):
             assert self.navigator is not None
             monitor, dwa = self.recovery
             if monitor.step(self.navigator.remaining_length(state.pose), self.navigator.paths_found):
+                if dwa is None:  # the policy's own exploration, as in training: still its command
+                    action = sample_action(self.policy, self.observations.observation(), self._rng)
+                    wheels = action_to_wheels(action, self.action_mode, self.limit)
+                    return wheels if self.shield is None else self.shield.filter(state, wheels)
                 wheels = _dwa_wheels(dwa, self.navigator, state, self.robot, self.scan)
                 return wheels if self.shield is None else self.shield.filter(state, wheels, count=False)
         action = self.policy(self.observations.observation())
@@ -211,8 +229,9 @@ def make_controller(name: str, env_config: EnvConfig, policy: Policy | None = No
         dt = 1.0 / env_config.control_hz
         rescue = None
         if recovery is not None and recovery.enabled and name in RECOVERY_CONTROLLERS:
-            rescue = (ProgressMonitor(recovery, dt), DWAController(dwa or DWAConfig(), robot, dt))
-        return SACController(policy, nav, safety, rescue)
+            fallback = DWAController(dwa or DWAConfig(), robot, dt) if recovery.fallback == "dwa" else None
+            rescue = (ProgressMonitor(recovery, dt), fallback)
+        return SACController(policy, nav, safety, rescue, sample_seed=recovery.seed if recovery is not None else 0)
     assert nav is not None  # only "sac" has none
     if name in ("dwa_astar", "dwa_astar_shield"):
         safety = SafetyShield(shield or ShieldConfig(), robot, scan) if name == "dwa_astar_shield" else None

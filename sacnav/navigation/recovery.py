@@ -11,6 +11,12 @@ DWA on the same path, then gives it back. This is the progress checker plus reco
 classic navigation stacks (Nav2 fails a controller that has not moved 0.5 m in 10 s), with the
 planner's local controller as the recovery.
 
+``fallback="sample"`` keeps the policy in charge instead: for the handover it draws each command
+from the policy's own Gaussian, the stochastic policy that training ran, rather than taking its
+mean. A deterministic policy can park where its mean command is zero and the zero command it
+feeds back as the encoder stand-in keeps it there, a fixed point that the stochastic policy of
+training left at once (docs/benchmarks.md, "where the obs_scaled policies fail").
+
 The steps driven by the recovery are counted (``fallback_steps`` in the evaluation's CSV), so a
 table says how much of an episode the learned part drove.
 """
@@ -20,7 +26,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from sacnav.config import check_non_negative, check_positive
+from sacnav.config import ConfigError, check_non_negative, check_positive
+
+FALLBACKS = ("dwa", "sample")  # who drives a handover: the planner's DWA, or the policy's own samples
 
 
 @dataclass
@@ -30,6 +38,8 @@ class RecoveryConfig:
     patience: float = 0.0  # s the remaining path may go without shrinking by min_progress; 0: never recover
     min_progress: float = 0.5  # m the remaining path must shrink by within patience
     handover: float = 5.0  # s the fallback controller drives once the episode is stuck
+    fallback: str = "dwa"  # "dwa": DWA on the A* path; "sample": the policy's actions drawn from its Gaussian
+    seed: int = 0  # fallback "sample": its generator's seed, mixed with each episode's start pose and goal
 
     @property
     def enabled(self) -> bool:
@@ -40,6 +50,10 @@ class RecoveryConfig:
         check_non_negative("recovery.patience", self.patience)
         check_positive("recovery.min_progress", self.min_progress)
         check_positive("recovery.handover", self.handover)
+        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
+            raise ConfigError(f"recovery.seed must be an integer >= 0, got {self.seed!r}")
+        if self.fallback not in FALLBACKS:
+            raise ConfigError(f"unknown recovery.fallback {self.fallback!r}; valid choices: {', '.join(FALLBACKS)}")
         return self
 
 

@@ -33,6 +33,9 @@ FORMAT = "sacnav-policy"
 VERSION = 1
 ONNX_METADATA_KEY = "sacnav"
 _NON_FINITE = {"inf": math.inf, "-inf": -math.inf, "nan": math.nan}
+# The actor's log-std bounds, as sacnav.agents.networks (which needs torch) sets them; a test keeps
+# the two equal.
+LOG_STD_MIN, LOG_STD_MAX = -5.0, 2.0
 
 
 class ExportError(SacnavError, ValueError):
@@ -162,6 +165,19 @@ class NumpyPolicy(ExportedPolicy):
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         return self.normalised(obs).astype(np.float64) * self._scale + self._bias
+
+    def gaussian(self, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The actor's pre-tanh Gaussian for one observation: mean and std, each (act_dim,), with
+        the log-std bounded as in training (:class:`~sacnav.agents.networks.SquashedGaussianActor`)."""
+        x = self._check(obs)
+        if x.shape != (self.obs_dim,):
+            raise ValueError(f"observation has shape {x.shape}, the policy expects ({self.obs_dim},)")
+        for w, b in self.trunk:
+            x = np.maximum(x @ w.T + b, 0.0)
+        out = (x @ self.head[0].T + self.head[1]).astype(np.float64)
+        mean, raw = out[: self.act_dim], out[self.act_dim:]
+        log_std = LOG_STD_MIN + 0.5 * (LOG_STD_MAX - LOG_STD_MIN) * (np.tanh(raw) + 1.0)
+        return mean, np.exp(log_std)
 
     def save(self, path: str | Path) -> Path:
         path = Path(path)
