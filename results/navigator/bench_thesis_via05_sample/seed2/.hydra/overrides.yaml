@@ -1,0 +1,14 @@
+- controller=[sac_astar]
+- env=two_rooms
+- episodes=100
+- navigator.via_spacing=0.5
+- navigator.reach_radius=0.25
+- recovery.patience=10.0
+- recovery.min_progress=0.5
+- recovery.handover=5.0
+- recovery.fallback=sample
+- scenario=same_room
+- out=/work/main/results/navigator/bench_thesis_via05_sample/seed2
+- figures=false
+- workers=1
+- checkpoint=/work/main/results/thesis/claim3/action_freq_5hz/seed2/actor.npz
