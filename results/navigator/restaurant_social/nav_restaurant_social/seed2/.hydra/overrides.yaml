@@ -1,0 +1,9 @@
+- +arm=navigator/restaurant_social/nav_restaurant_social
+- seed=2
+- total_steps=56000
+- eval.every=14000
+- eval.episodes=100
+- eval.seed=1000000
+- threads=1
+- logging.progress=False
+- resume=auto
