@@ -1,0 +1,15 @@
+- controller=[sac_astar_shield]
+- env=restaurant
+- episodes=100
+- navigator.via_spacing=0.5
+- navigator.reach_radius=0.25
+- shield.predict_moving=true
+- shield.horizon=2.0
+- recovery.patience=10.0
+- recovery.min_progress=0.5
+- recovery.handover=5.0
+- scenario=standard
+- out=/work/main/results/navigator/bench_restaurant_social_hybrid_via05/seed1
+- figures=false
+- workers=1
+- checkpoint=/work/main/results/navigator/restaurant_social/nav_restaurant_social/seed1/actor.npz

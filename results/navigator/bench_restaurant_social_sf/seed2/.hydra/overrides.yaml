@@ -1,0 +1,9 @@
+- controller=[sac,sac_astar]
+- env=restaurant
+- env.pedestrians.model=social_force
+- episodes=100
+- scenario=standard
+- out=/work/main/results/navigator/bench_restaurant_social_sf/seed2
+- figures=false
+- workers=1
+- checkpoint=/work/main/results/navigator/restaurant_social/nav_restaurant_social/seed2/actor.npz
