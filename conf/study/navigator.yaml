@@ -534,6 +534,13 @@ claims:
     world: restaurant, random-walk people
     policies: restaurant_social/nav_restaurant_social
     references_from: bench_restaurant_thesis
+    # Added with the results (2026-12-20): the contrast every lever bench has, against the
+    # thesis's policies on the same episodes.
+    contrasts:
+      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar,
+         metrics: [success_rate, collision_pedestrian_rate, collision_rate]}
+      - {better: sac_astar, worse: bench_restaurant_thesis/sac_astar, label: lever - thesis policies (sac_astar),
+         metrics: [success_rate, collision_pedestrian_rate, spl]}
     overrides: [env=restaurant, episodes=100]
   bench_restaurant_social_sf:
     template: restaurant_bench
@@ -541,6 +548,13 @@ claims:
     world: restaurant, social-force people
     policies: restaurant_social/nav_restaurant_social
     references_from: bench_restaurant_thesis_sf
+    # Added with the results (2026-12-20): the contrast every lever bench has, against the
+    # thesis's policies on the same episodes.
+    contrasts:
+      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar,
+         metrics: [success_rate, collision_pedestrian_rate, collision_rate]}
+      - {better: sac_astar, worse: bench_restaurant_thesis_sf/sac_astar, label: lever - thesis policies (sac_astar),
+         metrics: [success_rate, collision_pedestrian_rate, spl]}
     overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100]
   # The deployment setting that closed most of the gap in two_rooms (via-points 0.5 m apart,
   # reached at 0.25 m), in the restaurant; own references, run under the same overrides.
