@@ -40,7 +40,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         bench_restaurant_thesis_berth_400, bench_restaurant_thesis_hybrid_400,
         restaurant_shielded, bench_restaurant_shielded_hybrid_via05, bench_restaurant_shielded_hybrid_sf_via05,
         restaurant_obs_scaled, bench_restaurant_obs_scaled_hybrid_via05, bench_restaurant_obs_scaled_hybrid_sf_via05,
-        bench_obs_scaled_via05_sample, bench_smooth_via05_sample, bench_thesis_via05_sample]
+        bench_obs_scaled_via05_sample, bench_smooth_via05_sample, bench_thesis_via05_sample,
+        bench_restaurant_social_via05, bench_restaurant_social_sf_via05]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -621,6 +622,33 @@ claims:
     contrasts:
       - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar,
          metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
+    references_from: bench_restaurant_thesis_sf_via05
+    overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100, navigator.via_spacing=0.5,
+                navigator.reach_radius=0.25]
+  # The social-force-trained policies at the setting that did most for the thesis's in the
+  # restaurant (plain sac_astar, via-points 0.5 m apart), after their 4 m rows beat the thesis's.
+  bench_restaurant_social_via05:
+    template: restaurant_bench
+    title: the social-force-trained restaurant policy among random-walk people, via-points 0.5 m apart
+    world: restaurant, random-walk people, via-points 0.5 m apart
+    policies: restaurant_social/nav_restaurant_social
+    contrasts:
+      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar,
+         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
+      - {better: sac_astar, worse: bench_restaurant_thesis_via05/sac_astar, label: lever - thesis policies (sac_astar),
+         metrics: [success_rate, collision_pedestrian_rate, spl]}
+    references_from: bench_restaurant_thesis_via05
+    overrides: [env=restaurant, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
+  bench_restaurant_social_sf_via05:
+    template: restaurant_bench
+    title: the social-force-trained restaurant policy among social-force people, via-points 0.5 m apart
+    world: restaurant, social-force people, via-points 0.5 m apart
+    policies: restaurant_social/nav_restaurant_social
+    contrasts:
+      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar,
+         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
+      - {better: sac_astar, worse: bench_restaurant_thesis_sf_via05/sac_astar, label: lever - thesis policies (sac_astar),
+         metrics: [success_rate, collision_pedestrian_rate, spl]}
     references_from: bench_restaurant_thesis_sf_via05
     overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100, navigator.via_spacing=0.5,
                 navigator.reach_radius=0.25]
