@@ -95,6 +95,21 @@ def test_remaining_length_does_not_jump_to_a_leg_that_folds_back():
     assert nav.remaining_length(np.array([0.6, 1.0, 0.0])) == pytest.approx(1.0)
 
 
+def drive_episode(env, controller, steps: int) -> list[np.ndarray]:
+    """The wheel commands ``controller`` sends over the first ``steps`` of seed 3's episode."""
+    _, info = env.reset(seed=3)
+    state = NavState(info["robot_pose"], np.zeros(2), np.zeros(2), env.ranges.copy(), info["goal"])
+    controller.reset(state)
+    sent = []
+    for _ in range(steps):
+        wheels = controller.act(state)
+        sent.append(wheels)
+        _, _, terminated, truncated, info = env.step(wheels.astype(np.float32))
+        state = NavState(info["robot_pose"], env.wheels.copy(), np.zeros(2), env.ranges.copy(), info["goal"])
+        assert not (terminated or truncated)
+    return sent
+
+
 def test_the_recovery_drives_dwa_when_the_policy_stalls():
     """With a policy that never moves (a stall by construction), sac_astar with a recovery sends
     DWA's command once patience has run out (at t = patience, the step after the reset's being
@@ -116,17 +131,7 @@ def test_the_recovery_drives_dwa_when_the_policy_stalls():
 
     def run(controller, steps: int) -> list[np.ndarray]:
         controller.policy = lambda obs: np.zeros(2, np.float32)  # (A1, A2) = 0: both wheels still
-        _, info = env.reset(seed=3)
-        state = NavState(info["robot_pose"], np.zeros(2), np.zeros(2), env.ranges.copy(), info["goal"])
-        controller.reset(state)
-        sent = []
-        for _ in range(steps):
-            wheels = controller.act(state)
-            sent.append(wheels)
-            _, _, terminated, truncated, info = env.step(wheels.astype(np.float32))
-            state = NavState(info["robot_pose"], env.wheels.copy(), np.zeros(2), env.ranges.copy(), info["goal"])
-            assert not (terminated or truncated)
-        return sent
+        return drive_episode(env, controller, steps)
 
     controller = make_controller("sac_astar", cfg, policy, recovery=rescue)
     sent = run(controller, patience + 3)
@@ -214,17 +219,7 @@ def test_the_sample_fallback_lets_a_parked_policy_drive_itself_out():
     patience = round(rescue.patience * cfg.control_hz)
 
     def run(controller, steps: int) -> list[np.ndarray]:
-        _, info = env.reset(seed=3)
-        state = NavState(info["robot_pose"], np.zeros(2), np.zeros(2), env.ranges.copy(), info["goal"])
-        controller.reset(state)
-        sent = []
-        for _ in range(steps):
-            wheels = controller.act(state)
-            sent.append(wheels)
-            _, _, terminated, truncated, info = env.step(wheels.astype(np.float32))
-            state = NavState(info["robot_pose"], env.wheels.copy(), np.zeros(2), env.ranges.copy(), info["goal"])
-            assert not (terminated or truncated)
-        return sent
+        return drive_episode(env, controller, steps)
 
     controller = make_controller("sac_astar", cfg, policy, recovery=rescue)
     sent = run(controller, patience + 3)
