@@ -22,30 +22,14 @@ import argparse
 
 import numpy as np
 
-from sacnav.agents.networks import LOG_STD_MAX, LOG_STD_MIN
-
 
 def actor_gaussian(policy, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The actor's pre-tanh mean and std for one observation (a torch checkpoint or a numpy file)."""
-    from sacnav.policy import TorchPolicy
-    from sacnav.robot.exported import NumpyPolicy
+    from sacnav.policy import can_sample
 
-    obs = np.asarray(obs, dtype=np.float32)
-    if isinstance(policy, TorchPolicy):
-        import torch
-
-        with torch.no_grad():
-            mean, log_std = policy.actor.distribution(torch.from_numpy(obs)[None])
-        return mean.numpy()[0], log_std.exp().numpy()[0]
-    if isinstance(policy, NumpyPolicy):
-        x = obs
-        for w, b in policy.trunk:
-            x = np.maximum(x @ w.T + b, 0.0)
-        out = x @ policy.head[0].T + policy.head[1]
-        mean, raw = out[: policy.act_dim], out[policy.act_dim:]
-        log_std = LOG_STD_MIN + 0.5 * (LOG_STD_MAX - LOG_STD_MIN) * (np.tanh(raw) + 1.0)
-        return mean, np.exp(log_std)
-    raise SystemExit(f"{policy.path}: the action spread needs a .pt checkpoint or an .npz file, not ONNX")
+    if not can_sample(policy):
+        raise SystemExit(f"{policy.path}: the action spread needs a .pt checkpoint or an .npz file, not ONNX")
+    return policy.gaussian(np.asarray(obs, dtype=np.float32))
 
 
 def target_moved_out(obs: np.ndarray, names: list[str], distance: float, unit: float) -> np.ndarray:
