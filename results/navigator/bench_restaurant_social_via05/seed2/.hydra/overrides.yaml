@@ -1,0 +1,10 @@
+- controller=[sac,sac_astar]
+- env=restaurant
+- episodes=100
+- navigator.via_spacing=0.5
+- navigator.reach_radius=0.25
+- scenario=standard
+- out=/work/main/results/navigator/bench_restaurant_social_via05/seed2
+- figures=false
+- workers=1
+- checkpoint=/work/main/results/navigator/restaurant_social/nav_restaurant_social/seed2/actor.npz
