@@ -271,13 +271,18 @@ def test_bad_turn_weight_names_the_key(value):
         env_config_from_dict({"world": "two_rooms", "reward": {"turn_weight": value}})
 
 
-def test_turn_preset_composes_on_the_thesis_transfer():
+def _preset(name: str):
+    """The run config of ``+experiment=<name>`` as the training CLI composes it."""
     from test_train import compose_run
 
     from sacnav.training import run_config_from_hydra
 
-    turn = run_config_from_hydra(compose_run(["+experiment=nav_restaurant_turn"])).env
-    thesis = run_config_from_hydra(compose_run(["+experiment=transfer_restaurant"])).env
+    return run_config_from_hydra(compose_run([f"+experiment={name}"]))
+
+
+def test_turn_preset_composes_on_the_thesis_transfer():
+    turn = _preset("nav_restaurant_turn").env
+    thesis = _preset("transfer_restaurant").env
     assert (turn.world, turn.control_hz, turn.reward.mode, turn.reward.turn_weight) == ("restaurant", 5, "eq4_8", 0.2)
     assert thesis.reward.turn_weight == 0.0
 
@@ -287,15 +292,8 @@ def test_the_combined_preset_is_exactly_the_two_levers():
     differs: the combination measures the two levers, not a third change."""
     from dataclasses import replace
 
-    from test_train import compose_run
-
-    from sacnav.training import run_config_from_hydra
-
-    def run(name):
-        return run_config_from_hydra(compose_run([f"+experiment={name}"]))
-
-    both, smooth, scaled, thesis = (run(n) for n in ("nav_smooth_scaled", "nav_smooth", "nav_obs_scaled",
-                                                      "action_freq_5hz"))
+    both, smooth, scaled, thesis = (_preset(n) for n in ("nav_smooth_scaled", "nav_smooth", "nav_obs_scaled",
+                                                          "action_freq_5hz"))
     assert both.env.reward == smooth.env.reward != thesis.env.reward
     assert both.env.observation == scaled.env.observation != thesis.env.observation
     # Nothing else differs from either lever.
@@ -308,14 +306,7 @@ def test_the_restaurant_obs_scaled_preset_is_the_transfer_with_the_two_rooms_obs
     observes two_rooms, so the weights it starts from read the entries they were trained on."""
     from dataclasses import replace
 
-    from test_train import compose_run
-
-    from sacnav.training import run_config_from_hydra
-
-    def run(name):
-        return run_config_from_hydra(compose_run([f"+experiment={name}"]))
-
-    lever, transfer, scaled = (run(n) for n in ("nav_restaurant_obs_scaled", "transfer_restaurant",
-                                                "nav_obs_scaled"))
+    lever, transfer, scaled = (_preset(n) for n in ("nav_restaurant_obs_scaled", "transfer_restaurant",
+                                                    "nav_obs_scaled"))
     assert lever.env.observation == scaled.env.observation != transfer.env.observation
     assert replace(lever, env=replace(lever.env, observation=transfer.env.observation)) == transfer

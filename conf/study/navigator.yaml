@@ -122,8 +122,8 @@ templates:
     controllers: [sac, sac_astar]
     scenarios: [standard]
     contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar,
-         metrics: [success_rate, collision_pedestrian_rate, collision_rate]}
+      - &restaurant_plain_vs_dwa {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar,
+                                  metrics: [success_rate, collision_pedestrian_rate, collision_rate]}
   # The hybrid (+deploy=hybrid: the filter predicting people over 2 s, the DWA recovery, 0.5 m
   # via-points) in the restaurant, against the references of bench_restaurant_thesis(_sf)_via05.
   restaurant_hybrid_bench:
@@ -538,8 +538,7 @@ claims:
     # Added with the results (2026-12-20): the contrast every lever bench has, against the
     # thesis's policies on the same episodes.
     contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar,
-         metrics: [success_rate, collision_pedestrian_rate, collision_rate]}
+      - *restaurant_plain_vs_dwa
       - {better: sac_astar, worse: bench_restaurant_thesis/sac_astar, label: lever - thesis policies (sac_astar),
          metrics: [success_rate, collision_pedestrian_rate, spl]}
     overrides: [env=restaurant, episodes=100]
@@ -552,8 +551,7 @@ claims:
     # Added with the results (2026-12-20): the contrast every lever bench has, against the
     # thesis's policies on the same episodes.
     contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar,
-         metrics: [success_rate, collision_pedestrian_rate, collision_rate]}
+      - *restaurant_plain_vs_dwa
       - {better: sac_astar, worse: bench_restaurant_thesis_sf/sac_astar, label: lever - thesis policies (sac_astar),
          metrics: [success_rate, collision_pedestrian_rate, spl]}
     overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100]
@@ -568,8 +566,9 @@ claims:
     # The template's contrast plus the pedestrian collisions the robot drove into (a metric since
     # 2026-12-17; these claims were evaluated again with it, same outcomes).
     contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar,
-         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
+      - &restaurant_plain_vs_dwa_active {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar,
+                                         metrics: [success_rate, collision_pedestrian_rate,
+                                                   collision_pedestrian_active_rate, collision_rate]}
     references: [dwa_astar, pure_pursuit_astar]
     overrides: [env=restaurant, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
   bench_restaurant_thesis_sf_via05:
@@ -581,8 +580,7 @@ claims:
     # The template's contrast plus the pedestrian collisions the robot drove into (a metric since
     # 2026-12-17; these claims were evaluated again with it, same outcomes).
     contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar,
-         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
+      - *restaurant_plain_vs_dwa_active
     references: [dwa_astar, pure_pursuit_astar]
     overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100, navigator.via_spacing=0.5,
                 navigator.reach_radius=0.25]
@@ -610,8 +608,7 @@ claims:
     world: restaurant, random-walk people, via-points 0.5 m apart
     policies: restaurant_goal_4m/nav_restaurant_goal_4m
     contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar,
-         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
+      - *restaurant_plain_vs_dwa_active
     references_from: bench_restaurant_thesis_via05
     overrides: [env=restaurant, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
   bench_restaurant_goal_4m_sf_via05:
@@ -620,8 +617,7 @@ claims:
     world: restaurant, social-force people, via-points 0.5 m apart
     policies: restaurant_goal_4m/nav_restaurant_goal_4m
     contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar,
-         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
+      - *restaurant_plain_vs_dwa_active
     references_from: bench_restaurant_thesis_sf_via05
     overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100, navigator.via_spacing=0.5,
                 navigator.reach_radius=0.25]
@@ -633,8 +629,7 @@ claims:
     world: restaurant, random-walk people, via-points 0.5 m apart
     policies: restaurant_social/nav_restaurant_social
     contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar,
-         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
+      - *restaurant_plain_vs_dwa_active
       - {better: sac_astar, worse: bench_restaurant_thesis_via05/sac_astar, label: lever - thesis policies (sac_astar),
          metrics: [success_rate, collision_pedestrian_rate, spl]}
     references_from: bench_restaurant_thesis_via05
@@ -645,8 +640,7 @@ claims:
     world: restaurant, social-force people, via-points 0.5 m apart
     policies: restaurant_social/nav_restaurant_social
     contrasts:
-      - {better: sac_astar, worse: dwa_astar, label: sac_astar - dwa_astar,
-         metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
+      - *restaurant_plain_vs_dwa_active
       - {better: sac_astar, worse: bench_restaurant_thesis_sf_via05/sac_astar, label: lever - thesis policies (sac_astar),
          metrics: [success_rate, collision_pedestrian_rate, spl]}
     references_from: bench_restaurant_thesis_sf_via05

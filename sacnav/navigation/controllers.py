@@ -138,13 +138,13 @@ class SACController(Controller):
         self.observations.reset(self._frame(state, self._target(state, first=True)))
         if self.shield is not None:
             self.shield.reset()
-        if self.recovery is not None and self.recovery[1] is None:
-            start = np.concatenate([np.asarray(state.pose, np.float64), np.asarray(state.goal, np.float64)])
-            digest = hashlib.blake2b(start.tobytes(), digest_size=8).digest()
-            self._rng = np.random.default_rng([self.sample_seed, int.from_bytes(digest, "little")])
         if self.recovery is not None:
             assert self.navigator is not None
             self.recovery[0].reset(self.navigator.remaining_length(state.pose), self.navigator.paths_found)
+            if self.recovery[1] is None:  # sampled handovers: draws fixed by the episode's start
+                start = np.concatenate([np.asarray(state.pose, np.float64), np.asarray(state.goal, np.float64)])
+                digest = hashlib.blake2b(start.tobytes(), digest_size=8).digest()
+                self._rng = np.random.default_rng([self.sample_seed, int.from_bytes(digest, "little")])
         self._started = True
 
     def act(self, state: NavState) -> np.ndarray:
