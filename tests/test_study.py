@@ -783,3 +783,37 @@ def test_submitit_local_launcher_runs_the_same_jobs(tmp_path):
     study = load_study("smoke")
     for arm in ("claim1/coupled", "claim1/decoupled"):
         assert run_status(results, study, study.claims["claim1"], arm, 0).state == "complete"
+
+
+def test_a_critic_selection_bench_passes_each_runs_critics(tmp_path):
+    """A bench with selection.candidates reads each seed's critics from the weights.pt beside its
+    actor.npz (selection.critic in the command, blocked until the file is there, the arm's runs
+    keeping it); the option and critic: go together, and only weights.pt holds critics."""
+    import shutil
+
+    from sacnav.study.evaluation import evaluate_command, evaluation_status
+
+    study = load_study("navigator")
+    claim = study.claims["bench_smooth_via05_critic"]
+    assert claim.critic == "weights.pt" and "selection.candidates=16" in claim.controller_overrides
+    assert "smooth/nav_smooth" in study.kept_weights
+    results = tmp_path / "results"
+    run = results / "navigator" / "smooth" / "nav_smooth" / "seed0"
+    run.mkdir(parents=True)
+    (run / "actor.npz").write_bytes(b"")
+    status = evaluation_status(results, study, claim, [0])[0]
+    assert status.state == "blocked" and status.critic == run / "weights.pt"
+    (run / "weights.pt").write_bytes(b"")
+    status = evaluation_status(results, study, claim, [0])[0]
+    assert status.state == "missing"
+    cmd = evaluate_command(claim, status, "long_range", 1)
+    assert f"selection.critic={(run / 'weights.pt').resolve()}" in cmd and "selection.candidates=16" in cmd
+
+    conf = tmp_path / "conf"
+    shutil.copytree(CONF / "arm", conf / "arm")
+    (conf / "study").mkdir()
+    text = (CONF / "study" / "navigator.yaml").read_text()
+    old = "    controller_overrides: [selection.candidates=16]\n    critic: weights.pt\n"
+    _refused(conf, text, old, old.replace("weights.pt", "actor.npz"), r"critic 'actor.npz'; expected one of")
+    _refused(conf, text, old, "    controller_overrides: [selection.candidates=16]\n",
+             r"claims.bench_smooth_via05_critic: a critic selection")

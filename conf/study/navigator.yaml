@@ -41,7 +41,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         restaurant_shielded, bench_restaurant_shielded_hybrid_via05, bench_restaurant_shielded_hybrid_sf_via05,
         restaurant_obs_scaled, bench_restaurant_obs_scaled_hybrid_via05, bench_restaurant_obs_scaled_hybrid_sf_via05,
         bench_obs_scaled_via05_sample, bench_smooth_via05_sample, bench_thesis_via05_sample,
-        bench_restaurant_social_via05, bench_restaurant_social_sf_via05]
+        bench_restaurant_social_via05, bench_restaurant_social_sf_via05,
+        bench_smooth_via05_critic, bench_obs_scaled_via05_critic]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -115,6 +116,16 @@ templates:
     controllers: [sac_astar]
     controller_overrides: [recovery.patience=10.0, recovery.min_progress=0.5, recovery.handover=5.0,
                            recovery.fallback=sample]
+  # The policy proposes, its critics choose (selection.*: the mean and 16 draws from its Gaussian,
+  # the best by min Q); the critics are read from each run's weights.pt. 16 was the pilot's count
+  # (docs/benchmarks.md), fixed before these runs.
+  two_rooms_critic_selection_bench:
+    template: two_rooms_bench_via05
+    thesis: "sac_astar with its critics choosing its command at or above dwa_astar (the target)"
+    world: two_rooms, via-points 0.5 m apart, the critics choosing
+    controllers: [sac_astar]
+    controller_overrides: [selection.candidates=16]
+    critic: weights.pt
   restaurant_bench:
     thesis: sac_astar ahead of dwa_astar in success and in pedestrian collisions (the target)
     kind: evaluate
@@ -991,3 +1002,19 @@ claims:
          metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
       - {better: sac_astar_shield, worse: dwa_astar_shield, label: sac_astar_shield - dwa_astar_shield,
          metrics: [success_rate, collision_pedestrian_rate, collision_pedestrian_active_rate, collision_rate]}
+  bench_smooth_via05_critic:
+    template: two_rooms_critic_selection_bench
+    title: the smooth policy with via-points 0.5 m apart, its critics choosing among its samples
+    policies: smooth/nav_smooth
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_smooth_via05/sac_astar, label: critics' choice - mean always,
+         metrics: [success_rate, collision_rate, spl]}
+  bench_obs_scaled_via05_critic:
+    template: two_rooms_critic_selection_bench
+    title: the obs_scaled policy with via-points 0.5 m apart, its critics choosing among its samples
+    policies: obs_scaled/nav_obs_scaled
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_obs_scaled_via05/sac_astar, label: critics' choice - mean always,
+         metrics: [success_rate, collision_rate, spl]}

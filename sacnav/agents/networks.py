@@ -51,6 +51,7 @@ class EnsembleCritic(nn.Module):
         super().__init__()
         sizes = [obs_dim + act_dim, *hidden, 1]
         self.ensemble = ensemble
+        self.in_features = obs_dim + act_dim  # the observation and the action, concatenated
         self.layers = nn.ModuleList(EnsembleLinear(ensemble, a, b) for a, b in itertools.pairwise(sizes))
 
     def forward(self, obs: torch.Tensor, act: torch.Tensor, detach: bool = False) -> torch.Tensor:

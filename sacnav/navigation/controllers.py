@@ -14,6 +14,9 @@ them sees the map or the people directly: the planners build their map from the 
   (:class:`~sacnav.navigation.recovery.RecoveryConfig`, off by default): when the path left to the
   goal stops shrinking, DWA drives for a few seconds, or (``recovery.fallback=sample``) the policy
   drives them with actions drawn from its own Gaussian (``fallback_steps`` counts those steps).
+  Any SAC controller can also let the policy's own critics choose among actions drawn from its
+  Gaussian (:class:`~sacnav.navigation.selection.CriticSelection`, ``selection.candidates``, off
+  by default; ``critic_picks`` counts the steps where a drawn action won).
 - ``dwa_astar``: the same A* and via-points with a Dynamic Window Approach local controller that
   avoids the obstacles in the current scan.
 - ``dwa_astar_shield``: ``dwa_astar`` behind the same safety filter (``shield.*``), so that what
@@ -33,6 +36,7 @@ from sacnav.config import ConfigError, EnvConfig, RobotConfig
 from sacnav.envs.observation import ObservationBuilder
 from sacnav.navigation.navigator import NavigatorConfig, ViaPointNavigator
 from sacnav.navigation.recovery import ProgressMonitor, RecoveryConfig
+from sacnav.navigation.selection import CriticSelection, SelectionConfig, load_critic
 from sacnav.navigation.shield import SafetyShield, ShieldConfig
 from sacnav.navigation.state import NavState, ScanGeometry
 from sacnav.planning import DWAConfig, DWAController, PurePursuit, PurePursuitConfig, scan_to_points
@@ -58,6 +62,11 @@ class Controller(ABC):
     @property
     def fallback_steps(self) -> int:
         """Steps of this episode driven by a recovery controller instead (none here)."""
+        return 0
+
+    @property
+    def critic_picks(self) -> int:
+        """Steps of this episode where the critics chose a drawn action over the mean (none here)."""
         return 0
 
     @abstractmethod
@@ -90,11 +99,16 @@ class SACController(Controller):
     policy drives those steps itself with actions sampled from its Gaussian, from a generator
     seeded by the episode's start (pose and goal) and ``sample_seed``, so a test-set episode draws
     the same actions in any order and in any worker.
+
+    With a ``selection``, the policy's command each step (outside a handover) is the one its critics
+    choose among its mean and actions drawn from its Gaussian, from a generator seeded the same way
+    by the selection's own seed.
     """
 
     def __init__(self, policy: Policy, navigator: ViaPointNavigator | None = None,
                  shield: SafetyShield | None = None,
-                 recovery: tuple[ProgressMonitor, DWAController | None] | None = None, sample_seed: int = 0):
+                 recovery: tuple[ProgressMonitor, DWAController | None] | None = None, sample_seed: int = 0,
+                 selection: CriticSelection | None = None):
         if policy.env_config is None:
             raise ConfigError(f"checkpoint {policy.path} was trained on a Gymnasium env, not a sacnav world")
         if shield is not None and navigator is None:
@@ -109,6 +123,7 @@ class SACController(Controller):
         cfg = policy.env_config
         self.name = "sac" if navigator is None else "sac_astar_shield" if shield is not None else "sac_astar"
         self.policy, self.navigator, self.shield, self.recovery = policy, navigator, shield, recovery
+        self.selection = selection
         limit = cfg.robot.max_wheel_speed
         self.observations = ObservationBuilder.from_env_config(cfg)
         if self.observations.size != policy.obs_dim:
@@ -134,6 +149,11 @@ class SACController(Controller):
         """Steps of this episode driven by the recovery, DWA or sampled (0 without one)."""
         return self.recovery[0].fallback_steps if self.recovery is not None else 0
 
+    @property
+    def critic_picks(self) -> int:
+        """Steps of this episode where the critics chose a drawn action over the mean (0 without a selection)."""
+        return self.selection.picks if self.selection is not None else 0
+
     def reset(self, state: NavState) -> None:
         self.observations.reset(self._frame(state, self._target(state, first=True)))
         if self.shield is not None:
@@ -142,9 +162,9 @@ class SACController(Controller):
             assert self.navigator is not None
             self.recovery[0].reset(self.navigator.remaining_length(state.pose), self.navigator.paths_found)
             if self.recovery[1] is None:  # sampled handovers: draws fixed by the episode's start
-                start = np.concatenate([np.asarray(state.pose, np.float64), np.asarray(state.goal, np.float64)])
-                digest = hashlib.blake2b(start.tobytes(), digest_size=8).digest()
-                self._rng = np.random.default_rng([self.sample_seed, int.from_bytes(digest, "little")])
+                self._rng = episode_generator(self.sample_seed, state)
+        if self.selection is not None:
+            self.selection.reset(episode_generator(self.selection.config.seed, state))
         self._started = True
 
     def act(self, state: NavState) -> np.ndarray:
@@ -161,7 +181,8 @@ class SACController(Controller):
                     return wheels if self.shield is None else self.shield.filter(state, wheels)
                 wheels = _dwa_wheels(dwa, self.navigator, state, self.robot, self.scan)
                 return wheels if self.shield is None else self.shield.filter(state, wheels, count=False)
-        action = self.policy(self.observations.observation())
+        chooser = self.policy if self.selection is None else self.selection
+        action = chooser(self.observations.observation())
         wheels = action_to_wheels(action, self.action_mode, self.limit)
         # The observation's encoder stand-in is the command actually sent (state.wheels), so the
         # policy sees what the shield did, as it would on the robot.
@@ -200,6 +221,14 @@ class LocalPlannerController(Controller):
         return np.array(command_to_wheels(v, omega, self.robot), dtype=np.float64)
 
 
+def episode_generator(seed: int, state: NavState) -> np.random.Generator:
+    """A generator fixed by ``seed`` and the episode's start (pose and goal of ``state``): the same
+    draws for a test-set episode whatever ran before it and in whichever worker."""
+    start = np.concatenate([np.asarray(state.pose, np.float64), np.asarray(state.goal, np.float64)])
+    digest = hashlib.blake2b(start.tobytes(), digest_size=8).digest()
+    return np.random.default_rng([seed, int.from_bytes(digest, "little")])
+
+
 def _dwa_wheels(dwa: DWAController, navigator: ViaPointNavigator, state: NavState, robot: RobotConfig,
                 scan: ScanGeometry) -> np.ndarray:
     """DWA's wheel speeds (left, right) rad/s along the navigator's path, avoiding the current scan."""
@@ -211,14 +240,18 @@ def _dwa_wheels(dwa: DWAController, navigator: ViaPointNavigator, state: NavStat
 def make_controller(name: str, env_config: EnvConfig, policy: Policy | None = None,
                     navigator: NavigatorConfig | None = None, dwa: DWAConfig | None = None,
                     pure_pursuit: PurePursuitConfig | None = None, shield: ShieldConfig | None = None,
-                    recovery: RecoveryConfig | None = None) -> Controller:
+                    recovery: RecoveryConfig | None = None, selection: SelectionConfig | None = None) -> Controller:
     """The controller called ``name`` (one of :data:`CONTROLLERS`) for the env described by
     ``env_config``; SAC controllers need ``policy``. An enabled ``recovery`` applies to
-    ``sac_astar`` and ``sac_astar_shield`` (with ``dwa`` as its fallback), never to the others."""
+    ``sac_astar`` and ``sac_astar_shield`` (with ``dwa`` as its fallback), never to the others;
+    an enabled ``selection`` to every SAC controller, its critics read from ``selection.critic``
+    or else the policy's own file (a ``.pt`` checkpoint)."""
     if name not in CONTROLLERS:
         raise ConfigError(f"unknown controller {name!r}; valid choices: {', '.join(CONTROLLERS)}")
     if recovery is not None:
         recovery.validate()  # before .enabled is read: a bad patience must not turn it off silently
+    if selection is not None:
+        selection.validate()
     robot, lidar = env_config.robot, env_config.lidar
     scan = ScanGeometry.of(lidar)
     nav = None if name == "sac" else ViaPointNavigator(navigator or NavigatorConfig(), robot, scan)
@@ -231,7 +264,14 @@ def make_controller(name: str, env_config: EnvConfig, policy: Policy | None = No
         if recovery is not None and recovery.enabled and name in RECOVERY_CONTROLLERS:
             fallback = DWAController(dwa or DWAConfig(), robot, dt) if recovery.fallback == "dwa" else None
             rescue = (ProgressMonitor(recovery, dt), fallback)
-        return SACController(policy, nav, safety, rescue, sample_seed=recovery.seed if recovery is not None else 0)
+        chooser = None
+        if selection is not None and selection.enabled:
+            source = selection.critic or policy.path
+            if source is None:
+                raise ConfigError("selection.critic=PATH is needed: the policy was not loaded from a file")
+            chooser = CriticSelection(selection, policy, load_critic(source))
+        return SACController(policy, nav, safety, rescue, sample_seed=recovery.seed if recovery is not None else 0,
+                             selection=chooser)
     assert nav is not None  # only "sac" has none
     if name in ("dwa_astar", "dwa_astar_shield"):
         safety = SafetyShield(shield or ShieldConfig(), robot, scan) if name == "dwa_astar_shield" else None

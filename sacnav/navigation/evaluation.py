@@ -38,6 +38,7 @@ from sacnav.navigation.metrics import (
 from sacnav.navigation.navigator import NavigatorConfig
 from sacnav.navigation.recovery import RecoveryConfig
 from sacnav.navigation.scenarios import SCENARIOS, EpisodeSpec, make_test_set, reference_length
+from sacnav.navigation.selection import SelectionConfig
 from sacnav.navigation.shield import ShieldConfig
 from sacnav.navigation.state import NavState
 from sacnav.planning import DWAConfig, PurePursuitConfig, path_length
@@ -69,6 +70,7 @@ class EvaluateConfig:
     pure_pursuit: PurePursuitConfig = field(default_factory=PurePursuitConfig)
     shield: ShieldConfig = field(default_factory=ShieldConfig)  # the safety filter of the *_shield controllers
     recovery: RecoveryConfig = field(default_factory=RecoveryConfig)  # DWA when sac_astar(_shield) is stuck
+    selection: SelectionConfig = field(default_factory=SelectionConfig)  # the critics choose the SAC command
 
     def validate(self) -> EvaluateConfig:
         if isinstance(self.controller, str):
@@ -99,6 +101,12 @@ class EvaluateConfig:
         self.pure_pursuit.validate()
         self.shield.validate()
         self.recovery.validate()
+        self.selection.validate()
+        if self.selection.enabled and self.selection.critic is None and needs_policy \
+                and not str(self.checkpoint).endswith(".pt"):
+            raise ConfigError(f"selection.candidates={self.selection.candidates} needs the critics: checkpoint "
+                              f"{self.checkpoint} holds the actor only; pass selection.critic=PATH (a .pt "
+                              f"checkpoint of the same run, e.g. its weights.pt or checkpoints/best.pt)")
         return self
 
 
@@ -118,7 +126,8 @@ def deploy_preset(name: str, overrides: Sequence[str] = ()) -> EvaluateConfig:
         raise ConfigError(f"unknown deploy preset {name!r}; valid choices: {', '.join(known)}")
     values = _merged(yaml.safe_load(path.read_text()) or {}, parse_key_values(overrides))
     config = from_dict(EvaluateConfig, values, prefix="deploy.")
-    for part in (config.navigator, config.dwa, config.pure_pursuit, config.shield, config.recovery):
+    for part in (config.navigator, config.dwa, config.pure_pursuit, config.shield, config.recovery,
+                 config.selection):
         part.validate()  # not validate(): a preset names no checkpoint
     return config
 
@@ -202,7 +211,8 @@ def run_episode(env, controller: Controller, spec: EpisodeSpec, scenario: str, r
         final_distance=float(info["distance_to_goal"]), contact_steps=int(info.get("contact_steps", 0)),
         plan_failures=navigator.plan_failures if navigator else 0,
         plan_retries=navigator.plan_retries if navigator else 0, pedestrian_contacts_active=int(active_contacts),
-        shield_steps=controller.interventions, fallback_steps=controller.fallback_steps)
+        shield_steps=controller.interventions, fallback_steps=controller.fallback_steps,
+        critic_picks=controller.critic_picks)
     return EpisodeRun(record, trajectory, np.asarray(vias).reshape(-1, 2), seconds)
 
 
@@ -255,7 +265,7 @@ def evaluate(config: EvaluateConfig, env_raw: dict[str, Any], progress: bool = T
         if name in runs:
             continue
         controller = make_controller(name, env_config, policy, config.navigator, config.dwa, config.pure_pursuit,
-                                 config.shield, config.recovery)
+                                 config.shield, config.recovery, config.selection)
         iterator = zip(specs, refs, strict=True)
         if progress:
             from tqdm import tqdm
@@ -305,7 +315,7 @@ def _run_chunk(name: str, env_config: EnvConfig, config: EvaluateConfig, specs: 
         policy = load_policy(config.checkpoint)
     env = SkidSteerNavEnv(config=env_config)
     controller = make_controller(name, env_config, policy, config.navigator, config.dwa, config.pure_pursuit,
-                                 config.shield, config.recovery)
+                                 config.shield, config.recovery, config.selection)
     return [run_episode(env, controller, spec, config.scenario, ref) for spec, ref in zip(specs, refs, strict=True)]
 
 

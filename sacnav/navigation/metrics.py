@@ -34,8 +34,9 @@ intervals and means with Student-t intervals:
   per-episode means of the steps with contact, of those with a person the robot drove towards,
   of the A* calls that found no path, and of the calls made to retry after one (see
   :class:`~sacnav.navigation.navigator.ViaPointNavigator`);
-- ``shield_steps`` and ``fallback_steps``: per-episode means of the steps where the safety filter
-  changed the policy's command, and of those the recovery's DWA drove (``summary.json``).
+- ``shield_steps``, ``fallback_steps`` and ``critic_picks``: per-episode means of the steps where
+  the safety filter changed the policy's command, of those the recovery drove, and of those where
+  the critics chose a drawn action over the policy's mean (``selection.*``; ``summary.json``).
 """
 
 from __future__ import annotations
@@ -51,7 +52,7 @@ from scipy.special import stdtrit
 from sacnav.envs.rollout import OUTCOMES
 
 LATER_FIELDS = ("contact_steps", "plan_failures", "plan_retries", "pedestrian_contacts_active", "shield_steps",
-                "fallback_steps")
+                "fallback_steps", "critic_picks")
 DISCOMFORT_DISTANCE = 0.25  # m
 ACTIVE_CLOSING = 1e-3  # m: the commanded approach over a step that makes a contact with a person the robot's doing
 Z95 = 1.959963984540054
@@ -83,6 +84,7 @@ class EpisodeRecord:
     pedestrian_contacts_active: int = 0  # steps touching a person that the robot's commanded motion closed in on
     shield_steps: int = 0  # steps where a safety shield changed the policy's command (sac_astar_shield)
     fallback_steps: int = 0  # steps a recovery controller (DWA) drove instead of the policy (recovery.patience > 0)
+    critic_picks: int = 0  # steps where the critics chose a drawn action over the mean (selection.candidates > 0)
 
     @property
     def active_pedestrian_collision(self) -> bool:

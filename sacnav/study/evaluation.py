@@ -26,7 +26,8 @@ class EvaluationStatus:
     controllers: list[str]
     policy: Path | None
     missing: list[str]  # scenarios still to evaluate
-    state: str  # "complete", "missing", "blocked" (its policy is not trained yet)
+    state: str  # "complete", "missing", "blocked" (its policy, or the file of its critics, is not there yet)
+    critic: Path | None = None  # the run's file holding the critics (claim.critic)
 
 
 def recorded_commits(path: Path, scenarios: list[str]) -> set[str]:
@@ -105,10 +106,13 @@ def evaluation_status(results: Path, study: Study, claim: Claim, seeds: list[int
     out = []
     for seed in seeds:
         policy = run_dir(results, study, claim.policies, seed) / "actor.npz"
+        critic = policy.parent / claim.critic if claim.critic else None
         path = base / f"seed{seed}"
         missing = [s for s in claim.scenarios if s not in _done_scenarios(path, claim.controllers)]
-        state = "complete" if not missing else ("missing" if policy.exists() else "blocked")
-        out.append(EvaluationStatus(f"{claim.key}/seed{seed}", path, claim.controllers, policy, missing, state))
+        ready = policy.exists() and (critic is None or critic.exists())
+        state = "complete" if not missing else ("missing" if ready else "blocked")
+        out.append(EvaluationStatus(f"{claim.key}/seed{seed}", path, claim.controllers, policy, missing, state,
+                                    critic))
     if claim.references:
         path = base / "references"
         missing = [s for s in claim.scenarios if s not in _done_scenarios(path, claim.references)]
@@ -127,6 +131,8 @@ def evaluate_command(claim: Claim, status: EvaluationStatus, scenario: str, work
            "figures=false", f"workers={workers}"]
     if status.policy is not None:
         cmd.append(f"checkpoint={status.policy.resolve()}")
+    if status.critic is not None:
+        cmd.append(f"selection.critic={status.critic.resolve()}")
     return cmd
 
 

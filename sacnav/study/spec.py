@@ -46,7 +46,8 @@ class Contrast:
 # claim may change them and still read another claim's references, except that a reference
 # behind the filter (dwa_astar_shield) reads shield.* too, so that one must have run under the
 # same shield.* (checked below).
-CONTROLLER_ONLY_KEYS = ("shield.", "recovery.")
+CONTROLLER_ONLY_KEYS = ("shield.", "recovery.", "selection.")
+CRITIC_FILES = ("weights.pt",)  # files beside a run's actor.npz that hold its critics
 
 
 @dataclass
@@ -73,6 +74,9 @@ class Claim:
     # references without a filter unchanged, so references_from still holds (a filtered reference
     # needs the same shield.*). They apply to this claim's references as well.
     controller_overrides: list[str] = field(default_factory=list)
+    # The file beside each seed's actor.npz holding that run's critics (weights.pt), passed as
+    # selection.critic for a critic selection (selection.* in controller_overrides); "" none.
+    critic: str = ""
     # The seeds this claim runs and judges (a subset of the study's; empty: all of them), for a
     # claim too costly for every seed, such as a long-budget curve.
     seeds: list[int] = field(default_factory=list)
@@ -102,8 +106,10 @@ class Study:
 
     @property
     def kept_weights(self) -> set[str]:
-        """Arms whose runs keep ``weights.pt`` (networks for ``init_from``): other arms start from them."""
-        return {a for c in self.claims.values() for a in c.starts_from.values()}
+        """Arms whose runs keep ``weights.pt``: other arms start from them (``init_from``), or an
+        evaluation claim reads their critics (``critic``)."""
+        return ({a for c in self.claims.values() for a in c.starts_from.values()}
+                | {c.policies for c in self.claims.values() if c.critic})
 
     def arm_config(self, arm: str) -> str:
         """The ``+arm=`` value of an arm key."""
@@ -221,6 +227,14 @@ def _check(study: Study, conf: Path, path: Path) -> None:
                                       f"one of this claim's controllers {c.controllers} against another claim's "
                                       f"policies")
             refs = list(c.references)
+            if c.critic and c.critic not in CRITIC_FILES:
+                raise ConfigError(f"{path}: claims.{c.key}.critic {c.critic!r}; expected one of {CRITIC_FILES} "
+                                  f"(the run's file holding its critics) or none")
+            selecting = any(o.startswith("selection.candidates=") for o in c.controller_overrides)
+            if selecting != bool(c.critic):
+                raise ConfigError(f"{path}: claims.{c.key}: a critic selection (selection.candidates in "
+                                  f"controller_overrides) and critic: weights.pt go together; got critic "
+                                  f"{c.critic!r}")
             bad = [o for o in c.controller_overrides if not o.startswith(CONTROLLER_ONLY_KEYS)]
             if bad:
                 raise ConfigError(f"{path}: claims.{c.key}.controller_overrides {bad} must set only "
