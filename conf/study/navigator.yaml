@@ -42,7 +42,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         restaurant_obs_scaled, bench_restaurant_obs_scaled_hybrid_via05, bench_restaurant_obs_scaled_hybrid_sf_via05,
         bench_obs_scaled_via05_sample, bench_smooth_via05_sample, bench_thesis_via05_sample,
         bench_restaurant_social_via05, bench_restaurant_social_sf_via05,
-        bench_smooth_via05_critic, bench_obs_scaled_via05_critic]
+        bench_smooth_via05_critic, bench_obs_scaled_via05_critic,
+        bench_restaurant_social_via05_critic, bench_restaurant_social_sf_via05_critic]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -119,6 +120,12 @@ templates:
   # The policy proposes, its critics choose (selection.*: the mean and 16 draws from its Gaussian,
   # the best by min Q); the critics are read from each run's weights.pt. 16 was the pilot's count
   # (docs/benchmarks.md), fixed before these runs.
+  restaurant_critic_selection_bench:
+    template: restaurant_bench
+    thesis: "sac_astar with its critics choosing its command ahead of dwa_astar in success and in pedestrian collisions (the target)"
+    controllers: [sac_astar]
+    controller_overrides: [selection.candidates=16]
+    critic: weights.pt
   two_rooms_critic_selection_bench:
     template: two_rooms_bench_via05
     thesis: "sac_astar with its critics choosing its command at or above dwa_astar (the target)"
@@ -1018,3 +1025,28 @@ claims:
       - *plain_vs_dwa
       - {better: sac_astar, worse: bench_obs_scaled_via05/sac_astar, label: critics' choice - mean always,
          metrics: [success_rate, collision_rate, spl]}
+  # The restaurant_social runs predate these claims: their weights.pt were written from the same
+  # checkpoints/best.pt as their actor.npz (study's write_weights; actions equal to 6e-7).
+  bench_restaurant_social_via05_critic:
+    template: restaurant_critic_selection_bench
+    title: the social-force-trained restaurant policy among random-walk people, via-points 0.5 m apart, its critics choosing
+    world: restaurant, random-walk people, via-points 0.5 m apart, the critics choosing
+    policies: restaurant_social/nav_restaurant_social
+    contrasts:
+      - *restaurant_plain_vs_dwa_active
+      - {better: sac_astar, worse: bench_restaurant_social_via05/sac_astar, label: critics' choice - mean always,
+         metrics: [success_rate, collision_pedestrian_rate, spl]}
+    references_from: bench_restaurant_thesis_via05
+    overrides: [env=restaurant, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25]
+  bench_restaurant_social_sf_via05_critic:
+    template: restaurant_critic_selection_bench
+    title: the social-force-trained restaurant policy among social-force people, via-points 0.5 m apart, its critics choosing
+    world: restaurant, social-force people, via-points 0.5 m apart, the critics choosing
+    policies: restaurant_social/nav_restaurant_social
+    contrasts:
+      - *restaurant_plain_vs_dwa_active
+      - {better: sac_astar, worse: bench_restaurant_social_sf_via05/sac_astar, label: critics' choice - mean always,
+         metrics: [success_rate, collision_pedestrian_rate, spl]}
+    references_from: bench_restaurant_thesis_sf_via05
+    overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100, navigator.via_spacing=0.5,
+                navigator.reach_radius=0.25]
