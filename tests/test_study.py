@@ -813,7 +813,8 @@ def test_a_critic_selection_bench_passes_each_runs_critics(tmp_path):
     shutil.copytree(CONF / "arm", conf / "arm")
     (conf / "study").mkdir()
     text = (CONF / "study" / "navigator.yaml").read_text()
-    old = "    controller_overrides: [selection.candidates=16]\n    critic: weights.pt\n"
+    old = ("    world: two_rooms, via-points 0.5 m apart, the critics choosing\n    controllers: [sac_astar]\n"
+           "    controller_overrides: [selection.candidates=16]\n    critic: weights.pt\n")
     _refused(conf, text, old, old.replace("weights.pt", "actor.npz"), r"critic 'actor.npz'; expected one of")
-    _refused(conf, text, old, "    controller_overrides: [selection.candidates=16]\n",
+    _refused(conf, text, old, old.replace("    critic: weights.pt\n", ""),
              r"claims.bench_smooth_via05_critic: a critic selection")
