@@ -181,7 +181,20 @@ def collect_evaluation(results: Path, study: Study, claim: Claim) -> ClaimResult
 
 def _policy_contrast(results: Path, study: Study, claim: Claim, out: ClaimResult, c: Contrast) -> list[Row]:
     """Rows of a contrast between two claims' policies on the same episodes (e.g. two levers
-    under the same controller): Welch over the policies, each side's seeds its own claim's."""
+    under the same controller): Welch over the policies, each side's seeds its own claim's. Where
+    both claims evaluate the same policies (one deployment option against another, e.g. the
+    critics choosing against the mean always), the seeds pair: Student's t on the per-policy
+    differences, with McNemar per policy on the success of the same episodes."""
+    owners = [side.split("/", 1)[0] for side in (c.better, c.worse)]
+    arms = {study.claims[o].policies for o in owners}
+    seed_sets = {tuple(study.claims[o].seeds) for o in owners}
+    paired = len(arms) == 1 and len(seed_sets) == 1
+
+    def episodes(side: str, seed: int, scenario: str) -> dict:
+        owner, controller = side.split("/", 1)
+        if owner == claim.key:
+            return out.evaluations.get(seed, {}).get("episodes", {}).get((controller, scenario), {})
+        return _episodes(results / study.name / owner / f"seed{seed}").get((controller, scenario), {})
 
     def values(side: str, scenario: str, metric: str) -> tuple[dict[int, float], list[int]]:
         owner, controller = side.split("/", 1)
@@ -207,10 +220,19 @@ def _policy_contrast(results: Path, study: Study, claim: Claim, out: ClaimResult
             except StudyError as err:
                 rows.append(Row(claim.key, c, metric, None, "pending", str(err), scenario))
                 continue
-            d = welch_difference(better, worse)
+            if paired:
+                seeds = study.claims[owners[0]].seeds
+                d = paired_difference([x - y for x, y in zip(better, worse, strict=True)])
+                note = f"paired over the same {len(better)} policies"
+                if metric == "success_rate":
+                    tests = {s: mcnemar(episodes(c.better, s, scenario), episodes(c.worse, s, scenario)) for s in seeds}
+                    note += "; " + "; ".join(f"seed {s}: {m['only_a']}:{m['only_b']} discordant, p = {m['p_value']:.2g}"
+                                             for s, m in sorted(tests.items()))
+            else:
+                d = welch_difference(better, worse)
+                note = f"{len(better)} against {len(worse)} policies"
             judged = d if EVAL_METRICS[metric] > 0 else d.negated()
-            rows.append(Row(claim.key, c, metric, d, verdict(judged, c.direction),
-                            f"{len(better)} against {len(worse)} policies", scenario))
+            rows.append(Row(claim.key, c, metric, d, verdict(judged, c.direction), note, scenario))
     return rows
 
 
@@ -424,7 +446,9 @@ def render(results: Path, study: Study, figures: Path, report: Path) -> str:
              f"{study.eval_seed + study.eval_episodes - 1}) at each milestone. Differences are between arm means "
              "with Welch's 95 % interval over seeds (evaluation claims: Student's t on the differences paired by "
              "policy; Welch's over the policies where a contrast names another claim's, e.g. a lever's policies "
-             "against the thesis's on the same episodes); the verdict is read from the interval: **holds** if it "
+             "against the thesis's on the same episodes, and paired again where both claims evaluate the same "
+             "policies, e.g. one deployment option against another); the verdict is read from the interval: "
+             "**holds** if it "
              "excludes 0 in the thesis's direction, **contradicted** if it excludes 0 the other way, "
              "**inconclusive** otherwise.", "",
              "## Summary", ""]
