@@ -1,0 +1,13 @@
+- controller=[sac_astar]
+- env=restaurant
+- env.pedestrians.model=social_force
+- episodes=100
+- navigator.via_spacing=0.5
+- navigator.reach_radius=0.25
+- selection.candidates=16
+- scenario=standard
+- out=/work/main/results/navigator/bench_restaurant_social_sf_via05_critic/seed1
+- figures=false
+- workers=1
+- checkpoint=/work/main/results/navigator/restaurant_social/nav_restaurant_social/seed1/actor.npz
+- selection.critic=/work/main/results/navigator/restaurant_social/nav_restaurant_social/seed1/weights.pt
