@@ -14,7 +14,7 @@ from hydra import compose, initialize_config_dir
 from sacnav.conf_store import register_configs
 from sacnav.config import ConfigError, env_config_from_dict
 from sacnav.envs.nav_env import SkidSteerNavEnv
-from sacnav.navigation.controllers import CONTROLLERS, SACController, make_controller
+from sacnav.navigation.controllers import CONTROLLERS, Controller, SACController, make_controller
 from sacnav.navigation.evaluation import EvaluateConfig, evaluate, run_episode
 from sacnav.navigation.scenarios import EpisodeSpec, long_range_pair, make_test_set, reference_length
 from sacnav.navigation.shield import SafetyShield, ShieldConfig
@@ -339,13 +339,11 @@ def test_evaluation_env_uses_wheel_speed_actions():
     assert env_config_from_dict({"world": "empty"}).action.mode == "coupled"
 
 
-class _Wheels:
-    """A controller that sends the same wheel speeds (rad/s) every step."""
+class _Wheels(Controller):
+    """A controller that sends the same wheel speeds (rad/s) every step (the base class's
+    counters: no shield, recovery or selection)."""
 
     name = "fixed"
-    navigator = None
-    interventions = 0
-    fallback_steps = 0
 
     def __init__(self, wheels):
         self.wheels = np.asarray(wheels, np.float64)
