@@ -11,9 +11,9 @@ from torch import nn
 from sacnav.config import ConfigError
 from sacnav.navigation.controllers import make_controller
 from sacnav.navigation.selection import CriticSelection, SelectionConfig, load_critic
-from sacnav.navigation.state import NavState
 from sacnav.policy import load_policy
 from sacnav.training.checkpoint import CheckpointError, save_checkpoint
+from test_recovery import drive_episode as drive
 
 ROOT = Path(__file__).resolve().parents[1]
 SHIPPED = ROOT / "policies" / "thesis_5hz_two_rooms.npz"
@@ -108,19 +108,6 @@ def test_the_evaluation_asks_for_the_critics_of_an_actor_only_file():
     with pytest.raises(ConfigError, match=r"selection\.critic"):
         config.validate()
     dataclasses.replace(config, selection=SelectionConfig(candidates=4, critic="w.pt")).validate()
-
-
-def drive(env, controller, steps: int) -> list[np.ndarray]:
-    _, info = env.reset(seed=3)
-    state = NavState(info["robot_pose"], np.zeros(2), np.zeros(2), env.ranges.copy(), info["goal"])
-    controller.reset(state)
-    sent = []
-    for _ in range(steps):
-        sent.append(controller.act(state))
-        _, _, terminated, truncated, info = env.step(sent[-1].astype(np.float32))
-        state = NavState(info["robot_pose"], env.wheels.copy(), np.zeros(2), env.ranges.copy(), info["goal"])
-        assert not (terminated or truncated)
-    return sent
 
 
 def test_sac_astar_with_a_selection_sends_the_critics_choice_the_same_each_replay(tmp_path):

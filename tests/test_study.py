@@ -162,6 +162,17 @@ def test_unknown_study_and_bad_selection():
         parse_selection("7", [0, 1, 2], "seeds")
 
 
+def _navigator_conf(tmp_path: Path) -> tuple[Path, str]:
+    """A conf/ under ``tmp_path`` with the arms and an empty study/ folder, and the navigator
+    study's text, for tests that write a changed copy of it."""
+    import shutil
+
+    conf = tmp_path / "conf"
+    shutil.copytree(CONF / "arm", conf / "arm")
+    (conf / "study").mkdir()
+    return conf, (CONF / "study" / "navigator.yaml").read_text()
+
+
 def _refused(conf: Path, text: str, old: str, new: str, match: str) -> None:
     """The navigator study with ``old`` (once in ``text``) replaced by ``new`` fails to load,
     with a :class:`ConfigError` matching ``match``."""
@@ -174,12 +185,7 @@ def _refused(conf: Path, text: str, old: str, new: str, match: str) -> None:
 def test_references_from_a_claim_with_other_overrides_is_refused(tmp_path):
     """A bench that reads another's references must share its overrides: dwa_astar with 4 m
     via-points is not the reference of a bench run with navigator.via_spacing=1.0."""
-    import shutil
-
-    conf = tmp_path / "conf"
-    shutil.copytree(CONF / "arm", conf / "arm")
-    (conf / "study").mkdir()
-    text = (CONF / "study" / "navigator.yaml").read_text()
+    conf, text = _navigator_conf(tmp_path)
     assert load_study("navigator").claims["bench_goal_4m_via1m"].references_from == "bench_thesis_via1m"
     (conf / "study" / "navigator.yaml").write_text(text)
     load_study("navigator", conf=conf)  # the shipped study passes
@@ -192,12 +198,7 @@ def test_references_from_a_claim_with_other_overrides_is_refused(tmp_path):
 def test_references_behind_another_filter_are_refused(tmp_path):
     """dwa_astar_shield run behind a filter with a 0.45 m berth is not the reference of a hybrid
     without one: reading it through references_from is refused, naming the claim."""
-    import shutil
-
-    conf = tmp_path / "conf"
-    shutil.copytree(CONF / "arm", conf / "arm")
-    (conf / "study").mkdir()
-    text = (CONF / "study" / "navigator.yaml").read_text()
+    conf, text = _navigator_conf(tmp_path)
     old = ("policies: thesis:claim4/transfer_from_5hz\n    references_from: \"\"\n"
            "    references: [dwa_astar, dwa_astar_shield]\n    overrides: [env=restaurant, episodes=400")
     # bench_restaurant_thesis_hybrid_400, with references of its own
@@ -209,8 +210,6 @@ def test_references_behind_another_filter_are_refused(tmp_path):
 
 def test_claim_template_fills_keys_the_claim_leaves_out(tmp_path):
     """A bench claim takes its template's keys, its own win, and an unknown template is named."""
-    import shutil
-
     bench = load_study("navigator").claims["bench_thesis_via05"]
     assert bench.kind == "evaluate" and bench.controllers == ["sac", "sac_astar"]
     assert bench.scenarios == ["long_range", "standard", "same_room"]
@@ -220,10 +219,7 @@ def test_claim_template_fills_keys_the_claim_leaves_out(tmp_path):
     assert restaurant.scenarios == ["standard"]
     assert "collision_pedestrian_rate" in restaurant.contrasts[0].metrics
 
-    conf = tmp_path / "conf"
-    shutil.copytree(CONF / "arm", conf / "arm")
-    (conf / "study").mkdir()
-    text = (CONF / "study" / "navigator.yaml").read_text()
+    conf, text = _navigator_conf(tmp_path)
     own = text.replace("  bench_thesis_hybrid_via05:\n    template: two_rooms_hybrid_bench\n",
                        "  bench_thesis_hybrid_via05:\n    template: two_rooms_hybrid_bench\n"
                        "    controllers: [sac_astar, sac_astar_shield]\n")
@@ -487,8 +483,6 @@ def test_evaluation_times_are_estimated_from_the_studys_recorded_ones(tmp_path, 
 
 def test_a_claim_with_its_own_seeds_runs_and_judges_only_those(tmp_path, capsys):
     """The 500k-step curve runs seed 0 only: the dry run lists that run, the report waits for no other."""
-    import shutil
-
     study = load_study("navigator")
     claim = study.claims["budget_500k"]
     assert claim.seeds == [0] and study.claims["smooth"].seeds == [0, 1, 2] and study.seeds == [0, 1, 2, 3, 4]
@@ -502,10 +496,7 @@ def test_a_claim_with_its_own_seeds_runs_and_judges_only_those(tmp_path, capsys)
     result = collect(tmp_path, study)["budget_500k"]
     assert not result.pending and list(result.curves["budget_500k/action_freq_5hz"]) == [0]
 
-    conf = tmp_path / "conf"
-    shutil.copytree(CONF / "arm", conf / "arm")
-    (conf / "study").mkdir()
-    text = (CONF / "study" / "navigator.yaml").read_text()
+    conf, text = _navigator_conf(tmp_path)
     arms = "\n    arms: [action_freq_5hz]"
     edited = text.replace("    seeds: [0]" + arms, "    seeds: [0, 7]" + arms)
     assert edited != text
@@ -716,12 +707,7 @@ def test_a_contrast_of_two_options_on_the_same_policies_pairs_their_seeds(tmp_pa
 def test_a_contrast_with_another_claims_policies_must_share_its_episodes(tmp_path):
     """Another claim's controller is only comparable on the same episodes: a claim with other
     overrides, or a controller it does not run, is refused by name."""
-    import shutil
-
-    conf = tmp_path / "conf"
-    shutil.copytree(CONF / "arm", conf / "arm")
-    (conf / "study").mkdir()
-    text = (CONF / "study" / "navigator.yaml").read_text()
+    conf, text = _navigator_conf(tmp_path)
     old = "worse: bench_thesis_hybrid_via05/sac_astar_shield"
     for other, message in [("bench_restaurant_thesis_hybrid_via05/sac_astar_shield",
                             r"names bench_restaurant_thesis_hybrid_via05/sac_astar_shield, whose claim ran other "
@@ -818,8 +804,6 @@ def test_a_critic_selection_bench_passes_each_runs_critics(tmp_path):
     """A bench with selection.candidates reads each seed's critics from the weights.pt beside its
     actor.npz (selection.critic in the command, blocked until the file is there, the arm's runs
     keeping it); the option and critic: go together, and only weights.pt holds critics."""
-    import shutil
-
     from sacnav.study.evaluation import evaluate_command, evaluation_status
 
     study = load_study("navigator")
@@ -838,10 +822,7 @@ def test_a_critic_selection_bench_passes_each_runs_critics(tmp_path):
     cmd = evaluate_command(claim, status, "long_range", 1)
     assert f"selection.critic={(run / 'weights.pt').resolve()}" in cmd and "selection.candidates=16" in cmd
 
-    conf = tmp_path / "conf"
-    shutil.copytree(CONF / "arm", conf / "arm")
-    (conf / "study").mkdir()
-    text = (CONF / "study" / "navigator.yaml").read_text()
+    conf, text = _navigator_conf(tmp_path)
     old = ("    world: two_rooms, via-points 0.5 m apart, the critics choosing\n    controllers: [sac_astar]\n"
            "    controller_overrides: [selection.candidates=16]\n    critic: weights.pt\n")
     _refused(conf, text, old, old.replace("weights.pt", "actor.npz"), r"critic 'actor.npz'; expected one of")
