@@ -6,6 +6,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import torch
+from test_recovery import drive_episode as drive
 from torch import nn
 
 from sacnav.config import ConfigError
@@ -13,7 +14,6 @@ from sacnav.navigation.controllers import make_controller
 from sacnav.navigation.selection import CriticSelection, SelectionConfig, load_critic
 from sacnav.policy import load_policy
 from sacnav.training.checkpoint import CheckpointError, save_checkpoint
-from test_recovery import drive_episode as drive
 
 ROOT = Path(__file__).resolve().parents[1]
 SHIPPED = ROOT / "policies" / "thesis_5hz_two_rooms.npz"
