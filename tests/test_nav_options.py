@@ -301,6 +301,18 @@ def test_the_combined_preset_is_exactly_the_two_levers():
     assert replace(both, env=replace(both.env, reward=scaled.env.reward)) == scaled
 
 
+def test_the_curriculum_smooth_preset_is_exactly_the_two_levers():
+    """nav_curriculum_smooth is nav_curriculum's stages with nav_smooth's reward, and nothing else."""
+    from dataclasses import replace
+
+    both, curriculum, smooth, thesis = (_preset(n) for n in ("nav_curriculum_smooth", "nav_curriculum",
+                                                              "nav_smooth", "action_freq_5hz"))
+    assert both.env.reward == smooth.env.reward != thesis.env.reward
+    assert both.train.curriculum == curriculum.train.curriculum != thesis.train.curriculum
+    assert replace(both, env=replace(both.env, reward=curriculum.env.reward)) == curriculum
+    assert replace(both, train=replace(both.train, curriculum=smooth.train.curriculum)) == smooth
+
+
 def test_the_restaurant_obs_scaled_preset_is_the_transfer_with_the_two_rooms_observation():
     """nav_restaurant_obs_scaled is the thesis's restaurant transfer observed as nav_obs_scaled
     observes two_rooms, so the weights it starts from read the entries they were trained on."""

@@ -43,7 +43,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         bench_obs_scaled_via05_sample, bench_smooth_via05_sample, bench_thesis_via05_sample,
         bench_restaurant_social_via05, bench_restaurant_social_sf_via05,
         bench_smooth_via05_critic, bench_obs_scaled_via05_critic,
-        bench_restaurant_social_via05_critic, bench_restaurant_social_sf_via05_critic]
+        bench_restaurant_social_via05_critic, bench_restaurant_social_sf_via05_critic,
+        curriculum_smooth, bench_curriculum_smooth_via05, bench_curriculum_smooth_via05_critic]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -299,6 +300,20 @@ claims:
       - {better: nav_smooth_scaled, worse: thesis:claim3/action_freq_5hz, label: both - neither}
       - {better: nav_smooth_scaled, worse: smooth/nav_smooth, label: both - smooth alone}
       - {better: nav_smooth_scaled, worse: obs_scaled/nav_obs_scaled, label: both - scaled alone}
+  # The curriculum (the one lever ahead of the thesis on held-out layouts, but colliding more) with
+  # the smoothness penalty (the closest to dwa_astar under sac_astar), each measured alone first.
+  curriculum_smooth:
+    title: staged training with the smoothness penalty
+    thesis: ours (the held-out winner and the deployment winner, combined)
+    world: two_rooms, 5 Hz
+    budget: 80000
+    seeds: [0, 1, 2]
+    milestones: 4
+    arms: [thesis:claim3/action_freq_5hz, curriculum/nav_curriculum, smooth/nav_smooth, nav_curriculum_smooth]
+    contrasts:
+      - {better: nav_curriculum_smooth, worse: thesis:claim3/action_freq_5hz, label: both - neither}
+      - {better: nav_curriculum_smooth, worse: curriculum/nav_curriculum, label: both - curriculum alone}
+      - {better: nav_curriculum_smooth, worse: smooth/nav_smooth, label: both - smooth alone}
   budget_500k:
     title: the thesis's 5 Hz configuration trained to 500,000 steps
     thesis: ours (the budget/benefit curve; published lidar-navigation MLPs went from 13 % at 100k transitions to 58 % at 500k)
@@ -1024,6 +1039,20 @@ claims:
     contrasts:
       - *plain_vs_dwa
       - {better: sac_astar, worse: bench_obs_scaled_via05/sac_astar, label: critics' choice - mean always,
+         metrics: [success_rate, collision_rate, spl]}
+  bench_curriculum_smooth_via05:
+    template: two_rooms_lever_bench_via05
+    title: the curriculum_smooth policy with via-points 0.5 m apart, reached at 0.25 m
+    policies: curriculum_smooth/nav_curriculum_smooth
+  bench_curriculum_smooth_via05_critic:
+    template: two_rooms_critic_selection_bench
+    title: the curriculum_smooth policy with via-points 0.5 m apart, its critics choosing among its samples
+    policies: curriculum_smooth/nav_curriculum_smooth
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_curriculum_smooth_via05/sac_astar, label: critics' choice - mean always,
+         metrics: [success_rate, collision_rate, spl]}
+      - {better: sac_astar, worse: bench_smooth_via05_critic/sac_astar, label: with stages - smooth alone (both chosen by critics),
          metrics: [success_rate, collision_rate, spl]}
   # The restaurant_social runs predate these claims: their weights.pt were written from the same
   # checkpoints/best.pt as their actor.npz (study's write_weights; actions equal to 6e-7).
