@@ -119,17 +119,17 @@ def test_bad_outcome_rejected():
 
 def test_csv_row_round_trip():
     r = record("success", replans=3, final_distance=0.2, contact_steps=4, plan_failures=2, plan_retries=1,
-               pedestrian_contacts_active=1, shield_steps=7, fallback_steps=5, critic_picks=6)
+               pedestrian_contacts_active=1, shield_steps=7, fallback_steps=5, critic_picks=6, relaxed_plans=8)
     row = {k: str(v) for k, v in r.row().items()}
     assert EpisodeRecord.from_row(row) == r
     # The later columns come last, after the derived ones, and older files without them still load.
     later = ["contact_steps", "plan_failures", "plan_retries", "pedestrian_contacts_active", "shield_steps",
-             "fallback_steps", "critic_picks"]
-    assert list(row)[-9:] == ["spl", "discomfort_frequency", *later]
+             "fallback_steps", "critic_picks", "relaxed_plans"]
+    assert list(row)[-10:] == ["spl", "discomfort_frequency", *later]
     old = {k: v for k, v in row.items() if k not in later}
     loaded = EpisodeRecord.from_row(old)
     assert loaded.plan_retries == loaded.pedestrian_contacts_active == loaded.shield_steps == 0
-    assert loaded.fallback_steps == loaded.critic_picks == 0
+    assert loaded.fallback_steps == loaded.critic_picks == loaded.relaxed_plans == 0
 
 
 def test_path_length():

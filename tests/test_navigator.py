@@ -223,3 +223,81 @@ def test_failure_analysis_counts_backward_steps_against_the_heading():
     trajectory[:, 2] += np.pi
     assert backwards_share(trajectory) == pytest.approx(0.75)
     assert np.isnan(backwards_share(np.zeros((3, 3))))
+
+
+def _wall_scan(x: float, y_low: float, y_high: float) -> np.ndarray:
+    """Ranges from the origin (heading 0) to a thin wall along x = ``x`` between y_low and y_high."""
+    angles = np.arctan2(np.sin(SCAN.angles), np.cos(SCAN.angles))
+    ranges = free_scan()
+    ahead = (angles > np.arctan2(y_low, x)) & (angles < np.arctan2(y_high, x))
+    ranges[ahead] = x / np.cos(angles[ahead])
+    return ranges
+
+
+def test_bounds_keep_the_plan_inside_the_known_workspace():
+    """A wall at x = 1 from y = -0.5 to 3 stands between start and goal: unbounded, A* takes the
+    short way round its lower end, through unknown space; with the workspace's lower edge at
+    y = -0.6 that gap (0.1 m) is shut and the path goes round the top, clear of the edge."""
+    start, goal = np.array([0.0, 0.0, 0.0]), np.array([2.0, 0.0])
+    scan = _wall_scan(1.0, -0.5, 3.0)
+    free = navigator()
+    free.reset(start, goal, scan)
+    free.update(start, scan)
+    assert free.path[:, 1].min() < -0.5
+    bounded = navigator(bounds=(-1.0, -0.6, 3.0, 4.0))
+    bounded.reset(start, goal, scan)
+    bounded.update(start, scan)
+    assert bounded.events[-1].found and bounded.path[:, 1].max() > 3.0
+    inscribed = bounded.costmap_config.inscribed
+    assert bounded.path[:, 1].min() >= -0.6 + inscribed - bounded.config.resolution
+    assert np.all(bounded.path[:, 0] <= 3.0 - inscribed + bounded.config.resolution)
+
+
+def test_bounds_must_hold_start_and_goal():
+    nav = navigator(bounds=(0.0, 0.0, 12.0, 6.0))
+    with pytest.raises(ConfigError, match=r"navigator\.bounds .* must contain the goal, got \[13\.0, 1\.0\]"):
+        nav.reset(np.array([1.0, 1.0, 0.0]), np.array([13.0, 1.0]), free_scan())
+    with pytest.raises(ConfigError, match=r"navigator\.bounds .* must contain the start"):
+        nav.reset(np.array([-1.0, 1.0, 0.0]), np.array([3.0, 1.0]), free_scan())
+
+
+@pytest.mark.parametrize("bounds", [(0.0, 0.0, 12.0), (0.0, 0.0, -1.0, 6.0), (0.0, 0.0, 12.0, float("nan"))])
+def test_bad_bounds_are_named(bounds):
+    with pytest.raises(ConfigError, match=r"navigator\.bounds must be \[x_min, y_min, x_max, y_max\]"):
+        NavigatorConfig(bounds=bounds).validate()
+
+
+def _gap_scan(half_gap: float) -> np.ndarray:
+    """Ranges from the origin to a wall along x = 1 with a door of half-width ``half_gap`` at y = 0."""
+    angles = np.arctan2(np.sin(SCAN.angles), np.cos(SCAN.angles))
+    ranges = free_scan()
+    lo, hi = np.arctan2(half_gap, 1.0), np.arctan2(4.0, 1.0)
+    wall = (np.abs(angles) > lo) & (np.abs(angles) < hi)
+    ranges[wall] = 1.0 / np.cos(angles[wall])
+    return ranges
+
+
+def test_a_relaxed_margin_plans_through_a_gap_the_margin_shuts():
+    """A door 0.5 m wide in a wall the robot cannot go round (it meets the bounds): the robot's
+    disc (0.35 m across) fits with room to spare, its disc plus a 0.1 m margin on each side does
+    not; with relaxed_margin=0 A* tries again and finds the way through the door."""
+    start, goal = np.array([0.0, 0.0, 0.0]), np.array([2.0, 0.0])
+    scan = _gap_scan(0.25)
+    outcomes = {}
+    for relaxed in (None, 0.0):
+        nav = navigator(bounds=(-1.0, -4.0, 3.0, 4.0), margin=0.1, relaxed_margin=relaxed)
+        nav.reset(start, goal, scan)
+        nav.update(start, scan)  # the second hit makes the wall's cells occupied
+        nav._replan(start, "blocked", 1.0)
+        outcomes[relaxed] = (nav.events[-1].found, nav.relaxed_plans)
+    assert outcomes[None] == (False, 0)
+    found, relaxed_plans = outcomes[0.0]
+    assert found and relaxed_plans >= 1
+    assert np.abs(nav.path[np.abs(nav.path[:, 0] - 1.0) < 0.05, 1]).max() < 0.1  # through the door
+
+
+def test_relaxed_margin_must_be_below_the_margin():
+    with pytest.raises(ConfigError, match=r"navigator\.relaxed_margin must be >= 0 and below navigator\.margin"):
+        NavigatorConfig(relaxed_margin=0.05).validate()
+    with pytest.raises(ConfigError, match=r"navigator\.relaxed_margin"):
+        NavigatorConfig(relaxed_margin=-0.01).validate()

@@ -728,6 +728,22 @@ def test_a_contrast_with_another_claims_policies_must_share_its_episodes(tmp_pat
              r"\(bench_thesis_hybrid_via05/sac_astar_shield - bench_thesis_hybrid_via05/sac_astar_shield\) must set")
 
 
+def test_a_contrast_may_pair_two_navigators_on_the_same_episodes(tmp_path):
+    """Navigator settings decide how the controllers drive, not the episodes: the bounded
+    navigator's bench may be set against the thesis navigator's, but one that changes the
+    episodes (their number) may not."""
+    study = load_study("navigator")
+    claim = study.claims["bench_smooth_via05_bounded"]
+    assert claim.overrides != study.claims["bench_smooth_via05"].overrides
+    assert any(x.worse == "bench_smooth_via05/sac_astar" for x in claim.contrasts)
+    conf, text = _navigator_conf(tmp_path)
+    old = ('    overrides: [env=two_rooms, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25,\n'
+           '                "navigator.bounds=[0,0,12,6]", navigator.relaxed_margin=0.0]')
+    _refused(conf, text, old, old.replace("episodes=100", "episodes=50"),
+             r"claims.bench_smooth_via05_critic_bounded contrast names bench_smooth_via05_critic/sac_astar, "
+             r"whose claim ran other episodes")
+
+
 def test_miniature_study_end_to_end(tmp_path, capsys):
     """The smoke study through the joblib launcher: train 2 arms x 2 seeds, continue from another
     arm's weights, evaluate each seed's policy, write the report; a second call runs nothing;

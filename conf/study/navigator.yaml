@@ -44,7 +44,9 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         bench_restaurant_social_via05, bench_restaurant_social_sf_via05,
         bench_smooth_via05_critic, bench_obs_scaled_via05_critic,
         bench_restaurant_social_via05_critic, bench_restaurant_social_sf_via05_critic,
-        curriculum_smooth, bench_curriculum_smooth_via05, bench_curriculum_smooth_via05_critic]
+        curriculum_smooth, bench_curriculum_smooth_via05, bench_curriculum_smooth_via05_critic,
+        bench_smooth_via05_critic_bounded, bench_smooth_via05_bounded, bench_curriculum_smooth_via05_bounded,
+        bench_curriculum_smooth_via05_critic_bounded]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -132,6 +134,23 @@ templates:
     thesis: "sac_astar with its critics choosing its command at or above dwa_astar (the target)"
     world: two_rooms, via-points 0.5 m apart, the critics choosing
     controllers: [sac_astar]
+    controller_overrides: [selection.candidates=16]
+    critic: weights.pt
+  # The navigator's own failures closed (docs/evaluation.md): the map bounded by the building's
+  # walls, so A* cannot route outside through a stretch of wall not yet seen, and a second A*
+  # call at the bare circumscribed radius where the 5 cm margin shuts the only way. Every
+  # controller runs on this navigator, the references too; the policy alone is not re-run.
+  two_rooms_bench_via05_bounded:
+    template: two_rooms_bench
+    world: two_rooms, via-points 0.5 m apart, A* bounded by the walls, relaxed margin
+    controllers: [sac_astar]
+    references_from: bench_smooth_via05_critic_bounded
+    overrides: [env=two_rooms, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25,
+                "navigator.bounds=[0,0,12,6]", navigator.relaxed_margin=0.0]
+  two_rooms_critic_selection_bench_bounded:
+    template: two_rooms_bench_via05_bounded
+    thesis: "sac_astar with its critics choosing its command at or above dwa_astar (the target)"
+    world: two_rooms, via-points 0.5 m apart, A* bounded by the walls, relaxed margin, the critics choosing
     controller_overrides: [selection.candidates=16]
     critic: weights.pt
   restaurant_bench:
@@ -1053,6 +1072,40 @@ claims:
       - {better: sac_astar, worse: bench_curriculum_smooth_via05/sac_astar, label: critics' choice - mean always,
          metrics: [success_rate, collision_rate, spl]}
       - {better: sac_astar, worse: bench_smooth_via05_critic/sac_astar, label: with stages - smooth alone (both chosen by critics),
+         metrics: [success_rate, collision_rate, spl]}
+  bench_smooth_via05_critic_bounded:
+    template: two_rooms_critic_selection_bench_bounded
+    title: the smooth policy, its critics choosing, on the bounded navigator with a relaxed margin
+    policies: smooth/nav_smooth
+    references: [dwa_astar, pure_pursuit_astar]
+    references_from: ""
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_smooth_via05_critic/sac_astar, label: bounded navigator - thesis navigator,
+         metrics: [success_rate, collision_rate, spl]}
+  bench_smooth_via05_bounded:
+    template: two_rooms_bench_via05_bounded
+    title: the smooth policy on the bounded navigator with a relaxed margin
+    policies: smooth/nav_smooth
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_smooth_via05/sac_astar, label: bounded navigator - thesis navigator,
+         metrics: [success_rate, collision_rate, spl]}
+  bench_curriculum_smooth_via05_bounded:
+    template: two_rooms_bench_via05_bounded
+    title: the curriculum_smooth policy on the bounded navigator with a relaxed margin
+    policies: curriculum_smooth/nav_curriculum_smooth
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_curriculum_smooth_via05/sac_astar, label: bounded navigator - thesis navigator,
+         metrics: [success_rate, collision_rate, spl]}
+  bench_curriculum_smooth_via05_critic_bounded:
+    template: two_rooms_critic_selection_bench_bounded
+    title: the curriculum_smooth policy, its critics choosing, on the bounded navigator with a relaxed margin
+    policies: curriculum_smooth/nav_curriculum_smooth
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_curriculum_smooth_via05_critic/sac_astar, label: bounded navigator - thesis navigator,
          metrics: [success_rate, collision_rate, spl]}
   # The restaurant_social runs predate these claims: their weights.pt were written from the same
   # checkpoints/best.pt as their actor.npz (study's write_weights; actions equal to 6e-7).

@@ -212,7 +212,7 @@ def run_episode(env, controller: Controller, spec: EpisodeSpec, scenario: str, r
         plan_failures=navigator.plan_failures if navigator else 0,
         plan_retries=navigator.plan_retries if navigator else 0, pedestrian_contacts_active=int(active_contacts),
         shield_steps=controller.interventions, fallback_steps=controller.fallback_steps,
-        critic_picks=controller.critic_picks)
+        critic_picks=controller.critic_picks, relaxed_plans=navigator.relaxed_plans if navigator else 0)
     return EpisodeRun(record, trajectory, np.asarray(vias).reshape(-1, 2), seconds)
 
 

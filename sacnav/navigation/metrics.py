@@ -33,7 +33,8 @@ intervals and means with Student-t intervals:
 - ``contact_steps``, ``pedestrian_contacts_active``, ``plan_failures`` and ``plan_retries``:
   per-episode means of the steps with contact, of those with a person the robot drove towards,
   of the A* calls that found no path, and of the calls made to retry after one (see
-  :class:`~sacnav.navigation.navigator.ViaPointNavigator`);
+  :class:`~sacnav.navigation.navigator.ViaPointNavigator`); ``relaxed_plans`` (per episode, in
+  ``episodes.csv``): the paths found only with ``navigator.relaxed_margin``;
 - ``shield_steps``, ``fallback_steps`` and ``critic_picks``: per-episode means of the steps where
   the safety filter changed the policy's command, of those the recovery drove, and of those where
   the critics chose a drawn action over the policy's mean (``selection.*``; ``summary.json``).
@@ -52,7 +53,7 @@ from scipy.special import stdtrit
 from sacnav.envs.rollout import OUTCOMES
 
 LATER_FIELDS = ("contact_steps", "plan_failures", "plan_retries", "pedestrian_contacts_active", "shield_steps",
-                "fallback_steps", "critic_picks")
+                "fallback_steps", "critic_picks", "relaxed_plans")
 DISCOMFORT_DISTANCE = 0.25  # m
 ACTIVE_CLOSING = 1e-3  # m: the commanded approach over a step that makes a contact with a person the robot's doing
 Z95 = 1.959963984540054
@@ -85,6 +86,7 @@ class EpisodeRecord:
     shield_steps: int = 0  # steps where a safety shield changed the policy's command (sac_astar_shield)
     fallback_steps: int = 0  # steps a recovery controller (DWA) drove instead of the policy (recovery.patience > 0)
     critic_picks: int = 0  # steps where the critics chose a drawn action over the mean (selection.candidates > 0)
+    relaxed_plans: int = 0  # global plans found only with the smaller navigator.relaxed_margin
 
     @property
     def active_pedestrian_collision(self) -> bool:

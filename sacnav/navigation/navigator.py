@@ -3,7 +3,11 @@
 Each control step the scan is folded into a log-odds occupancy grid at the robot's pose (the
 true pose in simulation, a SLAM pose on the robot). A* plans over that grid, inflated by the
 robot's circumscribed radius plus a margin, with unknown cells counted as free (so the first plan
-runs straight through unexplored space, as in the thesis). The path is cut into via-points every
+runs straight through unexplored space, as in the thesis). The grid is ``map_size`` centred on the
+start, so by default A* may also route outside the building through a stretch of outer wall the
+lidar has not seen yet (behind furniture, or beyond its range); ``bounds`` gives the known extent
+of the workspace instead (the floor plan's outline, world frame), and the cells beyond it count as
+occupied. The path is cut into via-points every
 ``via_spacing`` m of arc length, the last one the goal; the current via-point is the goal the
 low-level controller sees.
 
@@ -38,7 +42,7 @@ from __future__ import annotations
 
 import functools
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -66,6 +70,12 @@ class NavigatorConfig:
     retry_min_steps: int = 1  # control steps before the first retry after a failed plan
     retry_max_steps: int = 32  # longest wait between retries (the wait doubles per failure)
     lookahead: float = 0.0  # m; > 0: the target slides along the path this far ahead (a carrot)
+    # m, world frame (x_min, y_min, x_max, y_max): the known extent of the workspace; the grid
+    # covers it and what lies beyond counts as occupied. None: map_size centred on the start (thesis).
+    bounds: tuple[float, float, float, float] | None = None
+    # m: where A* finds no path with ``margin``, it tries once more with this smaller one before
+    # the plan counts as failed (a gap the robot fits through but the margin closes). None: no retry.
+    relaxed_margin: float | None = None
 
     def validate(self) -> NavigatorConfig:
         for name in ("resolution", "via_spacing", "reach_radius", "cost_scaling"):
@@ -76,6 +86,15 @@ class NavigatorConfig:
                 raise ConfigError(f"navigator.{name} must be >= 0, got {getattr(self, name)!r}")
         if len(self.map_size) != 2 or min(self.map_size) <= 0:
             raise ConfigError(f"navigator.map_size must be two positive lengths (m), got {self.map_size!r}")
+        if self.relaxed_margin is not None and not 0 <= self.relaxed_margin < self.margin:
+            raise ConfigError(f"navigator.relaxed_margin must be >= 0 and below navigator.margin ({self.margin!r}), "
+                              f"or null, got {self.relaxed_margin!r}")
+        if self.bounds is not None:
+            b = self.bounds
+            if (len(b) != 4 or not all(isinstance(v, (int, float)) and np.isfinite(v) for v in b)
+                    or not (b[0] < b[2] and b[1] < b[3])):
+                raise ConfigError("navigator.bounds must be [x_min, y_min, x_max, y_max] (m, world frame) with "
+                                  f"x_min < x_max and y_min < y_max, got {b!r}")
         if self.check_every < 1:
             raise ConfigError(f"navigator.check_every must be >= 1, got {self.check_every!r}")
         if self.retry_min_steps < 1:
@@ -108,9 +127,12 @@ class ViaPointNavigator:
             robot_radius=robot.circumscribed_radius, margin=config.margin,
             inflation_radius=max(config.inflation_radius, robot.circumscribed_radius + config.margin),
             cost_scaling=config.cost_scaling if config.graded_cost else 0.0, unknown_is_free=True)
+        self.relaxed_config = (None if config.relaxed_margin is None
+                               else replace(self.costmap_config, margin=config.relaxed_margin))
         self.planner_config = PlannerConfig(cost_weight=config.cost_weight if config.graded_cost else 0.0)
         self.grid: OccupancyGrid | None = None
         self.events: list[PlanEvent] = []
+        self._outside: np.ndarray | None = None  # cells beyond config.bounds (None: no bounds)
         self.path = np.zeros((1, 2))
         self._along = np.zeros(1)  # m of arc length at each path point
         self._progress = 0.0  # m along the path the robot has reached (see _take_path)
@@ -119,13 +141,28 @@ class ViaPointNavigator:
     def reset(self, pose: np.ndarray, goal: np.ndarray, ranges: np.ndarray, t: float = 0.0) -> np.ndarray:
         """Start an episode at ``pose`` (world frame) towards ``goal``; returns the first target."""
         c = self.config
-        size = np.asarray(c.map_size, dtype=np.float64)
-        origin = np.asarray(pose[:2], dtype=np.float64) - size / 2
+        if c.bounds is None:
+            size = np.asarray(c.map_size, dtype=np.float64)
+            origin = np.asarray(pose[:2], dtype=np.float64) - size / 2
+        else:
+            lo, hi = np.asarray(c.bounds[:2], np.float64), np.asarray(c.bounds[2:], np.float64)
+            for name, point in (("start", pose[:2]), ("goal", goal)):
+                if not (np.all(point >= lo) and np.all(point <= hi)):
+                    raise ConfigError(f"navigator.bounds {list(c.bounds)!r} must contain the {name}, "
+                                      f"got {np.round(np.asarray(point, float), 3).tolist()}")
+            # A ring of cells beyond the bounds holds them occupied, so the costmap inflates them
+            # as it does a wall.
+            pad = 2 * c.resolution
+            origin, size = lo - pad, hi - lo + 2 * pad
         self.grid = OccupancyGrid(GridConfig(resolution=c.resolution, size=tuple(size), origin=tuple(origin)))
+        if c.bounds is not None:
+            centres = self.grid.cell_to_world(np.stack(np.indices((self.grid.ny, self.grid.nx)), axis=-1))
+            self._outside = np.any((centres < lo) | (centres > hi), axis=-1)
         self.goal = np.asarray(goal, dtype=np.float64)
         self.events = []
         self.plan_failures = 0
         self.plan_retries = 0
+        self.relaxed_plans = 0  # paths found only with relaxed_margin
         self._wait = 0  # control steps of the current back-off (0: the last plan succeeded)
         self._retry_at = 0  # step count from which A* may run again
         self._take_path(np.asarray([pose[:2], self.goal], dtype=np.float64))
@@ -226,8 +263,17 @@ class ViaPointNavigator:
     def _grid(self) -> OccupancyGrid:
         return reset_first(self.grid)
 
-    def _costmap(self) -> Costmap:
-        return Costmap.from_grid(self._grid(), self.costmap_config)
+    def _occupied(self) -> np.ndarray:
+        """The grid's occupied cells, and those beyond ``bounds``."""
+        occupied = self._grid().occupied()
+        return occupied if self._outside is None else occupied | self._outside
+
+    def _costmap(self, config: CostmapConfig | None = None) -> Costmap:
+        config = config or self.costmap_config
+        if self._outside is None:
+            return Costmap.from_grid(self._grid(), config)
+        grid = self._grid()
+        return Costmap(self._occupied(), grid.resolution, grid.origin, config)
 
     def _pass_via_point(self, pose: np.ndarray) -> None:
         """Take the next via-point of the current path beyond reach (A* failed or backs off)."""
@@ -242,6 +288,9 @@ class ViaPointNavigator:
             self.plan_retries += 1
         t0 = time.perf_counter()
         result = plan_path(self._costmap(), pose[:2], self.goal, self.planner_config)
+        if not result.found and self.relaxed_config is not None:
+            result = plan_path(self._costmap(self.relaxed_config), pose[:2], self.goal, self.planner_config)
+            self.relaxed_plans += result.found
         duration = time.perf_counter() - t0
         if result.found:
             self._take_path(result.path)
@@ -277,7 +326,7 @@ class ViaPointNavigator:
         grid = self._grid()
         cells = grid.world_to_cell(ahead)
         cells = cells[grid.in_bounds(cells)]
-        occupied = grid.occupied()
+        occupied = self._occupied()
         # Costmap.lethal: clearance (centre distance less half a cell) below the inscribed radius.
         idx = cells[:, None, :] + self._disc(r + 0.5 * grid.resolution, grid.resolution)[None]
         ny, nx = occupied.shape

@@ -47,6 +47,9 @@ class Contrast:
 # behind the filter (dwa_astar_shield) reads shield.* too, so that one must have run under the
 # same shield.* (checked below).
 CONTROLLER_ONLY_KEYS = ("shield.", "recovery.", "selection.")
+# Overrides that change how the controllers drive, not which episodes the test sets hold (those
+# come from the world, episodes and seed): a contrast may pair two claims that differ in them.
+DEPLOYMENT_KEYS = ("navigator.", "dwa.", "pure_pursuit.")
 CRITIC_FILES = ("weights.pt",)  # files beside a run's actor.npz that hold its critics
 
 
@@ -279,7 +282,8 @@ def _check(study: Study, conf: Path, path: Path) -> None:
 
 def _check_policy_side(study: Study, c: Claim, other_key: str, controller: str, path: Path) -> None:
     """A contrast side ``<other claim>/<controller>``: that claim's policies under the same
-    controller, on the same episodes (same scenarios and overrides), so that two levers' policies
+    controller, on the same episodes (same scenarios, and overrides alike but for navigator and
+    controller settings), so that two levers' policies, or two deployments of the same policies,
     can be compared where they are deployed."""
     other = study.claims.get(other_key)
     if other is None or other.kind != "evaluate":
@@ -288,10 +292,15 @@ def _check_policy_side(study: Study, c: Claim, other_key: str, controller: str, 
     if controller not in other.controllers:
         raise ConfigError(f"{path}: claims.{c.key} contrast names {other_key}/{controller}; {other_key!r} "
                           f"evaluates its policies with {other.controllers} only")
-    if other.scenarios != c.scenarios or other.overrides != c.overrides:
+    if other.scenarios != c.scenarios or _episode_overrides(other.overrides) != _episode_overrides(c.overrides):
         raise ConfigError(f"{path}: claims.{c.key} contrast names {other_key}/{controller}, whose claim ran other "
                           f"episodes (scenarios {other.scenarios}, overrides {other.overrides}; here "
                           f"{c.scenarios}, {c.overrides})")
+
+
+def _episode_overrides(overrides: list[str]) -> list[str]:
+    """The overrides that decide a test set's episodes (all but :data:`DEPLOYMENT_KEYS`)."""
+    return [o for o in overrides if not o.startswith(DEPLOYMENT_KEYS)]
 
 
 def parse_selection(text: str | None, valid: list[Any], what: str) -> list[Any]:
