@@ -21,18 +21,14 @@ import argparse
 import itertools
 
 import numpy as np
+from episode_args import add_test_set_arguments
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--policy", required=True, help="the actor: actor.npz or a .pt checkpoint")
     parser.add_argument("--critic", required=True, help="the .pt checkpoint holding its critics (weights.pt)")
-    parser.add_argument("--world", default="two_rooms")
-    parser.add_argument("--scenario", default="long_range")
-    parser.add_argument("--episodes", type=int, default=100)
-    parser.add_argument("--seed", type=int, default=2_000_000, help="the evaluation CLI's default test set")
-    parser.add_argument("--via-spacing", type=float, default=0.5, help="m, navigator.via_spacing")
-    parser.add_argument("--reach-radius", type=float, default=0.25, help="m, navigator.reach_radius")
+    add_test_set_arguments(parser)
     parser.add_argument("--candidates", type=int, default=16, help="selection.candidates")
     parser.add_argument("--only", required=True, help="comma-separated test-set indices to replay")
     parser.add_argument("--last", type=int, default=10, help="steps before the end to print")

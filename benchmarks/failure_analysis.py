@@ -23,6 +23,7 @@ from collections import Counter
 from pathlib import Path
 
 import numpy as np
+from episode_args import add_test_set_arguments
 
 from sacnav.sim.geometry import Shapes
 from sacnav.sim.layouts import Layout
@@ -87,13 +88,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--checkpoint", required=True, help="a training checkpoint or weights.pt")
     parser.add_argument("--controller", default="sac_astar")
-    parser.add_argument("--world", default="two_rooms")
-    parser.add_argument("--scenario", default="long_range")
-    parser.add_argument("--episodes", type=int, default=100)
-    parser.add_argument("--seed", type=int, default=2_000_000, help="the evaluation CLI's default test set")
-    parser.add_argument("--via-spacing", type=float, default=4.0, help="m, navigator.via_spacing (thesis: 4)")
-    parser.add_argument("--reach-radius", type=float, default=None, help="m, navigator.reach_radius (default: "
-                        "NavigatorConfig's)")
+    add_test_set_arguments(parser, via_spacing=4.0, reach_radius=None)  # the thesis navigator
     parser.add_argument("--lookahead", type=float, default=0.0, help="m, navigator.lookahead (0: via-points; > 0: "
                         "carrot following, a 'switch' is then a replan after progress)")
     parser.add_argument("--switch-window", type=float, default=2.0, help="s after a via-point switch")

@@ -21,6 +21,7 @@ from __future__ import annotations
 import argparse
 
 import numpy as np
+from episode_args import add_test_set_arguments
 
 
 def actor_gaussian(policy, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -49,12 +50,7 @@ def target_moved_out(obs: np.ndarray, names: list[str], distance: float, unit: f
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--checkpoint", required=True, help="a training checkpoint, weights.pt or actor.npz")
-    parser.add_argument("--world", default="two_rooms")
-    parser.add_argument("--scenario", default="long_range")
-    parser.add_argument("--episodes", type=int, default=100)
-    parser.add_argument("--seed", type=int, default=2_000_000, help="the evaluation CLI's default test set")
-    parser.add_argument("--via-spacing", type=float, default=0.5, help="m, navigator.via_spacing")
-    parser.add_argument("--reach-radius", type=float, default=0.25, help="m, navigator.reach_radius")
+    add_test_set_arguments(parser)
     parser.add_argument("--stall-window", type=float, default=30.0, help="s")
     parser.add_argument("--standing", type=float, default=0.05, help="m moved over the stall window at most")
     parser.add_argument("--distances", default="0.5,1,2", help="m, where to move the target out to")
