@@ -156,7 +156,7 @@ class ViaPointNavigator:
             origin, size = lo - pad, hi - lo + 2 * pad
         self.grid = OccupancyGrid(GridConfig(resolution=c.resolution, size=tuple(size), origin=tuple(origin)))
         if c.bounds is not None:
-            centres = self.grid.cell_to_world(np.stack(np.indices((self.grid.ny, self.grid.nx)), axis=-1))
+            centres = self.grid.cell_to_world(np.moveaxis(np.indices((self.grid.ny, self.grid.nx)), 0, -1))
             self._outside = np.any((centres < lo) | (centres > hi), axis=-1)
         self.goal = np.asarray(goal, dtype=np.float64)
         self.events = []
