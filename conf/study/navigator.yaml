@@ -44,9 +44,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         bench_restaurant_social_via05, bench_restaurant_social_sf_via05,
         bench_smooth_via05_critic, bench_obs_scaled_via05_critic,
         bench_restaurant_social_via05_critic, bench_restaurant_social_sf_via05_critic,
-        curriculum_smooth, bench_curriculum_smooth_via05, bench_curriculum_smooth_via05_critic,
-        bench_smooth_via05_critic_bounded, bench_smooth_via05_bounded, bench_curriculum_smooth_via05_bounded,
-        bench_curriculum_smooth_via05_critic_bounded]
+        curriculum_smooth, bench_curriculum_smooth_via05,
+        bench_smooth_via05_critic_bounded, bench_smooth_via05_bounded, bench_curriculum_smooth_via05_bounded]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -1063,16 +1062,6 @@ claims:
     template: two_rooms_lever_bench_via05
     title: the curriculum_smooth policy with via-points 0.5 m apart, reached at 0.25 m
     policies: curriculum_smooth/nav_curriculum_smooth
-  bench_curriculum_smooth_via05_critic:
-    template: two_rooms_critic_selection_bench
-    title: the curriculum_smooth policy with via-points 0.5 m apart, its critics choosing among its samples
-    policies: curriculum_smooth/nav_curriculum_smooth
-    contrasts:
-      - *plain_vs_dwa
-      - {better: sac_astar, worse: bench_curriculum_smooth_via05/sac_astar, label: critics' choice - mean always,
-         metrics: [success_rate, collision_rate, spl]}
-      - {better: sac_astar, worse: bench_smooth_via05_critic/sac_astar, label: with stages - smooth alone (both chosen by critics),
-         metrics: [success_rate, collision_rate, spl]}
   bench_smooth_via05_critic_bounded:
     template: two_rooms_critic_selection_bench_bounded
     title: the smooth policy, its critics choosing, on the bounded navigator with a relaxed margin
@@ -1098,14 +1087,6 @@ claims:
     contrasts:
       - *plain_vs_dwa
       - {better: sac_astar, worse: bench_curriculum_smooth_via05/sac_astar, label: bounded navigator - thesis navigator,
-         metrics: [success_rate, collision_rate, spl]}
-  bench_curriculum_smooth_via05_critic_bounded:
-    template: two_rooms_critic_selection_bench_bounded
-    title: the curriculum_smooth policy, its critics choosing, on the bounded navigator with a relaxed margin
-    policies: curriculum_smooth/nav_curriculum_smooth
-    contrasts:
-      - *plain_vs_dwa
-      - {better: sac_astar, worse: bench_curriculum_smooth_via05_critic/sac_astar, label: bounded navigator - thesis navigator,
          metrics: [success_rate, collision_rate, spl]}
   # The restaurant_social runs predate these claims: their weights.pt were written from the same
   # checkpoints/best.pt as their actor.npz (study's write_weights; actions equal to 6e-7).
