@@ -45,7 +45,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         bench_smooth_via05_critic, bench_obs_scaled_via05_critic,
         bench_restaurant_social_via05_critic, bench_restaurant_social_sf_via05_critic,
         curriculum_smooth, bench_curriculum_smooth_via05,
-        bench_smooth_via05_critic_bounded, bench_smooth_via05_bounded, bench_curriculum_smooth_via05_bounded]
+        bench_smooth_via05_critic_bounded, bench_smooth_via05_bounded, bench_curriculum_smooth_via05_bounded,
+        bench_curriculum_via05_bounded, bench_obs_scaled_via05_bounded]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -1087,6 +1088,22 @@ claims:
     contrasts:
       - *plain_vs_dwa
       - {better: sac_astar, worse: bench_curriculum_smooth_via05/sac_astar, label: bounded navigator - thesis navigator,
+         metrics: [success_rate, collision_rate, spl]}
+  bench_curriculum_via05_bounded:
+    template: two_rooms_bench_via05_bounded
+    title: the curriculum policy on the bounded navigator with a relaxed margin
+    policies: curriculum/nav_curriculum
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_curriculum_via05/sac_astar, label: bounded navigator - thesis navigator,
+         metrics: [success_rate, collision_rate, spl]}
+  bench_obs_scaled_via05_bounded:
+    template: two_rooms_bench_via05_bounded
+    title: the obs_scaled policy on the bounded navigator with a relaxed margin
+    policies: obs_scaled/nav_obs_scaled
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_obs_scaled_via05/sac_astar, label: bounded navigator - thesis navigator,
          metrics: [success_rate, collision_rate, spl]}
   # The restaurant_social runs predate these claims: their weights.pt were written from the same
   # checkpoints/best.pt as their actor.npz (study's write_weights; actions equal to 6e-7).
