@@ -1,0 +1,10 @@
+- controller=[sac,sac_astar]
+- env=two_rooms
+- episodes=100
+- navigator.via_spacing=0.5
+- navigator.reach_radius=0.25
+- scenario=same_room
+- out=/work/main/results/navigator/bench_curriculum_smooth_via05/seed2
+- figures=false
+- workers=1
+- checkpoint=/work/main/results/navigator/curriculum_smooth/nav_curriculum_smooth/seed2/actor.npz
