@@ -269,11 +269,9 @@ class ViaPointNavigator:
         return occupied if self._outside is None else occupied | self._outside
 
     def _costmap(self, config: CostmapConfig | None = None) -> Costmap:
-        config = config or self.costmap_config
-        if self._outside is None:
-            return Costmap.from_grid(self._grid(), config)
+        """The costmap A* plans on (unknown cells free: only the occupied ones are obstacles)."""
         grid = self._grid()
-        return Costmap(self._occupied(), grid.resolution, grid.origin, config)
+        return Costmap(self._occupied(), grid.resolution, grid.origin, config or self.costmap_config)
 
     def _pass_via_point(self, pose: np.ndarray) -> None:
         """Take the next via-point of the current path beyond reach (A* failed or backs off)."""
