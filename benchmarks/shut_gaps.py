@@ -7,6 +7,7 @@ on the true map (walls and furniture, no people) finds a path at the bare radius
 the margin: the episodes ``navigator.relaxed_margin`` exists for (docs/evaluation.md).
 
     python benchmarks/shut_gaps.py --world two_rooms --train-resets 2000
+    python benchmarks/shut_gaps.py --scenarios none --door-width-range 0.4,0.8   # nav_smooth_narrow_door's
 """
 
 from __future__ import annotations
@@ -23,6 +24,8 @@ def main() -> None:
     parser.add_argument("--margin", type=float, default=0.05, help="m, navigator.margin")
     parser.add_argument("--train-resets", type=int, default=2000, help="training-env resets to sample")
     parser.add_argument("--train-seed", type=int, default=10_000, help="seed of the first training reset")
+    parser.add_argument("--door-width-range", default=None,
+                        help="MIN,MAX m: map.door_width_range of the training env (test sets: the fixed door)")
     args = parser.parse_args()
 
     from sacnav.envs.nav_env import SkidSteerNavEnv
@@ -37,7 +40,7 @@ def main() -> None:
         layout = env.layout
         return true_map_plan(layout, radius).found and not true_map_plan(layout, radius + args.margin).found
 
-    for scenario in args.scenarios.split(","):
+    for scenario in [] if args.scenarios == "none" else args.scenarios.split(","):
         shut_here = []
         for spec in make_test_set(env, scenario, args.episodes, args.seed):
             env.reset(seed=spec.seed, options=spec.options or None)
@@ -46,10 +49,13 @@ def main() -> None:
         print(f"{scenario} test set: the margin shuts the way in {len(shut_here)} of {args.episodes} "
               f"episodes {shut_here}", flush=True)
     count = 0
+    door_range = None if args.door_width_range is None else [float(v) for v in args.door_width_range.split(",")]
+    env = SkidSteerNavEnv(config=evaluation_env_config({"world": args.world, "map": {"door_width_range": door_range}}))
     for k in range(args.train_resets):
         env.reset(seed=args.train_seed + k)
         count += shut()
-    print(f"training resets (seeds {args.train_seed}-{args.train_seed + args.train_resets - 1}): the margin shuts "
+    last = args.train_seed + args.train_resets - 1
+    print(f"training resets (map.door_width_range={door_range}, seeds {args.train_seed}-{last}): the margin shuts "
           f"the way in {count} of {args.train_resets} ({100 * count / args.train_resets:.2f} %)")
 
 

@@ -242,6 +242,11 @@ class WorldConfig:
     arena_size: tuple[float, float] = (8.0, 8.0)  # empty: interior (x, y)
     two_rooms_size: tuple[float, float] = (12.0, 6.0)  # two_rooms: interior, split along x
     door_width: float = 0.8
+    # two_rooms: (min, max) m, a door width drawn per layout instead of door_width; null: fixed.
+    # A training option (the held-out evaluation during training keeps door_width): a door of
+    # 0.40-0.50 m is the tight passage, 0.05-0.15 m wider than the robot's circumscribed disc, that
+    # the fixed 0.8 m door and uniform furniture make in under 1 % of layouts (docs/training.md).
+    door_width_range: tuple[float, float] | None = None
     n_obstacles: int = 10  # two_rooms: re-placed each episode
     restaurant_size: tuple[float, float] = (10.0, 8.0)
     randomize_layout: bool = True  # restaurant: jitter tables and chairs each episode
@@ -354,6 +359,11 @@ class EnvConfig:
                 raise ConfigError(f"map.{key} must be two sizes above 1 m, got {size!r}")
         check_positive("map.door_width", m.door_width)
         check_positive("map.wall_thickness", m.wall_thickness)
+        if m.door_width_range is not None:
+            lo, hi = m.door_width_range
+            if not 0 < lo <= hi < min(m.two_rooms_size):
+                raise ConfigError(f"map.door_width_range must be (min, max) m with 0 < min <= max < the room's "
+                                  f"width {min(m.two_rooms_size)}, got {m.door_width_range!r}")
         if m.n_obstacles < 0:
             raise ConfigError(f"map.n_obstacles must be >= 0, got {m.n_obstacles!r}")
         return self
@@ -409,8 +419,16 @@ def _build(cls: type, values: Mapping[str, Any], prefix: str) -> Any:
                 raise ConfigError(f"option {prefix}{key} must be a mapping, got {value!r}")
             continue
         check_type(prefix + key, value, hints[key])
-        kwargs[key] = tuple(value) if isinstance(default, tuple) and value is not None else value
+        as_tuple = value is not None and (isinstance(default, tuple) or _tuple_hint(hints[key]))
+        kwargs[key] = tuple(value) if as_tuple else value
     return cls(**kwargs)
+
+
+def _tuple_hint(hint: Any) -> bool:
+    """Whether ``hint`` is a tuple or ``tuple | None`` (YAML hands tuples over as lists)."""
+    if typing.get_origin(hint) in (typing.Union, types.UnionType):
+        return any(typing.get_origin(a) is tuple for a in typing.get_args(hint))
+    return typing.get_origin(hint) is tuple
 
 
 def _type_name(hint: Any) -> str:

@@ -313,6 +313,19 @@ def test_the_curriculum_smooth_preset_is_exactly_the_two_levers():
     assert replace(both, train=replace(both.train, curriculum=smooth.train.curriculum)) == smooth
 
 
+def test_the_narrow_door_preset_is_nav_smooth_with_drawn_doors_and_evaluates_on_the_fixed_door():
+    """nav_smooth_narrow_door is nav_smooth with doors of 0.4-0.8 m, and nothing else; its
+    held-out evaluation runs on the fixed 0.8 m door, the layouts every other arm is scored on."""
+    from dataclasses import replace
+
+    from sacnav.training.workspace import evaluation_env_config
+
+    narrow, smooth = _preset("nav_smooth_narrow_door"), _preset("nav_smooth")
+    assert narrow.env.map.door_width_range == (0.4, 0.8) and smooth.env.map.door_width_range is None
+    assert replace(narrow, env=replace(narrow.env, map=smooth.env.map)) == smooth
+    assert evaluation_env_config(narrow.env) == evaluation_env_config(smooth.env)
+
+
 def test_the_restaurant_obs_scaled_preset_is_the_transfer_with_the_two_rooms_observation():
     """nav_restaurant_obs_scaled is the thesis's restaurant transfer observed as nav_obs_scaled
     observes two_rooms, so the weights it starts from read the entries they were trained on."""

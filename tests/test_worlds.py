@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from sacnav.config import EnvConfig, PedestrianConfig, TaskConfig
+from sacnav.config import ConfigError, EnvConfig, PedestrianConfig, TaskConfig, WorldConfig
 from sacnav.sim.distance_field import DistanceField
 from sacnav.sim.geometry import Shapes, rasterize
 from sacnav.sim.layouts import WorldGenerator
@@ -41,6 +41,48 @@ def test_two_rooms_has_a_door_and_varied_obstacles():
     assert max(counts) == 10
     legs = [layout.solids.n_circles - layout.footprints.n_circles for layout in samples]
     assert max(legs) >= 4  # thin table or chair legs appear
+
+
+def _door_width(layout) -> float:
+    """The gap (m) the dividing wall of a two_rooms layout leaves, measured along x = sx / 2."""
+    sx, sy = layout.size
+    ys = np.linspace(0.0005, sy - 0.0005, 6000)
+    gap = ys[layout.walls.signed_distance(np.stack([np.full_like(ys, sx / 2), ys], 1)) > 0]
+    assert np.ptp(np.diff(gap)) < 1e-6, "one door"
+    return float(gap.max() - gap.min())
+
+
+def test_door_width_range_draws_a_door_per_layout_and_keeps_it_passable():
+    gen, samples = layouts("two_rooms", 40, map=WorldConfig(door_width_range=(0.4, 0.8)))
+    widths = np.array([_door_width(layout) for layout in samples])
+    assert ((widths > 0.4 - 0.002) & (widths < 0.8 + 0.002)).all()
+    assert np.ptp(widths) > 0.2 and (widths < 0.5).any()  # drawn, narrow ones included
+    assert gen.walls is not samples[0].walls  # the generator's own walls keep the fixed door
+    fixed = type(samples[0])(gen.size, gen.walls, Shapes.empty(), Shapes.empty())
+    assert _door_width(fixed) == pytest.approx(0.8, abs=0.002)
+    r = EnvConfig().robot.circumscribed_radius
+    for layout in samples:
+        pts = np.array([layout.start[:2], layout.goal])
+        assert (layout.static_solids.signed_distance(pts) > r).all()
+        assert gen.reachable(layout, 0.05)
+
+
+def test_without_the_door_range_layouts_are_unchanged():
+    """The option draws from the random stream only when set: a fixed door gives the same
+    layouts as before it existed, so every committed test set stays what it was."""
+    _, fixed = layouts("two_rooms", 5)
+    _, same = layouts("two_rooms", 5, map=WorldConfig(door_width_range=None))
+    _, drawn = layouts("two_rooms", 5, map=WorldConfig(door_width_range=(0.8, 0.8)))
+    for a, b, c in zip(fixed, same, drawn, strict=True):
+        assert np.array_equal(a.start, b.start) and np.array_equal(a.goal, b.goal)
+        assert _door_width(c) == pytest.approx(0.8, abs=0.002)
+    assert any(not np.array_equal(a.start, c.start) for a, c in zip(fixed, drawn, strict=True))
+
+
+@pytest.mark.parametrize("bad", [(0.0, 0.5), (0.6, 0.5), (0.4, 7.0)])
+def test_bad_door_width_range_names_the_key(bad):
+    with pytest.raises(ConfigError, match=r"map\.door_width_range"):
+        EnvConfig(world="two_rooms", map=WorldConfig(door_width_range=bad)).validate()
 
 
 def test_goal_distance_range_is_respected():

@@ -46,7 +46,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         bench_restaurant_social_via05_critic, bench_restaurant_social_sf_via05_critic,
         curriculum_smooth, bench_curriculum_smooth_via05,
         bench_smooth_via05_critic_bounded, bench_smooth_via05_bounded, bench_curriculum_smooth_via05_bounded,
-        bench_curriculum_via05_bounded, bench_obs_scaled_via05_bounded]
+        bench_curriculum_via05_bounded, bench_obs_scaled_via05_bounded,
+        smooth_narrow_door, bench_smooth_narrow_door_via05_bounded, bench_smooth_narrow_door_via05]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -333,6 +334,19 @@ claims:
       - {better: nav_curriculum_smooth, worse: thesis:claim3/action_freq_5hz, label: both - neither}
       - {better: nav_curriculum_smooth, worse: curriculum/nav_curriculum, label: both - curriculum alone}
       - {better: nav_curriculum_smooth, worse: smooth/nav_smooth, label: both - smooth alone}
+  # The learned policies' last failures on the bounded navigator are tight gaps by the door,
+  # which training layouts almost never make (benchmarks/shut_gaps.py: 0.6 % of resets; 9 % with
+  # doors of 0.4-0.8 m). On the smooth policies, the deployment winner so far.
+  smooth_narrow_door:
+    title: training doors 0.4 to 0.8 m wide, with the smoothness penalty
+    thesis: ours (the policy learns the tight passages it fails at when deployed)
+    world: two_rooms, 5 Hz
+    budget: 80000
+    seeds: [0, 1, 2]
+    milestones: 4
+    arms: [smooth/nav_smooth, nav_smooth_narrow_door]
+    contrasts:
+      - {better: nav_smooth_narrow_door, worse: smooth/nav_smooth, label: narrow doors - fixed door}
   budget_500k:
     title: the thesis's 5 Hz configuration trained to 500,000 steps
     thesis: ours (the budget/benefit curve; published lidar-navigation MLPs went from 13 % at 100k transitions to 58 % at 500k)
@@ -1088,6 +1102,22 @@ claims:
     contrasts:
       - *plain_vs_dwa
       - {better: sac_astar, worse: bench_curriculum_smooth_via05/sac_astar, label: bounded navigator - thesis navigator,
+         metrics: [success_rate, collision_rate, spl]}
+  bench_smooth_narrow_door_via05_bounded:
+    template: two_rooms_bench_via05_bounded
+    title: the smooth_narrow_door policy on the bounded navigator with a relaxed margin
+    policies: smooth_narrow_door/nav_smooth_narrow_door
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_smooth_via05_bounded/sac_astar, label: narrow doors - fixed door (smooth),
+         metrics: [success_rate, collision_rate, spl]}
+  bench_smooth_narrow_door_via05:
+    template: two_rooms_lever_bench_via05
+    title: the smooth_narrow_door policy with via-points 0.5 m apart, reached at 0.25 m
+    policies: smooth_narrow_door/nav_smooth_narrow_door
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_smooth_via05/sac_astar, label: narrow doors - fixed door (smooth),
          metrics: [success_rate, collision_rate, spl]}
   bench_curriculum_via05_bounded:
     template: two_rooms_bench_via05_bounded

@@ -72,33 +72,44 @@ class WorldGenerator:
             self.walls = Shapes.concat([self.walls, self._dividing_wall()])
         self._robot_r = config.robot.circumscribed_radius
 
-    def _dividing_wall(self) -> Shapes:
-        """A wall across the middle of two_rooms with a door of ``door_width`` at its centre."""
+    def _dividing_wall(self, door: float | None = None) -> Shapes:
+        """A wall across the middle of two_rooms with a door of ``door`` m (default
+        ``map.door_width``) at its centre."""
         sx, sy = self.size
-        t, door = self.config.map.wall_thickness, self.config.map.door_width
+        t = self.config.map.wall_thickness
+        door = self.config.map.door_width if door is None else door
         seg = (sy - door) / 2
         return Shapes.boxes([(sx / 2, seg / 2), (sx / 2, sy - seg / 2)], [(t / 2, seg / 2)] * 2)
 
     # ------------------------------------------------------------------ sampling
     def sample(self, rng: np.random.Generator) -> Layout:
         """A random layout, start and goal with the goal reachable from the start."""
+        walls, grid = self.walls, _GRID
+        door_range = self.config.map.door_width_range if self.config.world == "two_rooms" else None
         for _ in range(100):
+            if door_range is not None:
+                # Drawn only with the option, so that fixed-door layouts keep their random stream;
+                # reachability at half the cell size, so that a door 0.1 m wider than the robot's
+                # disc is not shut by the grid.
+                door = rng.uniform(*door_range)
+                walls = Shapes.concat([_walls(self.size, self.config.map.wall_thickness), self._dividing_wall(door)])
+                grid = _GRID / 2
             if self.config.world == "restaurant":
                 # The restaurant's furniture comes first; start and goal go where it leaves room.
                 solids, footprints = self._restaurant(rng)
                 try:
-                    start, goal = self._start_goal(rng, Shapes.concat([self.walls, solids]), footprints)
+                    start, goal = self._start_goal(rng, Shapes.concat([walls, solids]), footprints)
                 except RuntimeError:
                     continue
             else:
                 # two_rooms: start and goal first, then obstacles placed off them.
-                start, goal = self._start_goal(rng, self.walls, Shapes.empty())
+                start, goal = self._start_goal(rng, walls, Shapes.empty())
                 solids, footprints = (
-                    self._scatter(rng, start, goal) if self.config.world == "two_rooms"
+                    self._scatter(rng, start, goal, walls) if self.config.world == "two_rooms"
                     else (Shapes.empty(), Shapes.empty())
                 )
-            layout = Layout(self.size, self.walls, solids, footprints, start, goal)
-            if self.reachable(layout):
+            layout = Layout(self.size, walls, solids, footprints, start, goal)
+            if self.reachable(layout, grid):
                 return layout
         raise RuntimeError(
             f"could not sample a layout of {self.config.world!r} with a reachable goal at "
@@ -150,7 +161,7 @@ class WorldGenerator:
             f"in {self.config.world!r} of size {self.size}"
         )
 
-    def _scatter(self, rng, start, goal) -> tuple[Shapes, Shapes]:
+    def _scatter(self, rng, start, goal, walls: Shapes) -> tuple[Shapes, Shapes]:
         """two_rooms: ``n_obstacles`` primitives and furniture re-placed at random."""
         sx, sy = self.size
         keep_clear = np.array([start[:2], goal])
@@ -179,7 +190,7 @@ class WorldGenerator:
                 solid, foot = _table(center, (0.45, 0.45), angle, leg_radius=0.018, inset=0.03)
             bound = float(foot.bounding_radii().max())
             # Inside the map and off the walls, the start, the goal and the other obstacles.
-            if self.walls.signed_distance(center[None])[0] < bound + 0.05:
+            if walls.signed_distance(center[None])[0] < bound + 0.05:
                 continue
             if (np.linalg.norm(keep_clear - center, axis=1) < bound + self._robot_r + 0.3).any():
                 continue
@@ -226,11 +237,13 @@ class WorldGenerator:
         """
         return rasterize(layout.static_solids, layout.size, resolution, inflation)
 
-    def reachable(self, layout: Layout) -> bool:
-        """Whether a disc of the robot's circumscribed radius can move from start to goal."""
-        occ = self.occupancy(layout, self._robot_r)
+    def reachable(self, layout: Layout, resolution: float = _GRID) -> bool:
+        """Whether a disc of the robot's circumscribed radius can move from start to goal, on a
+        grid of ``resolution`` m."""
+        occ = self.occupancy(layout, self._robot_r, resolution)
         labels, _ = ndimage.label(~occ)
-        (sj, si), (gj, gi) = ((layout.start[:2] / _GRID).astype(int), (layout.goal / _GRID).astype(int))
+        (sj, si) = (layout.start[:2] / resolution).astype(int)
+        (gj, gi) = (layout.goal / resolution).astype(int)
         ny, nx = occ.shape
         si, gi = min(si, ny - 1), min(gi, ny - 1)
         sj, gj = min(sj, nx - 1), min(gj, nx - 1)
