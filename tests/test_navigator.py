@@ -283,17 +283,18 @@ def test_a_relaxed_margin_plans_through_a_gap_the_margin_shuts():
     not; with relaxed_margin=0 A* tries again and finds the way through the door."""
     start, goal = np.array([0.0, 0.0, 0.0]), np.array([2.0, 0.0])
     scan = _gap_scan(0.25)
-    outcomes = {}
+    navs = {}
     for relaxed in (None, 0.0):
         nav = navigator(bounds=(-1.0, -4.0, 3.0, 4.0), margin=0.1, relaxed_margin=relaxed)
         nav.reset(start, goal, scan)
         nav.update(start, scan)  # the second hit makes the wall's cells occupied
         nav._replan(start, "blocked", 1.0)
-        outcomes[relaxed] = (nav.events[-1].found, nav.relaxed_plans)
-    assert outcomes[None] == (False, 0)
-    found, relaxed_plans = outcomes[0.0]
-    assert found and relaxed_plans >= 1
-    assert np.abs(nav.path[np.abs(nav.path[:, 0] - 1.0) < 0.05, 1]).max() < 0.1  # through the door
+        navs[relaxed] = nav
+    strict, relaxed_nav = navs[None], navs[0.0]
+    assert (strict.events[-1].found, strict.relaxed_plans) == (False, 0)
+    assert relaxed_nav.events[-1].found and relaxed_nav.relaxed_plans >= 1
+    path = relaxed_nav.path
+    assert np.abs(path[np.abs(path[:, 0] - 1.0) < 0.05, 1]).max() < 0.1  # through the door
 
 
 def test_relaxed_margin_must_be_below_the_margin():

@@ -33,8 +33,8 @@ intervals and means with Student-t intervals:
 - ``contact_steps``, ``pedestrian_contacts_active``, ``plan_failures`` and ``plan_retries``:
   per-episode means of the steps with contact, of those with a person the robot drove towards,
   of the A* calls that found no path, and of the calls made to retry after one (see
-  :class:`~sacnav.navigation.navigator.ViaPointNavigator`); ``relaxed_plans`` (per episode, in
-  ``episodes.csv``): the paths found only with ``navigator.relaxed_margin``;
+  :class:`~sacnav.navigation.navigator.ViaPointNavigator`); ``relaxed_plans``: the paths found only
+  with ``navigator.relaxed_margin`` (per episode in ``episodes.csv``, their mean in ``summary.json``);
 - ``shield_steps``, ``fallback_steps`` and ``critic_picks``: per-episode means of the steps where
   the safety filter changed the policy's command, of those the recovery drove, and of those where
   the critics chose a drawn action over the policy's mean (``selection.*``; ``summary.json``).
