@@ -47,8 +47,7 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         curriculum_smooth, bench_curriculum_smooth_via05,
         bench_smooth_via05_critic_bounded, bench_smooth_via05_bounded, bench_curriculum_smooth_via05_bounded,
         bench_curriculum_via05_bounded, bench_obs_scaled_via05_bounded,
-        smooth_narrow_door, bench_smooth_narrow_door_via05_bounded, bench_smooth_narrow_door_via05,
-        bench_smooth_narrow_door_via05_critic_bounded]
+        smooth_narrow_door, bench_smooth_narrow_door_via05_bounded, bench_smooth_narrow_door_via05]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -1112,16 +1111,6 @@ claims:
       - *plain_vs_dwa
       - {better: sac_astar, worse: bench_smooth_via05_bounded/sac_astar, label: narrow doors - fixed door (smooth),
          metrics: [success_rate, collision_rate, spl]}
-  bench_smooth_narrow_door_via05_critic_bounded:
-    template: two_rooms_critic_selection_bench_bounded
-    title: the smooth_narrow_door policy, its critics choosing, on the bounded navigator with a relaxed margin
-    policies: smooth_narrow_door/nav_smooth_narrow_door
-    contrasts:
-      - *plain_vs_dwa
-      - {better: sac_astar, worse: bench_smooth_narrow_door_via05_bounded/sac_astar, label: critics' choice - mean always,
-         metrics: [success_rate, collision_rate, spl]}
-      - {better: sac_astar, worse: bench_smooth_via05_critic_bounded/sac_astar,
-         label: narrow doors - fixed door (smooth; both chosen by critics), metrics: [success_rate, collision_rate, spl]}
   bench_smooth_narrow_door_via05:
     template: two_rooms_lever_bench_via05
     title: the smooth_narrow_door policy with via-points 0.5 m apart, reached at 0.25 m
