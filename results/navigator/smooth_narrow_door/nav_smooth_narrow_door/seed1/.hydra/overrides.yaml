@@ -1,0 +1,9 @@
+- +arm=navigator/smooth_narrow_door/nav_smooth_narrow_door
+- seed=1
+- total_steps=80000
+- eval.every=20000
+- eval.episodes=100
+- eval.seed=1000000
+- threads=1
+- logging.progress=False
+- resume=auto
