@@ -1,0 +1,10 @@
+- controller=[sac,sac_astar]
+- env=two_rooms
+- episodes=100
+- navigator.via_spacing=0.5
+- navigator.reach_radius=0.25
+- scenario=same_room
+- out=/work/main/results/navigator/bench_smooth_narrow_door_via05/seed1
+- figures=false
+- workers=3
+- checkpoint=/work/main/results/navigator/smooth_narrow_door/nav_smooth_narrow_door/seed1/actor.npz
