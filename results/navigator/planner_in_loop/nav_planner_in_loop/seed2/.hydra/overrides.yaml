@@ -1,0 +1,9 @@
+- +arm=navigator/planner_in_loop/nav_planner_in_loop
+- seed=2
+- total_steps=80000
+- eval.every=20000
+- eval.episodes=100
+- eval.seed=1000000
+- threads=1
+- logging.progress=False
+- resume=auto
