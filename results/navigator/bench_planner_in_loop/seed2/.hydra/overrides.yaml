@@ -1,0 +1,8 @@
+- controller=[sac,sac_astar]
+- env=two_rooms
+- episodes=100
+- scenario=same_room
+- out=/work/main/results/navigator/bench_planner_in_loop/seed2
+- figures=false
+- workers=2
+- checkpoint=/work/main/results/navigator/planner_in_loop/nav_planner_in_loop/seed2/actor.npz
