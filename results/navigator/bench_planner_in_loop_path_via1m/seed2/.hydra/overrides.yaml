@@ -1,0 +1,9 @@
+- controller=[sac,sac_astar]
+- env=two_rooms
+- episodes=100
+- navigator.via_spacing=1.0
+- scenario=same_room
+- out=/work/main/results/navigator/bench_planner_in_loop_path_via1m/seed2
+- figures=false
+- workers=1
+- checkpoint=/work/main/results/navigator/planner_in_loop_path/nav_planner_in_loop_path/seed2/actor.npz
