@@ -57,7 +57,6 @@ def test_door_width_range_draws_a_door_per_layout_and_keeps_it_passable():
     widths = np.array([_door_width(layout) for layout in samples])
     assert ((widths > 0.4 - 0.002) & (widths < 0.8 + 0.002)).all()
     assert np.ptp(widths) > 0.2 and (widths < 0.5).any()  # drawn, narrow ones included
-    assert gen.walls is not samples[0].walls  # the generator's own walls keep the fixed door
     fixed = type(samples[0])(gen.size, gen.walls, Shapes.empty(), Shapes.empty())
     assert _door_width(fixed) == pytest.approx(0.8, abs=0.002)
     r = EnvConfig().robot.circumscribed_radius
@@ -67,15 +66,13 @@ def test_door_width_range_draws_a_door_per_layout_and_keeps_it_passable():
         assert gen.reachable(layout, 0.05)
 
 
-def test_without_the_door_range_layouts_are_unchanged():
-    """The option draws from the random stream only when set: a fixed door gives the same
-    layouts as before it existed, so every committed test set stays what it was."""
+def test_a_drawn_door_takes_its_own_draw_from_the_random_stream():
+    """A range of one width gives that door but other layouts than the fixed door: the width is
+    a draw of its own, made only with the option (that fixed-door layouts are what they were
+    before the option is pinned by the golden env trajectories, tests/test_golden.py)."""
     _, fixed = layouts("two_rooms", 5)
-    _, same = layouts("two_rooms", 5, map=WorldConfig(door_width_range=None))
     _, drawn = layouts("two_rooms", 5, map=WorldConfig(door_width_range=(0.8, 0.8)))
-    for a, b, c in zip(fixed, same, drawn, strict=True):
-        assert np.array_equal(a.start, b.start) and np.array_equal(a.goal, b.goal)
-        assert _door_width(c) == pytest.approx(0.8, abs=0.002)
+    assert all(_door_width(c) == pytest.approx(0.8, abs=0.002) for c in drawn)
     assert any(not np.array_equal(a.start, c.start) for a, c in zip(fixed, drawn, strict=True))
 
 

@@ -67,9 +67,10 @@ class WorldGenerator:
         m = config.map
         self.size = {"empty": m.arena_size, "two_rooms": m.two_rooms_size,
                      "restaurant": m.restaurant_size}[config.world]
-        self.walls = _walls(self.size, m.wall_thickness)
+        self._outer_walls = _walls(self.size, m.wall_thickness)
+        self.walls = self._outer_walls
         if config.world == "two_rooms":
-            self.walls = Shapes.concat([self.walls, self._dividing_wall()])
+            self.walls = Shapes.concat([self._outer_walls, self._dividing_wall()])
         self._robot_r = config.robot.circumscribed_radius
 
     def _dividing_wall(self, door: float | None = None) -> Shapes:
@@ -84,16 +85,14 @@ class WorldGenerator:
     # ------------------------------------------------------------------ sampling
     def sample(self, rng: np.random.Generator) -> Layout:
         """A random layout, start and goal with the goal reachable from the start."""
-        walls, grid = self.walls, _GRID
         door_range = self.config.map.door_width_range if self.config.world == "two_rooms" else None
+        # With drawn doors, reachability at half the cell size, so that a door 0.1 m wider than
+        # the robot's disc is not shut by the grid.
+        walls, grid = self.walls, _GRID if door_range is None else _GRID / 2
         for _ in range(100):
             if door_range is not None:
-                # Drawn only with the option, so that fixed-door layouts keep their random stream;
-                # reachability at half the cell size, so that a door 0.1 m wider than the robot's
-                # disc is not shut by the grid.
-                door = rng.uniform(*door_range)
-                walls = Shapes.concat([_walls(self.size, self.config.map.wall_thickness), self._dividing_wall(door)])
-                grid = _GRID / 2
+                # Drawn only with the option, so that fixed-door layouts keep their random stream.
+                walls = Shapes.concat([self._outer_walls, self._dividing_wall(rng.uniform(*door_range))])
             if self.config.world == "restaurant":
                 # The restaurant's furniture comes first; start and goal go where it leaves room.
                 solids, footprints = self._restaurant(rng)
