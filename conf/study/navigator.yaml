@@ -47,7 +47,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         curriculum_smooth, bench_curriculum_smooth_via05,
         bench_smooth_via05_critic_bounded, bench_smooth_via05_bounded, bench_curriculum_smooth_via05_bounded,
         bench_curriculum_via05_bounded, bench_obs_scaled_via05_bounded,
-        smooth_narrow_door, bench_smooth_narrow_door_via05_bounded, bench_smooth_narrow_door_via05]
+        smooth_narrow_door, bench_smooth_narrow_door_via05_bounded, bench_smooth_narrow_door_via05,
+        smooth_finetune, bench_smooth_finetune_via05_bounded, bench_smooth_finetune_narrow_door_via05_bounded]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -347,6 +348,19 @@ claims:
     arms: [smooth/nav_smooth, nav_smooth_narrow_door]
     contrasts:
       - {better: nav_smooth_narrow_door, worse: smooth/nav_smooth, label: narrow doors - fixed door}
+  # Narrow doors from scratch hurt (smooth_narrow_door); the same layouts as a fine-tune of the
+  # smooth policies, against the same fine-tune on the fixed door (so extra steps are not the lever).
+  smooth_finetune:
+    title: the smooth policies fine-tuned 24,000 steps on doors 0.4 to 0.8 m wide, against the fixed door
+    thesis: ours (a policy that drives the fixed door learns the tight passages it fails at when deployed)
+    world: two_rooms, 5 Hz
+    budget: 24000
+    seeds: [0, 1, 2]
+    milestones: 4
+    arms: [nav_smooth_finetune, nav_smooth_finetune_narrow_door]
+    starts_from: {nav_smooth_finetune: smooth/nav_smooth, nav_smooth_finetune_narrow_door: smooth/nav_smooth}
+    contrasts:
+      - {better: nav_smooth_finetune_narrow_door, worse: nav_smooth_finetune, label: narrow doors - fixed door (fine-tune)}
   budget_500k:
     title: the thesis's 5 Hz configuration trained to 500,000 steps
     thesis: ours (the budget/benefit curve; published lidar-navigation MLPs went from 13 % at 100k transitions to 58 % at 500k)
@@ -1118,6 +1132,24 @@ claims:
     contrasts:
       - *plain_vs_dwa
       - {better: sac_astar, worse: bench_smooth_via05/sac_astar, label: narrow doors - fixed door (smooth),
+         metrics: [success_rate, collision_rate, spl]}
+  bench_smooth_finetune_via05_bounded:
+    template: two_rooms_bench_via05_bounded
+    title: the smooth policies fine-tuned on the fixed door, on the bounded navigator with a relaxed margin
+    policies: smooth_finetune/nav_smooth_finetune
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_smooth_via05_bounded/sac_astar, label: fine-tuned - smooth,
+         metrics: [success_rate, collision_rate, spl]}
+  bench_smooth_finetune_narrow_door_via05_bounded:
+    template: two_rooms_bench_via05_bounded
+    title: the smooth policies fine-tuned on doors 0.4-0.8 m, on the bounded navigator with a relaxed margin
+    policies: smooth_finetune/nav_smooth_finetune_narrow_door
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_smooth_finetune_via05_bounded/sac_astar,
+         label: narrow doors - fixed door (fine-tune), metrics: [success_rate, collision_rate, spl]}
+      - {better: sac_astar, worse: bench_smooth_via05_bounded/sac_astar, label: narrow-door fine-tune - smooth,
          metrics: [success_rate, collision_rate, spl]}
   bench_curriculum_via05_bounded:
     template: two_rooms_bench_via05_bounded
