@@ -326,6 +326,23 @@ def test_the_narrow_door_preset_is_nav_smooth_with_drawn_doors_and_evaluates_on_
     assert evaluation_env_config(narrow.env) == evaluation_env_config(smooth.env)
 
 
+def test_the_fine_tune_presets_are_their_from_scratch_presets_at_24000_steps():
+    """nav_smooth_finetune(_narrow_door) are nav_smooth and nav_smooth_narrow_door cut to 24,000
+    steps, nothing else, so the pair differs only in the doors; both score on the fixed door."""
+    from dataclasses import replace
+
+    from sacnav.training.workspace import evaluation_env_config
+
+    pairs = [(_preset("nav_smooth_finetune"), _preset("nav_smooth")),
+             (_preset("nav_smooth_finetune_narrow_door"), _preset("nav_smooth_narrow_door"))]
+    for tuned, scratch in pairs:
+        assert tuned.train.total_steps == 24000 != scratch.train.total_steps
+        assert replace(tuned, train=replace(tuned.train, total_steps=scratch.train.total_steps)) == scratch
+    (fixed, _), (narrow, _) = pairs
+    assert fixed.env.map.door_width_range is None and narrow.env.map.door_width_range == (0.4, 0.8)
+    assert evaluation_env_config(fixed.env) == evaluation_env_config(narrow.env)
+
+
 def test_the_restaurant_obs_scaled_preset_is_the_transfer_with_the_two_rooms_observation():
     """nav_restaurant_obs_scaled is the thesis's restaurant transfer observed as nav_obs_scaled
     observes two_rooms, so the weights it starts from read the entries they were trained on."""
