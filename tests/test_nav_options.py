@@ -341,6 +341,16 @@ def test_the_fine_tune_presets_are_their_from_scratch_presets_at_24000_steps():
     (fixed, _), (narrow, _) = pairs
     assert fixed.env.map.door_width_range is None and narrow.env.map.door_width_range == (0.4, 0.8)
     assert evaluation_env_config(fixed.env) == evaluation_env_config(narrow.env)
+    # The via-point fine-tune: the same steps with the planner in the loop at the benches' 0.5 m
+    # via-points (reached at 0.25 m), each paying the 0.5 / (1 - 0.995) = 100 its switch costs.
+    via = _preset("nav_smooth_finetune_via05")
+    task, reward = via.env.task, via.env.reward
+    assert (task.via_point_spacing, task.via_point_reach, reward.via_point_reward) == (0.5, 0.25, 100.0)
+    assert reward.via_point_reward == pytest.approx(
+        reward.distance_weight * task.via_point_spacing / (1 - via.agent.gamma))
+    assert replace(via, env=replace(via.env, task=fixed.env.task, reward=fixed.env.reward)) == fixed
+    # Scored on goals alone, as every arm (the via-point fields left are unused without spacing).
+    assert evaluation_env_config(via.env).task.via_point_spacing == 0
 
 
 def test_the_restaurant_obs_scaled_preset_is_the_transfer_with_the_two_rooms_observation():

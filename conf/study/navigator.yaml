@@ -48,7 +48,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         bench_smooth_via05_critic_bounded, bench_smooth_via05_bounded, bench_curriculum_smooth_via05_bounded,
         bench_curriculum_via05_bounded, bench_obs_scaled_via05_bounded,
         smooth_narrow_door, bench_smooth_narrow_door_via05_bounded, bench_smooth_narrow_door_via05,
-        smooth_finetune, bench_smooth_finetune_via05_bounded, bench_smooth_finetune_narrow_door_via05_bounded]
+        smooth_finetune, bench_smooth_finetune_via05_bounded, bench_smooth_finetune_narrow_door_via05_bounded,
+        smooth_finetune_via05, bench_smooth_finetune_via05_via05_bounded]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -361,6 +362,19 @@ claims:
     starts_from: {nav_smooth_finetune: smooth/nav_smooth, nav_smooth_finetune_narrow_door: smooth/nav_smooth}
     contrasts:
       - {better: nav_smooth_finetune_narrow_door, worse: nav_smooth_finetune, label: narrow doors - fixed door (fine-tune)}
+  # Train on what it is deployed on, as a fine-tune: the planner in the loop at the 0.5 m
+  # via-points of the deployment benches, against the same steps on goals alone.
+  smooth_finetune_via05:
+    title: the smooth policies fine-tuned 24,000 steps on A* via-points 0.5 m apart, against goals alone
+    thesis: ours (the policy learns to follow the via-points it is deployed on, tight gaps included)
+    world: two_rooms, 5 Hz
+    budget: 24000
+    seeds: [0, 1, 2]
+    milestones: 4
+    arms: [smooth_finetune/nav_smooth_finetune, nav_smooth_finetune_via05]
+    starts_from: {nav_smooth_finetune_via05: smooth/nav_smooth}
+    contrasts:
+      - {better: nav_smooth_finetune_via05, worse: smooth_finetune/nav_smooth_finetune, label: via-points 0.5 m - goals (fine-tune)}
   budget_500k:
     title: the thesis's 5 Hz configuration trained to 500,000 steps
     thesis: ours (the budget/benefit curve; published lidar-navigation MLPs went from 13 % at 100k transitions to 58 % at 500k)
@@ -1150,6 +1164,16 @@ claims:
       - {better: sac_astar, worse: bench_smooth_finetune_via05_bounded/sac_astar,
          label: narrow doors - fixed door (fine-tune), metrics: [success_rate, collision_rate, spl]}
       - {better: sac_astar, worse: bench_smooth_via05_bounded/sac_astar, label: narrow-door fine-tune - smooth,
+         metrics: [success_rate, collision_rate, spl]}
+  bench_smooth_finetune_via05_via05_bounded:
+    template: two_rooms_bench_via05_bounded
+    title: the smooth policies fine-tuned on 0.5 m via-points, on the bounded navigator with a relaxed margin
+    policies: smooth_finetune_via05/nav_smooth_finetune_via05
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_smooth_finetune_via05_bounded/sac_astar,
+         label: via-points 0.5 m - goals (fine-tune), metrics: [success_rate, collision_rate, spl]}
+      - {better: sac_astar, worse: bench_smooth_via05_bounded/sac_astar, label: via-point fine-tune - smooth,
          metrics: [success_rate, collision_rate, spl]}
   bench_curriculum_via05_bounded:
     template: two_rooms_bench_via05_bounded
