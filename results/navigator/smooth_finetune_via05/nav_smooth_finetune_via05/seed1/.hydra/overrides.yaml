@@ -1,0 +1,9 @@
+- +arm=navigator/smooth_finetune_via05/nav_smooth_finetune_via05
+- seed=1
+- total_steps=24000
+- eval.every=6000
+- eval.episodes=100
+- eval.seed=1000000
+- threads=1
+- logging.progress=False
+- resume=auto
