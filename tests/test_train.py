@@ -93,6 +93,26 @@ def test_run_directory_layout(tmp_path):
     assert [int(r["step"]) for r in evals] == [400, 600]
     state = load_checkpoint(tmp_path / "checkpoints" / "last.pt")
     assert state["counters"]["step"] == 600 and state["buffer"]["size"] == 600
+    assert not list((tmp_path / "checkpoints").glob("eval_*.pt"))  # eval.keep_weights is off by default
+
+
+def test_keep_weights_writes_the_networks_of_every_evaluation(tmp_path):
+    from sacnav.policy import load_policy
+
+    out = run_train(tmp_path, "total_steps=600", "eval.every=400", "eval.keep_weights=true")
+    assert out.returncode == 0, out.stderr
+    ckpts = tmp_path / "checkpoints"
+    assert sorted(p.name for p in ckpts.glob("eval_*.pt")) == ["eval_400.pt", "eval_600.pt"]
+    kept, last = load_checkpoint(ckpts / "eval_600.pt"), load_checkpoint(ckpts / "last.pt")
+    # The networks alone: no optimiser, buffer or counters, the same weights as the run's at that step.
+    assert set(kept) - {"format", "version"} == {"meta", "agent", "config"} and set(kept["agent"]) == {"model"}
+    assert kept["agent"]["model"].keys() == last["agent"]["model"].keys()
+    for key, value in last["agent"]["model"].items():
+        assert torch.equal(kept["agent"]["model"][key], value.to(torch.float32) if value.is_floating_point() else value)
+    assert (ckpts / "eval_400.pt").stat().st_size < (ckpts / "last.pt").stat().st_size / 2
+    early = load_checkpoint(ckpts / "eval_400.pt")["agent"]["model"]
+    assert any(not torch.equal(early[k], v) for k, v in kept["agent"]["model"].items() if k.startswith("actor."))
+    load_policy(ckpts / "eval_400.pt")  # what sacnav.evaluate checkpoint=... reads
 
 
 def _actor_weights(run_dir):

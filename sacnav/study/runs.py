@@ -87,7 +87,8 @@ def missing_inputs(results: Path, study: Study, claim: Claim, arms: list[str], s
 
 def training_overrides(study: Study, claim: Claim, threads: int) -> list[str]:
     return [f"total_steps={claim.budget}", f"eval.every={claim.eval_every}", f"eval.episodes={study.eval_episodes}",
-            f"eval.seed={study.eval_seed}", f"threads={threads}", "logging.progress=false", "resume=auto"]
+            f"eval.seed={study.eval_seed}", "eval.keep_weights=true", f"threads={threads}", "logging.progress=false",
+            "resume=auto"]
 
 
 def sweep_command(study: Study, claim: Claim, arms: list[str], seeds: list[int], results: Path, launcher: str,
@@ -137,13 +138,9 @@ def launch(cmd: list[str], log: Path) -> int:
 def write_weights(checkpoint: Path, out: Path) -> Path:
     """The networks of a training checkpoint without optimiser state or replay buffer: what
     ``init_from`` and :func:`sacnav.policy.load_policy` read, small enough for git."""
-    import torch
+    from sacnav.training.checkpoint import load_checkpoint, networks_only, save_checkpoint
 
-    from sacnav.training.checkpoint import load_checkpoint, save_checkpoint
-
-    state = load_checkpoint(checkpoint)
-    model = {k: v.to(torch.float32) if v.is_floating_point() else v for k, v in state["agent"]["model"].items()}
-    return save_checkpoint({"meta": state["meta"], "agent": {"model": model}, "config": state["config"]}, out)
+    return save_checkpoint(networks_only(load_checkpoint(checkpoint)), out)
 
 
 def record_run(path: Path, keep_weights: bool) -> None:

@@ -60,6 +60,14 @@ def save_checkpoint(state: dict[str, Any], path: str | Path) -> Path:
     return path
 
 
+def networks_only(state: dict[str, Any]) -> dict[str, Any]:
+    """The networks of a training checkpoint's ``state`` in float32, without optimiser state,
+    replay buffer or counters: what ``init_from`` and :func:`sacnav.policy.load_policy` read,
+    small enough for git."""
+    model = {k: v.to(torch.float32) if v.is_floating_point() else v for k, v in state["agent"]["model"].items()}
+    return {"meta": state["meta"], "agent": {"model": model}, "config": state["config"]}
+
+
 def remove_stale_temporaries(directory: str | Path) -> list[Path]:
     """Delete the temporary files that writers killed mid-write left in ``directory``."""
     stale = sorted(Path(directory).glob(_TMP_PREFIX.format("*") + "*.tmp"))

@@ -8,6 +8,7 @@ Run directory layout (fixed, so scripts and notebooks find things without search
     eval.csv                one row per evaluation on the held-out seeds
     checkpoints/last.pt     everything needed to continue exactly (written at episode ends)
     checkpoints/best.pt     the same, at the best evaluation so far
+    checkpoints/eval_<step>.pt  the networks alone at every evaluation (eval.keep_weights)
 
 Checkpoints are taken at the end of an episode, before the next reset, so that the only
 environment state to keep is its random generator: a resumed run resets from the same state and
@@ -46,6 +47,7 @@ from sacnav.training.checkpoint import (
     CheckpointError,
     check_compatible,
     load_checkpoint,
+    networks_only,
     remove_stale_temporaries,
     save_checkpoint,
 )
@@ -454,6 +456,11 @@ class Workspace:
         if score > self.best_score:
             self.best_score = score
             self.save("best")
+        if ec.keep_weights:
+            # Not the whole state(): the replay buffer is what makes a checkpoint large.
+            networks = {"meta": self._meta(), "agent": {"model": self.agent.state_dict()},
+                        "config": _plain_config(self.config)}
+            save_checkpoint(networks_only(networks), self.ckpt_dir / f"eval_{self.step}.pt")
         return row
 
 
