@@ -434,7 +434,8 @@ class Workspace:
         }
 
     def evaluate(self) -> dict[str, float]:
-        """Deterministic policy on the fixed held-out seeds; writes eval.csv and best.pt."""
+        """Deterministic policy on the fixed held-out seeds; writes eval.csv, best.pt and (with
+        ``eval.keep_weights``) the networks as eval_<step>.pt."""
         ec = self.config.train.eval
         def act(obs, _info):
             return self.agent.act(obs, deterministic=True)[1]
