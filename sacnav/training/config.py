@@ -29,8 +29,8 @@ class HeldOutEvalConfig:
     # training env's task.goal_distance. Set it when training goals differ from the task that the
     # learning curve should measure (e.g. nav_goal_4m trains on 1-4 m, evaluates anywhere).
     goal_distance: list[float] | None = None
-    # true: every evaluation also writes checkpoints/eval_<step>.pt, the networks alone (about
-    # 4 MB), so that a checkpoint can be chosen afterwards by another measure than this one
+    # true: every evaluation also writes checkpoints/eval_<step>.pt, the networks alone (4.4 MB
+    # at the thesis's sizes), so that a checkpoint can be chosen afterwards by another measure than this one
     # (e.g. sac_astar on validation episodes: the held-out policy-alone score does not rank
     # deployed policies, docs/training.md).
     keep_weights: bool = False
