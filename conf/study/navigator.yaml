@@ -49,7 +49,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         bench_curriculum_via05_bounded, bench_obs_scaled_via05_bounded,
         smooth_narrow_door, bench_smooth_narrow_door_via05_bounded, bench_smooth_narrow_door_via05,
         smooth_finetune, bench_smooth_finetune_via05_bounded, bench_smooth_finetune_narrow_door_via05_bounded,
-        smooth_finetune_via05, bench_smooth_finetune_via05_via05_bounded]
+        smooth_finetune_via05, bench_smooth_finetune_via05_via05_bounded,
+        smooth_select]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -375,6 +376,20 @@ claims:
     starts_from: {nav_smooth_finetune_via05: smooth/nav_smooth}
     contrasts:
       - {better: nav_smooth_finetune_via05, worse: smooth_finetune/nav_smooth_finetune, label: via-points 0.5 m - goals (fine-tune)}
+  # The held-out policy-alone score picks the checkpoint, but it does not rank deployed policies
+  # (the fine-tunes' last checkpoints beat their best held-out ones under sac_astar). The smooth
+  # lever again, every milestone's networks kept (eval.keep_weights), so a benchmark claim can
+  # choose among them by the deployed score on validation episodes.
+  smooth_select:
+    title: the smooth lever trained again with the networks of 8 milestones kept
+    thesis: ours (the same training as smooth, 10,000-step milestones; the selection is the lever)
+    world: two_rooms, 5 Hz
+    budget: 80000
+    seeds: [0, 1, 2]
+    milestones: 8
+    arms: [smooth/nav_smooth, nav_smooth]
+    contrasts:
+      - {better: nav_smooth, worse: smooth/nav_smooth, label: trained again - smooth, direction: none, metrics: [final]}
   budget_500k:
     title: the thesis's 5 Hz configuration trained to 500,000 steps
     thesis: ours (the budget/benefit curve; published lidar-navigation MLPs went from 13 % at 100k transitions to 58 % at 500k)
