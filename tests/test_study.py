@@ -764,7 +764,28 @@ def test_miniature_study_end_to_end(tmp_path, capsys):
             assert (path / "weights.pt").exists() == (arm == "claim1/coupled")
     for seed in study.seeds:
         assert (results / "smoke" / "claim3" / f"seed{seed}" / "summary.json").exists()
+        # claim4 chose among the run's two milestone networks by 2 validation episodes each.
+        run = run_dir(results, study, "claim1/coupled", seed)
+        steps = sorted(int(r["step"]) for r in csv.DictReader((run / "eval.csv").open()))
+        assert sorted(p.name for p in (run / "checkpoints").glob("eval_*.pt")) == sorted(f"eval_{k}.pt" for k in steps)
+        chosen = results / "smoke" / "claim4" / f"seed{seed}"
+        rows = list(csv.DictReader((chosen / "selection.csv").open()))
+        assert [int(r["step"]) for r in rows] == steps and sum(int(r["chosen"]) for r in rows) == 1
+        for k in steps:
+            played = list(csv.DictReader((chosen / "selection" / f"step{k}" / "episodes.csv").open()))
+            assert [(r["controller"], int(r["seed"])) for r in played] == [("sac_astar", 3_000_000),
+                                                                            ("sac_astar", 3_000_001)]
+        step = next(int(r["step"]) for r in rows if r["chosen"] == "1")
+        from sacnav.robot.exported import NumpyPolicy
+        from sacnav.training.checkpoint import load_checkpoint
+
+        actor = NumpyPolicy.load(chosen / "actor.npz")
+        state = load_checkpoint(run / "checkpoints" / f"eval_{step}.pt")["agent"]["model"]
+        first = next(v for k, v in state.items() if k.startswith("actor") and k.endswith("weight"))
+        assert np.allclose(actor.trunk[0][0], first.numpy())
+        assert (chosen / "summary.json").exists()
     text = report.read_text()
+    assert "Checkpoint selection: each milestone's `sac_astar` on 2 validation episodes of standard" in text
     assert "claim1: coupled against decoupled, in miniature" in text and "pending" not in text
     mtimes = {p: p.stat().st_mtime_ns for p in results.rglob("eval.csv")}
     assert study_main(args) == 0
@@ -845,3 +866,121 @@ def test_a_critic_selection_bench_passes_each_runs_critics(tmp_path):
     _refused(conf, text, old, old.replace("weights.pt", "actor.npz"), r"critic 'actor.npz'; expected one of")
     _refused(conf, text, old, old.replace("    critic: weights.pt\n", ""),
              r"claims.bench_smooth_via05_critic: a critic selection")
+
+
+# ---------------------------------------------------------------------- checkpoint selection
+def test_a_checkpoint_selection_is_validated(tmp_path):
+    """select: names one of the claim's controllers, a test set, at least one episode, runs of this
+    study, and validation seeds that are none of the test sets' or held-out goals'; unknown keys
+    are named."""
+    conf, text = _navigator_conf(tmp_path)
+    (conf / "study" / "navigator.yaml").write_text(text)
+    claim = load_study("navigator", conf=conf).claims["bench_smooth_select_via05_bounded"]
+    assert claim.select is not None and claim.select.seed == 3_000_000 and claim.select.episodes == 50
+    assert load_study("navigator").claims["bench_smooth_select_held_out_via05_bounded"].select is None
+    old = "    select: {controller: sac_astar, scenario: long_range, episodes: 50, seed: 3000000}\n"
+    where = r"claims.bench_smooth_select_via05_bounded.select"
+    _refused(conf, text, old, old.replace("controller: sac_astar", "controller: dwa_astar"),
+             where + r".controller 'dwa_astar'; expected one of the claim's controllers \['sac_astar'\]")
+    _refused(conf, text, old, old.replace("long_range", "far"), where + r".scenario 'far'; expected one of")
+    _refused(conf, text, old, old.replace("episodes: 50", "episodes: 0"), where + r".episodes must be >= 1, got 0")
+    _refused(conf, text, old, old.replace("seed: 3000000", "seed: 2000500"),
+             where + r": validation seeds 2000500..2000549 overlap the test sets' seeds \(2000000..2999999\)")
+    _refused(conf, text, old, old.replace("seed: 3000000", "seed: 999990"),
+             where + r": validation seeds 999990..1000039 overlap the held-out goals' seeds")
+    _refused(conf, text, old, old.replace("episodes: 50", "episode: 50"), where + r": .*'episode'.*expected keys of "
+             r"controller, scenario, episodes, seed")
+    _refused(conf, text, "    policies: smooth_select/nav_smooth\n    select:",
+             "    policies: thesis:claim3/action_freq_5hz\n    select:",
+             where + r": policies 'thesis:claim3/action_freq_5hz' are trained by study 'thesis'")
+
+
+def test_a_selection_waits_for_every_milestone_network_then_scores_each(tmp_path, monkeypatch):
+    """A claim with select is blocked until its run is complete with all its milestones' networks
+    (the smooth runs that predate eval.keep_weights have none); then every milestone is scored on
+    the validation episodes, the best by success (then collisions, SPL, step) is exported as the
+    claim's actor.npz, and selection.csv records each against its held-out score."""
+    import sacnav.study.evaluation as ev
+
+    study = load_study("navigator")
+    claim = study.claims["bench_smooth_select_via05_bounded"]
+    trainer = study.claims["smooth_select"]
+    run = run_dir(tmp_path, study, "smooth_select/nav_smooth", 0)
+    _fake_run(run, trainer.budget, trainer.milestones, [0.1, 0.5, 0.6, 0.7, 0.7, 0.65, 0.6, 0.72])
+    (status,) = ev.evaluation_status(tmp_path, study, claim, [0])
+    assert status.state == "blocked" and "the 8 milestone networks" in status.needs and "0 there" in status.needs
+    steps = [int(r["step"]) for r in csv.DictReader((run / "eval.csv").open())]
+    (run / "checkpoints").mkdir()
+    for step in steps[:-1]:
+        (run / "checkpoints" / f"eval_{step}.pt").write_bytes(b"")
+    (status,) = ev.evaluation_status(tmp_path, study, claim, [0])
+    assert status.state == "blocked" and len(status.candidates) == 7
+    # Priced before the run ends: all 8 milestones x 50 validation episodes, then the test sets.
+    rates = ev.RecordedRates({("sac_astar", "two_rooms", sc): 2.0 for sc in claim.scenarios}, {})
+    assert ev.estimated_evaluation_seconds(claim, status, rates) == (2.0 * (8 * 50 + 3 * 100), [])
+    (run / "checkpoints" / f"eval_{steps[-1]}.pt").write_bytes(b"")
+    (run / "checkpoints" / "eval_x.pt").write_bytes(b"")  # not a milestone's name: ignored
+    (status,) = ev.evaluation_status(tmp_path, study, claim, [0])
+    assert status.state == "missing" and list(status.candidates) == steps
+    assert status.policy == tmp_path / "navigator" / claim.key / "seed0" / "actor.npz"
+    network, actor, out = run / "checkpoints" / f"eval_{steps[2]}.pt", tmp_path / "a.npz", tmp_path / "out"
+    cmd = ev.selection_command(claim, network, actor, out, 2)
+    # The claim's navigator and world, the selection's episodes; no test-set episodes count.
+    assert [c for c in cmd if c.startswith(("episodes=", "seed=", "scenario="))] == [
+        "scenario=long_range", "episodes=50", "seed=3000000"]
+    assert "navigator.bounds=[0,0,12,6]" in cmd and f"checkpoint={actor.resolve()}" in cmd
+    assert "controller=[sac_astar]" in cmd and not any(c.startswith("selection.critic") for c in cmd)
+
+    # Validation scores by step: the fourth and sixth tie on success; the sixth collides less.
+    scores = dict(zip(steps, [(0.2, 0.3), (0.8, 0.1), (0.86, 0.1), (0.9, 0.06), (0.7, 0.2), (0.9, 0.02),
+                              (0.88, 0.0), (0.6, 0.3)], strict=True))
+    exported, launched = [], []
+
+    def fake_export(checkpoint, fmt, out):
+        exported.append((Path(checkpoint).name, Path(out).name))
+        Path(out).write_bytes(b"npz")
+        return Path(out), 0.0
+
+    def fake_launch(cmd, log):
+        step = int(next(c for c in cmd if c.startswith("out=")).rsplit("step", 1)[1])
+        launched.append(step)
+        success, collision = scores[step]
+        out = Path(next(c for c in cmd if c.startswith("out=")).split("=", 1)[1])
+        out.mkdir(parents=True)
+        metrics = {"success_rate": {"value": success}, "collision_rate": {"value": collision},
+                   "timeout_rate": {"value": 1 - success - collision}, "spl": {"value": success * 0.9}}
+        (out / "summary.json").write_text(json.dumps([{"controller": "sac_astar", "scenario": "long_range",
+                                                       "metrics": metrics}]))
+        return 0
+
+    monkeypatch.setattr("sacnav.export.export", fake_export)
+    monkeypatch.setattr(ev, "launch", fake_launch)
+    assert ev.select_checkpoint(claim, status, 2, tmp_path / "log") == 0
+    assert launched == steps
+    assert exported[-1] == (f"eval_{steps[5]}.pt", "actor.npz")
+    rows = ev.read_selection(status.path)
+    assert [r["step"] for r in rows] == steps and [r["chosen"] for r in rows] == [0, 0, 0, 0, 0, 1, 0, 0]
+    # best.pt holds the last milestone (0.72 held-out), which validation ranks last but one.
+    assert [r["held_out_best"] for r in rows] == [0] * 7 + [1] and rows[7]["held_out_success_rate"] == 0.72
+    assert ev.evaluation_status(tmp_path, study, claim, [0])[0].candidates == {}
+    # Scored milestones are not scored again (a crashed selection goes on where it stopped).
+    (status.path / "selection.csv").unlink()
+    launched.clear()
+    assert ev.select_checkpoint(claim, ev.evaluation_status(tmp_path, study, claim, [0])[0], 2, tmp_path / "l") == 0
+    assert launched == [] and [r["chosen"] for r in ev.read_selection(status.path)][5] == 1
+    from sacnav.study.report import _selection_table
+
+    text = "\n".join(_selection_table(tmp_path, study, claim))
+    assert f"| {steps[5]:,} | " in text and "**0.90 (0.02)**" in text and "0.72*" in text
+
+
+def test_choose_prefers_success_then_fewer_collisions_then_spl_then_the_later_step():
+    from sacnav.study.evaluation import choose
+
+    def row(step, success, collision, spl):
+        return {"step": step, "success_rate": success, "collision_rate": collision, "spl": spl}
+
+    assert choose([row(1, 0.8, 0.0, 0.9), row(2, 0.9, 0.1, 0.5)])["step"] == 2
+    assert choose([row(1, 0.9, 0.05, 0.5), row(2, 0.9, 0.1, 0.9)])["step"] == 1
+    assert choose([row(1, 0.9, 0.1, 0.8), row(2, 0.9, 0.1, 0.7)])["step"] == 1
+    assert choose([row(1, 0.9, 0.1, 0.8), row(2, 0.9, 0.1, 0.8)])["step"] == 2

@@ -50,7 +50,7 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         smooth_narrow_door, bench_smooth_narrow_door_via05_bounded, bench_smooth_narrow_door_via05,
         smooth_finetune, bench_smooth_finetune_via05_bounded, bench_smooth_finetune_narrow_door_via05_bounded,
         smooth_finetune_via05, bench_smooth_finetune_via05_via05_bounded,
-        smooth_select]
+        smooth_select, bench_smooth_select_via05_bounded, bench_smooth_select_held_out_via05_bounded]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -1138,6 +1138,24 @@ claims:
       - *plain_vs_dwa
       - {better: sac_astar, worse: bench_smooth_via05/sac_astar, label: bounded navigator - thesis navigator,
          metrics: [success_rate, collision_rate, spl]}
+  # The same runs twice on the bounded navigator: each seed's checkpoint chosen by sac_astar on 50
+  # long-range validation episodes (seed 3,000,000 on) among its 8 milestones, and the held-out
+  # choice (the run's best.pt); 50 episodes were fixed before any run.
+  bench_smooth_select_via05_bounded:
+    template: two_rooms_bench_via05_bounded
+    title: the smooth policies trained again, each seed's checkpoint chosen by its deployed score on validation episodes
+    policies: smooth_select/nav_smooth
+    select: {controller: sac_astar, scenario: long_range, episodes: 50, seed: 3000000}
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_smooth_select_held_out_via05_bounded/sac_astar,
+         label: chosen by deployed score - by held-out score (same runs), metrics: [success_rate, collision_rate, spl]}
+  bench_smooth_select_held_out_via05_bounded:
+    template: two_rooms_bench_via05_bounded
+    title: the smooth policies trained again, each seed's best held-out checkpoint (best.pt, 8 milestones)
+    policies: smooth_select/nav_smooth
+    contrasts:
+      - *plain_vs_dwa
   bench_curriculum_smooth_via05_bounded:
     template: two_rooms_bench_via05_bounded
     title: the curriculum_smooth policy on the bounded navigator with a relaxed margin

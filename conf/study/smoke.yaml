@@ -6,7 +6,7 @@ seeds: [0, 1]
 eval:
   episodes: 3
   seed: 1000000
-order: [claim1, claim2, claim3]
+order: [claim1, claim2, claim3, claim4]
 claims:
   claim1:
     title: coupled against decoupled, in miniature
@@ -37,3 +37,14 @@ claims:
     overrides: [env=empty, episodes=2]
     contrasts:
       - {better: sac_astar, worse: sac, label: SAC + A* - SAC}
+  claim4:
+    title: choosing each seed's checkpoint by its deployed score, in miniature
+    thesis: none (a smoke test)
+    world: empty, standard test set
+    kind: evaluate
+    policies: claim1/coupled
+    controllers: [sac_astar]
+    overrides: [env=empty, episodes=2]
+    select: {controller: sac_astar, scenario: standard, episodes: 2}
+    contrasts:
+      - {better: sac_astar, worse: claim3/sac_astar, label: chosen by validation - by held-out}

@@ -5,18 +5,30 @@ would run) drives the claim's controllers on the same seeded test sets into
 ``results/<study>/<claim>/seed<k>/``, one evaluation per scenario merged into one folder; the
 reference controllers, which use no policy, run once into ``results/<study>/<claim>/references/``.
 An evaluation is complete when its ``summary.json`` holds every controller for every scenario.
+
+A claim with ``select`` evaluates instead the checkpoint it chooses among the run's milestone
+networks (``checkpoints/eval_<step>.pt``) by their deployed score on validation episodes: each
+milestone's evaluation goes to ``seed<k>/selection/step<step>/``, the scores to
+``seed<k>/selection.csv`` and the chosen actor to ``seed<k>/actor.npz``, which the test sets then
+evaluate (and ``--verify`` re-runs). The milestone networks are not committed; what was chosen is.
 """
 
 from __future__ import annotations
 
+import csv
 import json
+import re
 import statistics
 import sys
-from dataclasses import dataclass
+import tempfile
+from dataclasses import dataclass, field
 from pathlib import Path
 
-from sacnav.study.runs import launch, run_dir
-from sacnav.study.spec import Claim, Study
+from sacnav.study.runs import launch, run_dir, write_weights
+from sacnav.study.spec import Claim, Selection, Study
+
+SELECTION_COLUMNS = ("step", "held_out_success_rate", "held_out_best", "success_rate", "collision_rate",
+                     "timeout_rate", "spl", "chosen")
 
 
 @dataclass
@@ -28,6 +40,12 @@ class EvaluationStatus:
     missing: list[str]  # scenarios still to evaluate
     state: str  # "complete", "missing", "blocked" (its policy, or the file of its critics, is not there yet)
     critic: Path | None = None  # the run's file holding the critics (claim.critic)
+    # A claim with select: the run's milestone networks (step -> eval_<step>.pt) to choose among,
+    # empty once the choice is written (selection.csv and actor.npz).
+    candidates: dict[int, Path] = field(default_factory=dict)
+    run: Path | None = None  # the training run the policy comes from
+    needs: str = ""  # what a blocked evaluation waits for
+    expected: int = 0  # a claim with select: the milestone networks a complete run keeps
 
 
 def recorded_commits(path: Path, scenarios: list[str]) -> set[str]:
@@ -81,6 +99,16 @@ def estimated_evaluation_seconds(claim: Claim, status: EvaluationStatus, rates: 
     world = _override(claim, "env") or ""
     episodes = int(_override(claim, "episodes") or EvaluateConfig.episodes)
     seconds, unknown = 0.0, []
+    s = claim.select
+    if s is not None and (status.candidates or status.state == "blocked"):
+        rate = rates.per_episode.get((s.controller, world, s.scenario))
+        done = sum(s.scenario in _done_scenarios(status.path / "selection" / f"step{k}", [s.controller])
+                   for k in status.candidates)
+        todo = max(len(status.candidates), status.expected) - done
+        if rate is None:
+            unknown.append(f"{s.controller} on {world} {s.scenario}")
+        else:
+            seconds += rate * s.episodes * todo
     for scenario in status.missing:
         for controller in status.controllers:
             rate = rates.per_episode.get((controller, world, scenario))
@@ -101,24 +129,142 @@ def _done_scenarios(path: Path, controllers: list[str]) -> set[str]:
     return {s for s, names in have.items() if set(controllers) <= names}
 
 
+def milestone_networks(run: Path) -> dict[int, Path]:
+    """Step -> ``checkpoints/eval_<step>.pt`` of a training run (``eval.keep_weights``)."""
+    found = {}
+    for p in (run / "checkpoints").glob("eval_*.pt"):
+        m = re.fullmatch(r"eval_(\d+)\.pt", p.name)
+        if m:
+            found[int(m.group(1))] = p
+    return dict(sorted(found.items()))
+
+
+def _milestones(study: Study, claim: Claim) -> int:
+    """How many milestone networks a complete run of ``claim.policies`` keeps."""
+    trainer = study.claims.get(claim.policies.split("/", 1)[0])
+    return trainer.milestones if trainer is not None and trainer.kind == "train" else 1
+
+
 def evaluation_status(results: Path, study: Study, claim: Claim, seeds: list[int]) -> list[EvaluationStatus]:
     base = results / study.name / claim.key
     out = []
     for seed in seeds:
-        policy = run_dir(results, study, claim.policies, seed) / "actor.npz"
-        critic = policy.parent / claim.critic if claim.critic else None
+        run = run_dir(results, study, claim.policies, seed)
         path = base / f"seed{seed}"
         missing = [s for s in claim.scenarios if s not in _done_scenarios(path, claim.controllers)]
-        ready = policy.exists() and (critic is None or critic.exists())
-        state = "complete" if not missing else ("missing" if ready else "blocked")
+        if claim.select is None:
+            policy = run / "actor.npz"
+            critic = policy.parent / claim.critic if claim.critic else None
+            ready = policy.exists() and (critic is None or critic.exists())
+            needs, candidates, expected = f"{policy}" + (f" and {critic}" if critic else ""), {}, 0
+        else:
+            policy = path / "actor.npz"
+            critic = path / claim.critic if claim.critic else None
+            chosen = (path / "selection.csv").exists() and policy.exists() and (critic is None or critic.exists())
+            candidates = {} if chosen else milestone_networks(run)
+            expected = _milestones(study, claim)
+            ready = chosen or ((run / "actor.npz").exists() and len(candidates) >= expected)
+            needs = (f"the {expected} milestone networks {run}/checkpoints/eval_<step>.pt of a complete run "
+                     f"(trained with eval.keep_weights=true; {len(candidates)} there)")
+        state = "complete" if not missing and not candidates else ("missing" if ready else "blocked")
         out.append(EvaluationStatus(f"{claim.key}/seed{seed}", path, claim.controllers, policy, missing, state,
-                                    critic))
+                                    critic, candidates, run, needs, expected))
     if claim.references:
         path = base / "references"
         missing = [s for s in claim.scenarios if s not in _done_scenarios(path, claim.references)]
         out.append(EvaluationStatus(f"{claim.key}/references", path, claim.references, None, missing,
                                     "missing" if missing else "complete"))
     return out
+
+
+def selection_command(claim: Claim, network: Path, actor: Path, out: Path, workers: int) -> list[str]:
+    """The ``sacnav.evaluate`` command scoring one milestone's ``actor`` (exported from ``network``,
+    which also holds its critics) on the selection's validation episodes."""
+    s = claim.select
+    assert s is not None
+    own = ("episodes", "seed", "scenario")  # the selection's, not the test sets'
+    cmd = [sys.executable, "-m", "sacnav.evaluate", f"controller=[{s.controller}]",
+           *[o for o in claim.overrides if o.split("=", 1)[0] not in own], *claim.controller_overrides,
+           f"scenario={s.scenario}", f"episodes={s.episodes}", f"seed={s.seed}", f"out={out.resolve()}",
+           "figures=false", f"workers={workers}", f"checkpoint={actor.resolve()}"]
+    if claim.critic:
+        cmd.append(f"selection.critic={network.resolve()}")
+    return cmd
+
+
+def _held_out(run: Path) -> tuple[dict[int, float], int | None]:
+    """The run's held-out success by step, and the step its best.pt holds (the workspace's rule:
+    the highest success, then return, the first reached on a tie)."""
+    try:
+        with (run / "eval.csv").open(newline="") as f:
+            rows = list(csv.DictReader(f))
+    except FileNotFoundError:
+        return {}, None
+    success = {int(float(r["step"])): float(r["success_rate"]) for r in rows}
+    best, score = None, -float("inf")
+    for r in rows:
+        value = float(r["success_rate"]) * 1e9 + float(r["return"])
+        if value > score:
+            best, score = int(float(r["step"])), value
+    return success, best
+
+
+def choose(rows: list[dict]) -> dict:
+    """The row :class:`Selection` prefers: highest success, fewer collisions, higher SPL, later step."""
+    return max(rows, key=lambda r: (r["success_rate"], -r["collision_rate"], r["spl"], r["step"]))
+
+
+def select_checkpoint(claim: Claim, status: EvaluationStatus, workers: int, log: Path) -> int:
+    """Score every milestone network of the status's run on the validation episodes (those already
+    scored are kept), write ``selection.csv`` and the chosen ``actor.npz``; 1 if an evaluation failed."""
+    from sacnav.export import export
+
+    s: Selection | None = claim.select
+    assert s is not None and status.run is not None
+    held_out, best = _held_out(status.run)
+    rows = []
+    for step, network in status.candidates.items():
+        out = status.path / "selection" / f"step{step}"
+        if s.scenario not in _done_scenarios(out, [s.controller]):
+            print(f"{claim.key}: scoring {status.label} step {step} on {s.episodes} validation episodes of "
+                  f"{s.scenario} (log: {log})", flush=True)
+            with tempfile.TemporaryDirectory() as tmp:
+                actor, _ = export(network, "npz", Path(tmp) / "actor.npz")
+                if launch(selection_command(claim, network, actor, out, workers), log):
+                    print(f"{claim.key}: scoring {status.label} step {step} failed; see {log}", file=sys.stderr)
+                    return 1
+        entry = next(e for e in json.loads((out / "summary.json").read_text())
+                     if e["controller"] == s.controller and e["scenario"] == s.scenario)
+        m = entry["metrics"]
+        rows.append({"step": step, "held_out_success_rate": held_out.get(step, float("nan")),
+                     "held_out_best": int(step == best), "success_rate": m["success_rate"]["value"],
+                     "collision_rate": m["collision_rate"]["value"], "timeout_rate": m["timeout_rate"]["value"],
+                     "spl": m["spl"]["value"], "chosen": 0})
+    chosen = choose(rows)
+    chosen["chosen"] = 1
+    network = status.candidates[chosen["step"]]
+    status.path.mkdir(parents=True, exist_ok=True)
+    export(network, "npz", status.path / "actor.npz")
+    if claim.critic:
+        write_weights(network, status.path / claim.critic)
+    # Written last: with actor.npz, it marks the choice made.
+    with (status.path / "selection.csv").open("w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=SELECTION_COLUMNS)
+        writer.writeheader()
+        writer.writerows(rows)
+    print(f"{claim.key}: {status.label} chose step {chosen['step']} (validation success "
+          f"{chosen['success_rate']:.2f}; held-out best step {best})", flush=True)
+    return 0
+
+
+def read_selection(path: Path) -> list[dict]:
+    """The rows of a ``selection.csv`` (numbers parsed), empty if there is none."""
+    try:
+        with (path / "selection.csv").open(newline="") as f:
+            return [{k: (int(float(v)) if k in ("step", "held_out_best", "chosen") else float(v)) for k, v in r.items()}
+                    for r in csv.DictReader(f)]
+    except FileNotFoundError:
+        return []
 
 
 def evaluate_command(claim: Claim, status: EvaluationStatus, scenario: str, workers: int,
@@ -140,9 +286,11 @@ def run_evaluations(results: Path, study: Study, claim: Claim, seeds: list[int],
     """Run every missing evaluation of ``claim``; 1 if one failed."""
     for status in evaluation_status(results, study, claim, seeds):
         if status.state == "blocked":
-            print(f"{claim.key}: skipped {status.label}: needs {status.policy} (run {claim.policies} first)",
+            print(f"{claim.key}: skipped {status.label}: needs {status.needs} (run {claim.policies} first)",
                   file=sys.stderr)
             continue
+        if status.candidates and select_checkpoint(claim, status, workers, log):
+            return 1
         for scenario in status.missing:
             print(f"{claim.key}: evaluating {status.label} on {scenario} (log: {log})", flush=True)
             if launch(evaluate_command(claim, status, scenario, workers), log):

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 from omegaconf import OmegaConf
 
-from sacnav.study.evaluation import recorded_commits
+from sacnav.study.evaluation import read_selection, recorded_commits
 from sacnav.study.runs import run_status
 from sacnav.study.spec import EVAL_METRICS, Claim, Contrast, Study
 from sacnav.study.stats import (
@@ -341,6 +341,37 @@ def _evaluation_table(result: ClaimResult) -> list[str]:
     return lines
 
 
+def _selection_table(results: Path, study: Study, claim: Claim) -> list[str]:
+    """Each seed's milestones: held-out policy-alone success (h, the step best.pt holds marked)
+    against the validation success (v) and collisions under the selection's controller, the chosen
+    step in bold."""
+    s = claim.select
+    assert s is not None
+    chosen = {seed: read_selection(results / study.name / claim.key / f"seed{seed}") for seed in claim.seeds}
+    chosen = {seed: rows for seed, rows in chosen.items() if rows}
+    head = (f"Checkpoint selection: each milestone's `{s.controller}` on {s.episodes} validation episodes of "
+            f"{s.scenario} (seed {s.seed:,} on; not the test sets), success (collisions), against its held-out "
+            "policy-alone success; * the step best.pt holds (the held-out choice), **bold** the chosen one "
+            "(highest validation success, then fewer collisions, higher SPL, later step).")
+    if not chosen:
+        return [head, "", "No selection made yet."]
+    steps = sorted({r["step"] for rows in chosen.values() for r in rows})
+    lines = [head, "", "| step | " + " | ".join(f"seed {k} held-out | seed {k} validation" for k in chosen) + " |",
+             "|---" * (1 + 2 * len(chosen)) + "|"]
+    for step in steps:
+        cells = []
+        for rows in chosen.values():
+            r = next((x for x in rows if x["step"] == step), None)
+            if r is None:
+                cells += ["-", "-"]
+                continue
+            held = f"{r['held_out_success_rate']:.2f}" + ("*" if r["held_out_best"] else "")
+            val = f"{r['success_rate']:.2f} ({r['collision_rate']:.2f})"
+            cells += [held, f"**{val}**" if r["chosen"] else val]
+        lines.append(f"| {step:,} | " + " | ".join(cells) + " |")
+    return lines
+
+
 def _provenance(commits: dict[str, set[str]], study: str, claim: str) -> str:
     """Which code wrote each evaluation folder, and how to check it against today's."""
     by_commit: dict[str, list[str]] = {}
@@ -473,6 +504,8 @@ def render(results: Path, study: Study, figures: Path, report: Path) -> str:
             lines += ["", *_arm_table(r)]
         else:
             lines += ["", *_evaluation_table(r)]
+            if c.select is not None:
+                lines += ["", *_selection_table(results, study, c)]
             if r.commits:
                 lines += ["", _provenance(r.commits, study.name, key)]
         lines += ["", "| contrast | metric | difference [95 % CI] | interval | verdict | note |",

@@ -50,7 +50,27 @@ CONTROLLER_ONLY_KEYS = ("shield.", "recovery.", "selection.")
 # Overrides that change how the controllers drive, not which episodes the test sets hold (those
 # come from the world, episodes and seed): a contrast may pair two claims that differ in them.
 DEPLOYMENT_KEYS = ("navigator.", "dwa.", "pure_pursuit.")
-CRITIC_FILES = ("weights.pt",)  # files beside a run's actor.npz that hold its critics
+CRITIC_FILES = ("weights.pt",)
+# Seeds a test set or the held-out goals may use from their first on (filtered test sets skip
+# seeds); the families in use lie this far apart: held-out 1,000,000, test 2,000,000, validation
+# 3,000,000.
+SEED_FAMILY = 1_000_000  # files beside a run's actor.npz that hold its critics
+
+
+@dataclass(frozen=True)
+class Selection:
+    """How an evaluation claim picks each seed's policy among its run's milestone networks
+    (``checkpoints/eval_<step>.pt``, kept by ``eval.keep_weights``): ``controller`` (one of the
+    claim's) drives each on ``episodes`` validation episodes of ``scenario`` from ``seed`` on, under
+    the claim's overrides; the highest success wins, then the fewer collisions, then the higher SPL,
+    then the later step. Without it a claim evaluates the run's ``actor.npz``, the best held-out
+    policy-alone score, which need not be the best deployed."""
+
+    controller: str = "sac_astar"
+    scenario: str = "long_range"
+    episodes: int = 50
+    # Away from the test sets (sacnav.evaluate's 2,000,000 on) and the held-out goals (1,000,000 on).
+    seed: int = 3_000_000
 
 
 @dataclass
@@ -85,6 +105,9 @@ class Claim:
     seeds: list[int] = field(default_factory=list)
     # Printed under the claim's heading in the report (e.g. why its budget was extended).
     note: str = ""
+    # kind == "evaluate": choose each seed's checkpoint by its deployed score on validation episodes
+    # (written to results/<study>/<claim>/seed<k>/: selection.csv, selection/, actor.npz).
+    select: Selection | None = None
 
     @property
     def own_arms(self) -> list[str]:
@@ -177,6 +200,12 @@ def load_study(name: str, conf: Path = CONF) -> Study:
                                       metrics))
         arms = [_arm_key(key, a) for a in c.pop("arms", [])]
         starts = {_arm_key(key, a): _arm_key(key, b) for a, b in c.pop("starts_from", {}).items()}
+        if c.get("select") is not None:
+            try:
+                c["select"] = Selection(**c["select"])
+            except TypeError as err:
+                raise ConfigError(f"{path}: claims.{key}.select: {err}; expected keys of "
+                                  f"{', '.join(Selection.__dataclass_fields__)}") from err
         try:
             claims[key] = Claim(key=key, contrasts=contrasts, arms=arms, starts_from=starts, **c)
         except TypeError as err:
@@ -271,6 +300,8 @@ def _check(study: Study, conf: Path, path: Path) -> None:
             bad = [x for x in c.scenarios if x not in SCENARIOS]
             if bad or not c.scenarios:
                 raise ConfigError(f"{path}: claims.{c.key}.scenarios {c.scenarios}; expected some of {SCENARIOS}")
+            if c.select is not None:
+                _check_selection(study, c, path)
             continue
         if not names <= set(c.arms):
             raise ConfigError(f"{path}: claims.{c.key} contrasts name arms outside {c.arms}: "
@@ -278,6 +309,40 @@ def _check(study: Study, conf: Path, path: Path) -> None:
     unknown = set(study.order) - set(study.claims)
     if unknown:
         raise ConfigError(f"{path}: order names unknown claims {sorted(unknown)}")
+
+
+def _check_selection(study: Study, c: Claim, path: Path) -> None:
+    """A selection's controller and test set exist, its runs keep their milestone networks (trained
+    by this study), and its validation episodes are none of the test sets' or held-out goals'."""
+    from sacnav.navigation.evaluation import EvaluateConfig
+    from sacnav.navigation.scenarios import SCENARIOS
+
+    s, where = c.select, f"{path}: claims.{c.key}.select"
+    assert s is not None
+    if s.controller not in c.controllers:
+        raise ConfigError(f"{where}.controller {s.controller!r}; expected one of the claim's controllers "
+                          f"{c.controllers}")
+    if s.scenario not in SCENARIOS:
+        raise ConfigError(f"{where}.scenario {s.scenario!r}; expected one of {SCENARIOS}")
+    if s.episodes < 1:
+        raise ConfigError(f"{where}.episodes must be >= 1, got {s.episodes!r}")
+    owner, _ = split_arm(c.policies, study.name)
+    if owner != study.name:
+        raise ConfigError(f"{where}: policies {c.policies!r} are trained by study {owner!r}; a selection reads "
+                          f"the milestone networks of runs this study trains")
+    values = {o.split("=", 1)[0]: o.split("=", 1)[1] for o in c.overrides if "=" in o}
+    try:
+        test = (int(values.get("seed", EvaluateConfig.seed)), int(values.get("episodes", EvaluateConfig.episodes)))
+    except ValueError as err:
+        raise ConfigError(f"{path}: claims.{c.key}.overrides: seed and episodes must be integers ({err})") from err
+    for name, (first, count) in {"the test sets": test, "the held-out goals": (study.eval_seed,
+                                                                               study.eval_episodes)}.items():
+        # A filtered test set (same_room, long_range) skips seeds, so it reaches past first + count:
+        # every family of seeds is given SEED_FAMILY of them.
+        last = first + max(count, SEED_FAMILY) - 1
+        if s.seed <= last and first < s.seed + s.episodes:
+            raise ConfigError(f"{where}: validation seeds {s.seed}..{s.seed + s.episodes - 1} overlap "
+                              f"{name}' seeds ({first}..{last}); choose a seed outside them")
 
 
 def _check_policy_side(study: Study, c: Claim, other_key: str, controller: str, path: Path) -> None:
