@@ -971,7 +971,8 @@ def test_a_selection_waits_for_every_milestone_network_then_scores_each(tmp_path
     from sacnav.study.report import _selection_table
 
     text = "\n".join(_selection_table(tmp_path, study, claim))
-    assert f"| {steps[5]:,} | " in text and "**0.90 (0.02)**" in text and "0.72*" in text
+    # One row per milestone (the evaluation at 60,037 steps is the 60,000 one).
+    assert "| 60,000 | 0.65 | **0.90 (0.02)** |" in text and "| 80,000 | 0.72* | 0.60 (0.30) |" in text
 
 
 def test_choose_prefers_success_then_fewer_collisions_then_spl_then_the_later_step():

@@ -387,9 +387,13 @@ claims:
     budget: 80000
     seeds: [0, 1, 2]
     milestones: 8
-    arms: [smooth/nav_smooth, nav_smooth]
-    contrasts:
-      - {better: nav_smooth, worse: smooth/nav_smooth, label: trained again - smooth, direction: none, metrics: [final]}
+    arms: [nav_smooth]
+    contrasts: []  # the same runs as smooth's (no lever), compared by their benches
+    note: "The same training as the smooth lever's, episode for episode: train.csv matches smooth's
+      in every column but the wall time (`diff <(cut -d, -f1-10 results/navigator/smooth/nav_smooth/seed0/train.csv)
+      <(cut -d, -f1-10 results/navigator/smooth_select/nav_smooth/seed0/train.csv)`, each seed), and the
+      held-out rows at the milestones both have are the same; evaluations in between change nothing
+      (the held-out env and the deterministic policy draw no training random numbers)."
   budget_500k:
     title: the thesis's 5 Hz configuration trained to 500,000 steps
     thesis: ours (the budget/benefit curve; published lidar-navigation MLPs went from 13 % at 100k transitions to 58 % at 500k)

@@ -355,13 +355,22 @@ def _selection_table(results: Path, study: Study, claim: Claim) -> list[str]:
             "(highest validation success, then fewer collisions, higher SPL, later step).")
     if not chosen:
         return [head, "", "No selection made yet."]
-    steps = sorted({r["step"] for rows in chosen.values() for r in rows})
-    lines = [head, "", "| step | " + " | ".join(f"seed {k} held-out | seed {k} validation" for k in chosen) + " |",
+    # Evaluations fall at the first episode end past each milestone, so seeds differ in the step:
+    # rows are the milestones, the exact steps are in selection.csv.
+    trainer = study.claims.get(claim.policies.split("/", 1)[0])
+    every = trainer.eval_every if trainer is not None and trainer.kind == "train" else 1
+
+    def milestone(step: int) -> int:
+        return step // every * every
+
+    steps = sorted({milestone(r["step"]) for rows in chosen.values() for r in rows})
+    lines = [head, "", "| milestone (steps) | " + " | ".join(f"seed {k} held-out | seed {k} validation"
+                                                             for k in chosen) + " |",
              "|---" * (1 + 2 * len(chosen)) + "|"]
     for step in steps:
         cells = []
         for rows in chosen.values():
-            r = next((x for x in rows if x["step"] == step), None)
+            r = next((x for x in rows if milestone(x["step"]) == step), None)
             if r is None:
                 cells += ["-", "-"]
                 continue
