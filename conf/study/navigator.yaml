@@ -50,7 +50,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         smooth_narrow_door, bench_smooth_narrow_door_via05_bounded, bench_smooth_narrow_door_via05,
         smooth_finetune, bench_smooth_finetune_via05_bounded, bench_smooth_finetune_narrow_door_via05_bounded,
         smooth_finetune_via05, bench_smooth_finetune_via05_via05_bounded,
-        smooth_select, bench_smooth_select_via05_bounded, bench_smooth_select_held_out_via05_bounded]
+        smooth_select, bench_smooth_select_via05_bounded, bench_smooth_select_held_out_via05_bounded,
+        restaurant_social_select, bench_restaurant_social_select, bench_restaurant_social_select_sf]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -394,6 +395,18 @@ claims:
       <(cut -d, -f1-10 results/navigator/smooth_select/nav_smooth/seed0/train.csv)`, each seed), and the
       held-out rows at the milestones both have are the same; evaluations in between change nothing
       (the held-out env and the deterministic policy draw no training random numbers)."
+  # The restaurant lever closest to dwa_astar with plain sac_astar (restaurant_social), trained
+  # again with every milestone's networks kept, for the benches below to choose by deployed score.
+  restaurant_social_select:
+    title: the restaurant among social-force people trained again with the networks of 8 milestones kept
+    thesis: ours (the same training as restaurant_social, 7,000-step milestones; the selection is the lever)
+    world: restaurant, social-force people, 5 Hz
+    budget: 56000
+    seeds: [0, 1, 2]
+    milestones: 8
+    arms: [nav_restaurant_social]
+    starts_from: {nav_restaurant_social: thesis:claim3/action_freq_5hz}
+    contrasts: []  # the same runs as restaurant_social's, compared by their benches
   budget_500k:
     title: the thesis's 5 Hz configuration trained to 500,000 steps
     thesis: ours (the budget/benefit curve; published lidar-navigation MLPs went from 13 % at 100k transitions to 58 % at 500k)
@@ -655,6 +668,32 @@ claims:
       - {better: sac_astar, worse: bench_restaurant_thesis/sac_astar, label: lever - thesis policies (sac_astar),
          metrics: [success_rate, collision_pedestrian_rate, spl]}
     overrides: [env=restaurant, episodes=100]
+  # Each kind of people chooses its own checkpoint: 50 validation episodes among those people
+  # (seed 3,000,000 on), against the held-out choice of restaurant_social (the same training).
+  bench_restaurant_social_select:
+    template: restaurant_bench
+    title: the social-force-trained restaurant policies among random-walk people, each seed's checkpoint chosen by its deployed score
+    world: restaurant, random-walk people
+    policies: restaurant_social_select/nav_restaurant_social
+    references_from: bench_restaurant_thesis
+    select: {controller: sac_astar, scenario: standard, episodes: 50, seed: 3000000}
+    contrasts:
+      - *restaurant_plain_vs_dwa
+      - {better: sac_astar, worse: bench_restaurant_social/sac_astar, label: chosen by deployed score - by held-out score,
+         metrics: [success_rate, collision_pedestrian_rate, spl]}
+    overrides: [env=restaurant, episodes=100]
+  bench_restaurant_social_select_sf:
+    template: restaurant_bench
+    title: the social-force-trained restaurant policies among social-force people, each seed's checkpoint chosen by its deployed score
+    world: restaurant, social-force people
+    policies: restaurant_social_select/nav_restaurant_social
+    references_from: bench_restaurant_thesis_sf
+    select: {controller: sac_astar, scenario: standard, episodes: 50, seed: 3000000}
+    contrasts:
+      - *restaurant_plain_vs_dwa
+      - {better: sac_astar, worse: bench_restaurant_social_sf/sac_astar, label: chosen by deployed score - by held-out score,
+         metrics: [success_rate, collision_pedestrian_rate, spl]}
+    overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100]
   bench_restaurant_social_sf:
     template: restaurant_bench
     title: the social-force-trained restaurant policy among social-force people
