@@ -342,9 +342,9 @@ def _evaluation_table(result: ClaimResult) -> list[str]:
 
 
 def _selection_table(results: Path, study: Study, claim: Claim) -> list[str]:
-    """Each seed's milestones: held-out policy-alone success (h, the step best.pt holds marked)
-    against the validation success (v) and collisions under the selection's controller, the chosen
-    step in bold."""
+    """Each seed's milestones: the held-out policy-alone success (the step best.pt holds starred)
+    beside the validation success and collisions under the selection's controller, the chosen
+    milestone in bold."""
     s = claim.select
     assert s is not None
     chosen = {seed: read_selection(results / study.name / claim.key / f"seed{seed}") for seed in claim.seeds}

@@ -50,11 +50,11 @@ CONTROLLER_ONLY_KEYS = ("shield.", "recovery.", "selection.")
 # Overrides that change how the controllers drive, not which episodes the test sets hold (those
 # come from the world, episodes and seed): a contrast may pair two claims that differ in them.
 DEPLOYMENT_KEYS = ("navigator.", "dwa.", "pure_pursuit.")
-CRITIC_FILES = ("weights.pt",)
+CRITIC_FILES = ("weights.pt",)  # files beside a run's actor.npz that hold its critics
 # Seeds a test set or the held-out goals may use from their first on (filtered test sets skip
 # seeds); the families in use lie this far apart: held-out 1,000,000, test 2,000,000, validation
 # 3,000,000.
-SEED_FAMILY = 1_000_000  # files beside a run's actor.npz that hold its critics
+SEED_FAMILY = 1_000_000
 
 
 @dataclass(frozen=True)
