@@ -51,7 +51,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         smooth_finetune, bench_smooth_finetune_via05_bounded, bench_smooth_finetune_narrow_door_via05_bounded,
         smooth_finetune_via05, bench_smooth_finetune_via05_via05_bounded,
         smooth_select, bench_smooth_select_via05_bounded, bench_smooth_select_held_out_via05_bounded,
-        restaurant_social_select, bench_restaurant_social_select, bench_restaurant_social_select_sf]
+        restaurant_social_select, bench_restaurant_social_select, bench_restaurant_social_select_held_out,
+        bench_restaurant_social_select_sf, bench_restaurant_social_select_held_out_sf]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -399,14 +400,19 @@ claims:
   # again with every milestone's networks kept, for the benches below to choose by deployed score.
   restaurant_social_select:
     title: the restaurant among social-force people trained again with the networks of 8 milestones kept
-    thesis: ours (the same training as restaurant_social, 7,000-step milestones; the selection is the lever)
+    thesis: ours (restaurant_social's configuration, 7,000-step milestones; the selection is the lever)
     world: restaurant, social-force people, 5 Hz
     budget: 56000
     seeds: [0, 1, 2]
     milestones: 8
     arms: [nav_restaurant_social]
     starts_from: {nav_restaurant_social: thesis:claim3/action_freq_5hz}
-    contrasts: []  # the same runs as restaurant_social's, compared by their benches
+    contrasts: []  # compared by their benches, each choice against the held-out one of the same runs
+    note: "Not the same runs as restaurant_social's: those ran on a Zen 4 (AMD EPYC family 25 model 17),
+      these on a Zen 3 (model 1), and among social-force people the floating point differs between
+      the two from the first episode (train.csv returns differ in the third decimal at step 800),
+      so these are new runs of the same configuration. Each bench therefore sets the deployed choice
+      against the held-out choice (best.pt) of these runs."
   budget_500k:
     title: the thesis's 5 Hz configuration trained to 500,000 steps
     thesis: ours (the budget/benefit curve; published lidar-navigation MLPs went from 13 % at 100k transitions to 58 % at 500k)
@@ -673,26 +679,44 @@ claims:
   bench_restaurant_social_select:
     template: restaurant_bench
     title: the social-force-trained restaurant policies among random-walk people, each seed's checkpoint chosen by its deployed score
+    controllers: [sac_astar]
     world: restaurant, random-walk people
     policies: restaurant_social_select/nav_restaurant_social
     references_from: bench_restaurant_thesis
     select: {controller: sac_astar, scenario: standard, episodes: 50, seed: 3000000}
     contrasts:
       - *restaurant_plain_vs_dwa
-      - {better: sac_astar, worse: bench_restaurant_social/sac_astar, label: chosen by deployed score - by held-out score,
-         metrics: [success_rate, collision_pedestrian_rate, spl]}
+      - {better: sac_astar, worse: bench_restaurant_social_select_held_out/sac_astar,
+         label: chosen by deployed score - by held-out score (same runs), metrics: [success_rate, collision_pedestrian_rate, spl]}
+    overrides: [env=restaurant, episodes=100]
+  bench_restaurant_social_select_held_out:
+    template: restaurant_bench
+    title: the same runs among random-walk people, each seed's best held-out checkpoint (best.pt, 8 milestones)
+    world: restaurant, random-walk people
+    policies: restaurant_social_select/nav_restaurant_social
+    references_from: bench_restaurant_thesis
+    controllers: [sac_astar]
     overrides: [env=restaurant, episodes=100]
   bench_restaurant_social_select_sf:
     template: restaurant_bench
     title: the social-force-trained restaurant policies among social-force people, each seed's checkpoint chosen by its deployed score
+    controllers: [sac_astar]
     world: restaurant, social-force people
     policies: restaurant_social_select/nav_restaurant_social
     references_from: bench_restaurant_thesis_sf
     select: {controller: sac_astar, scenario: standard, episodes: 50, seed: 3000000}
     contrasts:
       - *restaurant_plain_vs_dwa
-      - {better: sac_astar, worse: bench_restaurant_social_sf/sac_astar, label: chosen by deployed score - by held-out score,
-         metrics: [success_rate, collision_pedestrian_rate, spl]}
+      - {better: sac_astar, worse: bench_restaurant_social_select_held_out_sf/sac_astar,
+         label: chosen by deployed score - by held-out score (same runs), metrics: [success_rate, collision_pedestrian_rate, spl]}
+    overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100]
+  bench_restaurant_social_select_held_out_sf:
+    template: restaurant_bench
+    title: the same runs among social-force people, each seed's best held-out checkpoint (best.pt, 8 milestones)
+    world: restaurant, social-force people
+    policies: restaurant_social_select/nav_restaurant_social
+    references_from: bench_restaurant_thesis_sf
+    controllers: [sac_astar]
     overrides: [env=restaurant, env.pedestrians.model=social_force, episodes=100]
   bench_restaurant_social_sf:
     template: restaurant_bench

@@ -183,8 +183,9 @@ def _policy_contrast(results: Path, study: Study, claim: Claim, out: ClaimResult
     """Rows of a contrast between two claims' policies on the same episodes (e.g. two levers
     under the same controller): Welch over the policies, each side's seeds its own claim's. Where
     both claims evaluate the same policies (one deployment option against another, e.g. the
-    critics choosing against the mean always), the seeds pair: Student's t on the per-policy
-    differences, with McNemar per policy on the success of the same episodes."""
+    critics choosing against the mean always), or checkpoints chosen from the same runs, the seeds
+    pair: Student's t on the per-seed differences, with McNemar per seed on the success of the
+    same episodes."""
     owners = [side.split("/", 1)[0] for side in (c.better, c.worse)]
     arms = {study.claims[o].policies for o in owners}
     seed_sets = {tuple(study.claims[o].seeds) for o in owners}
@@ -223,7 +224,9 @@ def _policy_contrast(results: Path, study: Study, claim: Claim, out: ClaimResult
             if paired:
                 seeds = study.claims[owners[0]].seeds
                 d = paired_difference([x - y for x, y in zip(better, worse, strict=True)])
-                note = f"paired over the same {len(better)} policies"
+                # A claim that selects evaluates its own choice from each run, not the run's actor.npz.
+                selecting = any(study.claims[o].select is not None for o in owners)
+                note = f"paired over the same {len(better)} {'runs' if selecting else 'policies'}"
                 if metric == "success_rate":
                     tests = {s: mcnemar(episodes(c.better, s, scenario), episodes(c.worse, s, scenario)) for s in seeds}
                     note += "; " + "; ".join(f"seed {s}: {m['only_a']}:{m['only_b']} discordant, p = {m['p_value']:.2g}"
