@@ -1,0 +1,10 @@
+- +arm=navigator/restaurant_social_select/nav_restaurant_social
+- seed=0
+- total_steps=56000
+- eval.every=7000
+- eval.episodes=100
+- eval.seed=1000000
+- eval.keep_weights=True
+- threads=1
+- logging.progress=False
+- resume=auto
