@@ -1,0 +1,9 @@
+- controller=[sac_astar]
+- env=restaurant
+- scenario=standard
+- episodes=50
+- seed=3000000
+- out=/work/main/results/navigator/bench_restaurant_social_select/seed0/selection/step7134
+- figures=false
+- workers=2
+- checkpoint=/tmp/tmpmn62ujio/actor.npz

@@ -1,0 +1,9 @@
+- controller=[sac_astar]
+- env=restaurant
+- scenario=standard
+- episodes=50
+- seed=3000000
+- out=/work/main/results/navigator/bench_restaurant_social_select/seed1/selection/step28403
+- figures=false
+- workers=2
+- checkpoint=/tmp/tmpinql36wp/actor.npz

@@ -1,0 +1,8 @@
+- controller=[sac_astar]
+- env=restaurant
+- episodes=100
+- scenario=standard
+- out=/work/main/results/navigator/bench_restaurant_social_select/seed2
+- figures=false
+- workers=2
+- checkpoint=/work/main/results/navigator/bench_restaurant_social_select/seed2/actor.npz

@@ -1,0 +1,9 @@
+- controller=[sac_astar]
+- env=restaurant
+- scenario=standard
+- episodes=50
+- seed=3000000
+- out=/work/main/results/navigator/bench_restaurant_social_select/seed2/selection/step49044
+- figures=false
+- workers=2
+- checkpoint=/tmp/tmp9kh_ufhf/actor.npz

@@ -1,0 +1,9 @@
+- controller=[sac_astar]
+- env=restaurant
+- scenario=standard
+- episodes=50
+- seed=3000000
+- out=/work/main/results/navigator/bench_restaurant_social_select/seed2/selection/step56000
+- figures=false
+- workers=2
+- checkpoint=/tmp/tmphk2xibv3/actor.npz

@@ -1,0 +1,9 @@
+- controller=[sac_astar]
+- env=restaurant
+- env.pedestrians.model=social_force
+- episodes=100
+- scenario=standard
+- out=/work/main/results/navigator/bench_restaurant_social_select_held_out_sf/seed1
+- figures=false
+- workers=2
+- checkpoint=/work/main/results/navigator/restaurant_social_select/nav_restaurant_social/seed1/actor.npz

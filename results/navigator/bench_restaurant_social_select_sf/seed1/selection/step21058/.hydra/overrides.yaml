@@ -1,0 +1,10 @@
+- controller=[sac_astar]
+- env=restaurant
+- env.pedestrians.model=social_force
+- scenario=standard
+- episodes=50
+- seed=3000000
+- out=/work/main/results/navigator/bench_restaurant_social_select_sf/seed1/selection/step21058
+- figures=false
+- workers=2
+- checkpoint=/tmp/tmptlv88zcn/actor.npz

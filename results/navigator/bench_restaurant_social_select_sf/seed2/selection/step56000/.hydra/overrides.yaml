@@ -1,0 +1,10 @@
+- controller=[sac_astar]
+- env=restaurant
+- env.pedestrians.model=social_force
+- scenario=standard
+- episodes=50
+- seed=3000000
+- out=/work/main/results/navigator/bench_restaurant_social_select_sf/seed2/selection/step56000
+- figures=false
+- workers=2
+- checkpoint=/tmp/tmphvy17a18/actor.npz
