@@ -141,8 +141,8 @@ def milestone_networks(run: Path) -> dict[int, Path]:
 
 def _milestones(study: Study, claim: Claim) -> int:
     """How many milestone networks a complete run of ``claim.policies`` keeps."""
-    trainer = study.claims.get(claim.policies.split("/", 1)[0])
-    return trainer.milestones if trainer is not None and trainer.kind == "train" else 1
+    trainer = study.trainer(claim.policies)
+    return trainer.milestones if trainer is not None else 1
 
 
 def evaluation_status(results: Path, study: Study, claim: Claim, seeds: list[int]) -> list[EvaluationStatus]:
@@ -193,8 +193,10 @@ def selection_command(claim: Claim, network: Path, actor: Path, out: Path, worke
 
 
 def _held_out(run: Path) -> tuple[dict[int, float], int | None]:
-    """The run's held-out success by step, and the step its best.pt holds (the workspace's rule:
-    the highest success, then return, the first reached on a tie)."""
+    """The run's held-out success by step, and the step its best.pt holds (the workspace's rule,
+    for the sacnav worlds a study trains in)."""
+    from sacnav.training.workspace import held_out_score
+
     try:
         with (run / "eval.csv").open(newline="") as f:
             rows = list(csv.DictReader(f))
@@ -203,7 +205,8 @@ def _held_out(run: Path) -> tuple[dict[int, float], int | None]:
     success = {int(float(r["step"])): float(r["success_rate"]) for r in rows}
     best, score = None, -float("inf")
     for r in rows:
-        value = float(r["success_rate"]) * 1e9 + float(r["return"])
+        value = held_out_score({"success_rate": float(r["success_rate"]), "return": float(r["return"])},
+                               navigation=True)
         if value > score:
             best, score = int(float(r["step"])), value
     return success, best

@@ -360,8 +360,8 @@ def _selection_table(results: Path, study: Study, claim: Claim) -> list[str]:
         return [head, "", "No selection made yet."]
     # Evaluations fall at the first episode end past each milestone, so seeds differ in the step:
     # rows are the milestones, the exact steps are in selection.csv.
-    trainer = study.claims.get(claim.policies.split("/", 1)[0])
-    every = trainer.eval_every if trainer is not None and trainer.kind == "train" else 1
+    trainer = study.trainer(claim.policies)
+    every = trainer.eval_every if trainer is not None else 1
 
     def milestone(step: int) -> int:
         return step // every * every

@@ -137,6 +137,12 @@ class Study:
         return ({a for c in self.claims.values() for a in c.starts_from.values()}
                 | {c.policies for c in self.claims.values() if c.critic})
 
+    def trainer(self, arm: str) -> Claim | None:
+        """The training claim of this study whose runs ``arm`` (an arm key) are; None for another
+        study's arm."""
+        claim = self.claims.get(arm.split("/", 1)[0]) if ":" not in arm else None
+        return claim if claim is not None and claim.kind == "train" else None
+
     def arm_config(self, arm: str) -> str:
         """The ``+arm=`` value of an arm key."""
         return f"{self.name}/{arm}"

@@ -452,8 +452,7 @@ class Workspace:
                "timeout_rate": float(np.mean(timeout))}
         self.logger.eval.write(row)
         self.logger.scalars({f"eval/{k}": v for k, v in row.items() if k not in ("step", "episodes")}, self.step)
-        # Navigation tasks rank by success rate, then return; other tasks by return.
-        score = row["success_rate"] * 1e9 + row["return"] if isinstance(self.config.env, EnvConfig) else row["return"]
+        score = held_out_score(row, navigation=isinstance(self.config.env, EnvConfig))
         if score > self.best_score:
             self.best_score = score
             self.save("best")
@@ -466,6 +465,12 @@ class Workspace:
 
 
 # ---------------------------------------------------------------------- helpers
+def held_out_score(row: Mapping[str, float], navigation: bool) -> float:
+    """What best.pt maximises over eval.csv rows (the first reached wins a tie): navigation tasks
+    rank by success rate, then return; other tasks by return."""
+    return float(row["success_rate"]) * 1e9 + float(row["return"]) if navigation else float(row["return"])
+
+
 def _plain_config(config: RunConfig) -> dict[str, Any]:
     env = asdict(config.env)
     env["kind"] = "gym" if isinstance(config.env, GymEnvConfig) else "sacnav"
