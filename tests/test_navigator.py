@@ -1,5 +1,7 @@
 """The via-point navigator: replanning rules and the cheap blocked-path check."""
 
+import math
+
 import numpy as np
 import pytest
 
@@ -302,3 +304,30 @@ def test_relaxed_margin_must_be_below_the_margin():
         NavigatorConfig(relaxed_margin=0.05).validate()
     with pytest.raises(ConfigError, match=r"navigator\.relaxed_margin"):
         NavigatorConfig(relaxed_margin=-0.01).validate()
+
+
+@pytest.mark.parametrize(("miss", "kept"), [(0.4, False), (0.45, True)])
+def test_one_ray_crossing_a_cell_one_ray_hit_clears_it_only_at_the_default_miss_probability(miss, kept):
+    """Log-odds: a hit adds logit(0.7) = 0.85, a crossing logit(p_miss); occupied above p = 0.65
+    (log-odds 0.62). logit(0.4) = -0.41 leaves 0.44 (p 0.61, cleared); logit(0.45) = -0.20 leaves
+    0.65 (p 0.657, still occupied). The navigator's grid takes both probabilities from its config."""
+    nav = navigator(miss_probability=miss, hit_probability=0.7)
+    start = np.array([0.0, 0.0, 0.0])
+    nav.reset(start, np.array([6.0, 0.0]), free_scan())
+    grid = nav.grid
+    assert (grid.config.p_hit, grid.config.p_miss) == (0.7, miss)
+    i, j = grid.world_to_cell([2.025, 0.025])
+    grid.logodds[:] = 0.0
+    grid.update([0.0, 0.025, 0.0], np.array([2.0]), np.array([0.0]), range_max=8.0)  # hit in (i, j)
+    assert grid.occupied()[i, j]
+    grid.update([0.0, 0.025, 0.0], np.array([3.0]), np.array([0.0]), range_max=8.0)  # crosses it
+    assert grid.logodds[i, j] == pytest.approx(math.log(0.7 / 0.3) + math.log(miss / (1 - miss)))
+    assert bool(grid.occupied()[i, j]) is kept
+
+
+@pytest.mark.parametrize(("key", "value"), [("hit_probability", 0.5), ("hit_probability", 1.0),
+                                            ("miss_probability", 0.5), ("miss_probability", 0.0),
+                                            ("miss_probability", "0.4")])
+def test_bad_sensor_model_probabilities_are_named(key, value):
+    with pytest.raises(ConfigError, match=rf"navigator\.{key} must be a probability in"):
+        NavigatorConfig(**{key: value}).validate()

@@ -52,7 +52,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         smooth_finetune_via05, bench_smooth_finetune_via05_via05_bounded,
         smooth_select, bench_smooth_select_via05_bounded, bench_smooth_select_held_out_via05_bounded,
         restaurant_social_select, bench_restaurant_social_select, bench_restaurant_social_select_held_out,
-        bench_restaurant_social_select_sf, bench_restaurant_social_select_held_out_sf]
+        bench_restaurant_social_select_sf, bench_restaurant_social_select_held_out_sf,
+        bench_smooth_select_via05_mapped]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -153,6 +154,15 @@ templates:
     references_from: bench_smooth_via05_critic_bounded
     overrides: [env=two_rooms, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25,
                 "navigator.bounds=[0,0,12,6]", navigator.relaxed_margin=0.0]
+  # The bounded navigator whose grid a grazing ray no longer erases: p_miss 0.45 instead of 0.4
+  # (navigator.miss_probability; one crossing no longer clears a cell one ray hit), chosen on 100
+  # long-range validation episodes (seed 3,000,000 on) among 0.40 / 0.45 / 0.47 before the test sets.
+  two_rooms_bench_via05_mapped:
+    template: two_rooms_bench_via05_bounded
+    world: two_rooms, via-points 0.5 m apart, A* bounded by the walls, relaxed margin, grid miss probability 0.45
+    references_from: bench_smooth_select_via05_mapped
+    overrides: [env=two_rooms, episodes=100, navigator.via_spacing=0.5, navigator.reach_radius=0.25,
+                "navigator.bounds=[0,0,12,6]", navigator.relaxed_margin=0.0, navigator.miss_probability=0.45]
   two_rooms_critic_selection_bench_bounded:
     template: two_rooms_bench_via05_bounded
     thesis: "sac_astar with its critics choosing its command at or above dwa_astar (the target)"
@@ -1217,6 +1227,17 @@ claims:
       - *plain_vs_dwa
       - {better: sac_astar, worse: bench_smooth_select_held_out_via05_bounded/sac_astar,
          label: chosen by deployed score - by held-out score (same runs), metrics: [success_rate, collision_rate, spl]}
+  bench_smooth_select_via05_mapped:
+    template: two_rooms_bench_via05_mapped
+    title: the smooth policies chosen by their deployed score, on the bounded navigator whose grid grazing rays do not erase
+    policies: smooth_select/nav_smooth
+    select: {controller: sac_astar, scenario: long_range, episodes: 50, seed: 3000000}
+    references: [dwa_astar, pure_pursuit_astar]
+    references_from: ""
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_smooth_select_via05_bounded/sac_astar,
+         label: grid miss probability 0.45 - 0.4 (each chosen on its own navigator), metrics: [success_rate, collision_rate, spl]}
   bench_smooth_select_held_out_via05_bounded:
     template: two_rooms_bench_via05_bounded
     title: the smooth policies trained again, each seed's best held-out checkpoint (best.pt, 8 milestones)

@@ -76,6 +76,14 @@ class NavigatorConfig:
     # m: where A* finds no path with ``margin``, it tries once more with this smaller one before
     # the plan counts as failed (a gap the robot fits through but the margin closes). None: no retry.
     relaxed_margin: float | None = None
+    # The grid's inverse sensor model (GridConfig.p_hit, p_miss): the probability of occupancy
+    # that a ray's end point adds to its cell, and that each cell a ray crosses adds. With the
+    # defaults (Thrun et al.'s, OctoMap's) and map_server's occupied threshold of 0.65, one ray
+    # crossing a cell that one ray hit clears it (log-odds 0.85 - 0.41 = 0.44, p 0.61): a ray
+    # grazing the corner of a wall from a new viewpoint erases the wall's end cell, and a gap
+    # beside it opens and shuts as the robot moves.
+    hit_probability: float = 0.7
+    miss_probability: float = 0.4
 
     def validate(self) -> NavigatorConfig:
         for name in ("resolution", "via_spacing", "reach_radius", "cost_scaling"):
@@ -95,6 +103,10 @@ class NavigatorConfig:
                     or not (b[0] < b[2] and b[1] < b[3])):
                 raise ConfigError("navigator.bounds must be [x_min, y_min, x_max, y_max] (m, world frame) with "
                                   f"x_min < x_max and y_min < y_max, got {b!r}")
+        for name, lo, hi in (("hit_probability", 0.5, 1.0), ("miss_probability", 0.0, 0.5)):
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float)) and lo < value < hi):
+                raise ConfigError(f"navigator.{name} must be a probability in ({lo:g}, {hi:g}), got {value!r}")
         if self.check_every < 1:
             raise ConfigError(f"navigator.check_every must be >= 1, got {self.check_every!r}")
         if self.retry_min_steps < 1:
@@ -154,7 +166,8 @@ class ViaPointNavigator:
             # as it does a wall.
             pad = 2 * c.resolution
             origin, size = lo - pad, hi - lo + 2 * pad
-        self.grid = OccupancyGrid(GridConfig(resolution=c.resolution, size=tuple(size), origin=tuple(origin)))
+        self.grid = OccupancyGrid(GridConfig(resolution=c.resolution, size=tuple(size), origin=tuple(origin),
+                                             p_hit=c.hit_probability, p_miss=c.miss_probability))
         if c.bounds is not None:
             centres = self.grid.cell_to_world(np.moveaxis(np.indices((self.grid.ny, self.grid.nx)), 0, -1))
             self._outside = np.any((centres < lo) | (centres > hi), axis=-1)
