@@ -127,10 +127,18 @@ class ActionConfig:
     ``tanh``'s log-Jacobian makes a policy pay entropy for staying (docs/training.md). The mapping
     to wheel speeds is the thesis's for every action within the limit; beyond it an action drives,
     and costs in the reward, as the limit does.
+
+    ``slow_clearance`` (ours, m; 0, the thesis's, turns it off): where the chassis outline is
+    closer than this to anything the lidar sees, both wheel speeds are scaled down together (the
+    path's curvature kept), linearly from 1 at ``slow_clearance`` to ``slow_min_scale`` at
+    contact (:mod:`sacnav.sim.speed_limit`). Part of the policy's actuation: the training env, the
+    SAC controllers and the robot loop apply it to the policy's command from the scan it acted on.
     """
 
     mode: str = "coupled"
     headroom: float = 1.0
+    slow_clearance: float = 0.0
+    slow_min_scale: float = 0.25
 
 
 @dataclass
@@ -293,6 +301,12 @@ class EnvConfig:
         if not (isinstance(self.action.headroom, (int, float)) and 1.0 <= self.action.headroom < float("inf")):
             raise ConfigError(f"action.headroom must be a finite number >= 1 (the action box over the wheel "
                               f"speed limit), got {self.action.headroom!r}")
+        if not (isinstance(self.action.slow_clearance, (int, float)) and 0.0 <= self.action.slow_clearance < 8.0):
+            raise ConfigError(f"action.slow_clearance must be a clearance in m, >= 0 (0: off) and below the lidar's "
+                              f"reach, got {self.action.slow_clearance!r}")
+        if not (isinstance(self.action.slow_min_scale, (int, float)) and 0.0 < self.action.slow_min_scale <= 1.0):
+            raise ConfigError(f"action.slow_min_scale must be in (0, 1] (the wheel-speed scale at contact), got "
+                              f"{self.action.slow_min_scale!r}")
         _choice("reward.mode", self.reward.mode, REWARD_MODES)
         _choice("reward.collision_mode", self.reward.collision_mode, COLLISION_MODES)
         check_non_negative("reward.turn_weight", self.reward.turn_weight)

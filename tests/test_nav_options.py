@@ -326,6 +326,20 @@ def test_the_narrow_door_preset_is_nav_smooth_with_drawn_doors_and_evaluates_on_
     assert evaluation_env_config(narrow.env) == evaluation_env_config(smooth.env)
 
 
+def test_the_slowed_preset_is_nav_smooth_with_the_speed_limit_and_nothing_else():
+    """nav_smooth_slow is nav_smooth with action.slow_clearance 0.3 m and slow_min_scale 0.25; the
+    held-out evaluation env keeps the limit (it is part of the policy's actuation)."""
+    from dataclasses import replace
+
+    from sacnav.training.workspace import evaluation_env_config
+
+    slow, smooth = _preset("nav_smooth_slow"), _preset("nav_smooth")
+    assert (slow.env.action.slow_clearance, slow.env.action.slow_min_scale) == (0.3, 0.25)
+    assert smooth.env.action.slow_clearance == 0.0
+    assert replace(slow, env=replace(slow.env, action=smooth.env.action)) == smooth
+    assert evaluation_env_config(slow.env).action == slow.env.action
+
+
 def test_the_fine_tune_presets_are_their_from_scratch_presets_at_24000_steps():
     """nav_smooth_finetune(_narrow_door) are nav_smooth and nav_smooth_narrow_door cut to 24,000
     steps, nothing else, so the pair differs only in the doors; both score on the fixed door."""

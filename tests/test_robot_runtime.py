@@ -268,6 +268,28 @@ def test_loop_reproduces_motion_entries_and_a_wider_action_box(calibration, tmp_
     np.testing.assert_allclose(_logged(tmp_path, "wheel_left", "wheel_right"), recording.wheels, atol=1e-3)
 
 
+def test_loop_slows_near_obstacles_as_the_simulator_does(calibration, tmp_path):
+    """action.slow_clearance through the robot runtime: from the ranges the lidar's points give,
+    the loop slows the same commands by the same scale as the simulator did."""
+    from sacnav.sim.kinematics import action_to_wheels
+
+    env_cfg = env_config_from_dict({"world": "two_rooms", "control_hz": 5, "action": {"slow_clearance": 0.3}})
+    recording, observations = record_episode(SkidSteerNavEnv(config=env_cfg),
+                                             random_policy(env_cfg, gain=0.5, forward=4.0), seed=2, max_steps=60)
+    policy = random_policy(env_cfg, cls=SpyPolicy, gain=0.5, forward=4.0)
+    mapped = np.array([action_to_wheels(policy(o), "coupled", 5.0) for o in observations])
+    policy.seen.clear()
+    assert (np.abs(recording.wheels) < np.abs(mapped) - 0.1).any(axis=1).sum() > 5  # it was slowed
+    loop, _, _ = make_loop(recording, calibration, tmp_path, policy=policy)
+    assert loop.run().status in ("end_of_recording", "goal")
+    n = len(policy.seen)
+    assert n > 10
+    # Ranges from the device's 1/4 mm steps: the clearance to about a millimetre, which moves the
+    # scale by up to 0.75 / 0.3 m per m (under 1 % of the command at a few cm of clearance).
+    np.testing.assert_allclose(_logged(tmp_path, "wheel_left", "wheel_right")[:n], recording.wheels[:n], atol=5e-3,
+                               rtol=1e-2)
+
+
 def test_the_safety_filter_changes_only_the_commands_it_flags(episode, calibration, tmp_path):
     """With filter_commands, every logged command is the policy's mapped action except on the
     steps flagged ``shielded``; a margin larger than the room (no command may get closer to

@@ -878,7 +878,9 @@ def test_a_checkpoint_selection_is_validated(tmp_path):
     claim = load_study("navigator", conf=conf).claims["bench_smooth_select_via05_bounded"]
     assert claim.select is not None and claim.select.seed == 3_000_000 and claim.select.episodes == 50
     assert load_study("navigator").claims["bench_smooth_select_held_out_via05_bounded"].select is None
-    old = "    select: {controller: sac_astar, scenario: long_range, episodes: 50, seed: 3000000}\n"
+    title = ("    title: the smooth policies trained again, each seed's checkpoint chosen by its deployed score on "
+             "validation episodes\n    policies: smooth_select/nav_smooth\n")
+    old = title + "    select: {controller: sac_astar, scenario: long_range, episodes: 50, seed: 3000000}\n"
     where = r"claims.bench_smooth_select_via05_bounded.select"
     _refused(conf, text, old, old.replace("controller: sac_astar", "controller: dwa_astar"),
              where + r".controller 'dwa_astar'; expected one of the claim's controllers \['sac_astar'\]")
@@ -890,8 +892,8 @@ def test_a_checkpoint_selection_is_validated(tmp_path):
              where + r": validation seeds 999990..1000039 overlap the held-out goals' seeds")
     _refused(conf, text, old, old.replace("episodes: 50", "episode: 50"), where + r": .*'episode'.*expected keys of "
              r"controller, scenario, episodes, seed")
-    _refused(conf, text, "    policies: smooth_select/nav_smooth\n    select:",
-             "    policies: thesis:claim3/action_freq_5hz\n    select:",
+    thesis = "policies: thesis:claim3/action_freq_5hz"
+    _refused(conf, text, old, old.replace("policies: smooth_select/nav_smooth", thesis),
              where + r": policies 'thesis:claim3/action_freq_5hz' are trained by study 'thesis'")
 
 

@@ -53,7 +53,7 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         smooth_select, bench_smooth_select_via05_bounded, bench_smooth_select_held_out_via05_bounded,
         restaurant_social_select, bench_restaurant_social_select, bench_restaurant_social_select_held_out,
         bench_restaurant_social_select_sf, bench_restaurant_social_select_held_out_sf,
-        bench_smooth_select_via05_mapped]
+        bench_smooth_select_via05_mapped, smooth_slow, bench_smooth_slow_select_via05_mapped]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -406,6 +406,19 @@ claims:
       <(cut -d, -f1-10 results/navigator/smooth_select/nav_smooth/seed0/train.csv)`, each seed), and the
       held-out rows at the milestones both have are the same; evaluations in between change nothing
       (the held-out env and the deterministic policy draw no training random numbers)."
+  # The tight passages the deployed smooth policies still fail at, which the classic controllers
+  # thread at a crawl: the same training with the command slowed near obstacles, milestones kept
+  # for the deployed-score choice.
+  smooth_slow:
+    title: the smooth lever with the wheel command slowed near obstacles
+    thesis: ours (at 5 Hz a step at top speed is as long as the planner's margin; slower near obstacles, finer control there)
+    world: two_rooms, 5 Hz
+    budget: 80000
+    seeds: [0, 1, 2]
+    milestones: 8
+    arms: [smooth_select/nav_smooth, nav_smooth_slow]
+    contrasts:
+      - {better: nav_smooth_slow, worse: smooth_select/nav_smooth, label: slowed near obstacles - not}
   # The restaurant lever closest to dwa_astar with plain sac_astar (restaurant_social), trained
   # again with every milestone's networks kept, for the benches below to choose by deployed score.
   restaurant_social_select:
@@ -1238,6 +1251,15 @@ claims:
       - *plain_vs_dwa
       - {better: sac_astar, worse: bench_smooth_select_via05_bounded/sac_astar,
          label: grid miss probability 0.45 - 0.4 (each chosen on its own navigator), metrics: [success_rate, collision_rate, spl]}
+  bench_smooth_slow_select_via05_mapped:
+    template: two_rooms_bench_via05_mapped
+    title: the smooth policies slowed near obstacles, chosen by their deployed score, on the bounded navigator whose grid grazing rays do not erase
+    policies: smooth_slow/nav_smooth_slow
+    select: {controller: sac_astar, scenario: long_range, episodes: 50, seed: 3000000}
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_smooth_select_via05_mapped/sac_astar,
+         label: slowed near obstacles - not (each chosen by deployed score), metrics: [success_rate, collision_rate, spl]}
   bench_smooth_select_held_out_via05_bounded:
     template: two_rooms_bench_via05_bounded
     title: the smooth policies trained again, each seed's best held-out checkpoint (best.pt, 8 milestones)

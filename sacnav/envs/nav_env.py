@@ -34,6 +34,7 @@ from sacnav.sim.layouts import Layout, WorldGenerator
 from sacnav.sim.lidar import Lidar
 from sacnav.sim.pedestrians import Crowd, make_crowd
 from sacnav.sim.physics import PhysicsWorld
+from sacnav.sim.speed_limit import SpeedLimit
 
 if TYPE_CHECKING:
     from sacnav.envs.render import Renderer
@@ -88,6 +89,7 @@ class SkidSteerNavEnv(gym.Env):
         self.observation_space = self.observations.space()
 
         self.lidar = Lidar(cfg.lidar)
+        self.speed_limit = SpeedLimit(cfg.action, cfg.robot, self.lidar.ray_angles())
         self.reward_fn = Reward(cfg.reward, cfg.lidar.n_bins, per_step_contact=not cfg.task.terminate_on_collision)
         self._ped_every = round(cfg.physics_hz / cfg.pedestrians.update_hz)
         self.layout: Layout | None = None
@@ -147,7 +149,8 @@ class SkidSteerNavEnv(gym.Env):
         # Clipped to the wheel limit, not to the box: with action.headroom > 1 an action beyond
         # the limit drives (and costs in the reward) as the limit does.
         action = np.minimum(np.maximum(action, -limit), limit)
-        self.wheels = action_to_wheels(action, cfg.action.mode, limit)
+        # action.slow_clearance: slowed by the scan the policy acted on (the observation's).
+        self.wheels = self.speed_limit(action_to_wheels(action, cfg.action.mode, limit), self.ranges)
         v, omega = body_velocity(self.wheels[0], self.wheels[1], cfg.robot)
         v, omega = float(v), float(omega)
 

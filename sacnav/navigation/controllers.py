@@ -42,6 +42,7 @@ from sacnav.navigation.state import NavState, ScanGeometry
 from sacnav.planning import DWAConfig, DWAController, PurePursuit, PurePursuitConfig, scan_to_points
 from sacnav.policy import Policy, can_sample, sample_action
 from sacnav.sim.kinematics import action_to_wheels, command_to_wheels
+from sacnav.sim.speed_limit import SpeedLimit
 
 CONTROLLERS = ("sac", "sac_astar", "sac_astar_shield", "dwa_astar", "dwa_astar_shield", "pure_pursuit_astar")
 SAC_CONTROLLERS = ("sac", "sac_astar", "sac_astar_shield")
@@ -135,6 +136,8 @@ class SACController(Controller):
         self.action_mode, self.limit = cfg.action.mode, limit
         self.robot = cfg.robot
         self.scan = ScanGeometry.of(cfg.lidar)
+        # The policy's own actuation (action.slow_clearance), as in its training env.
+        self.speed_limit = SpeedLimit(cfg.action, cfg.robot, self.scan.angles)
 
     def _frame(self, state: NavState, target: np.ndarray) -> np.ndarray:
         return self.observations.frame(state.pose, target, state.wheels, state.ranges, time=float(state.time))
@@ -177,13 +180,13 @@ class SACController(Controller):
             if monitor.step(self.navigator.remaining_length(state.pose), self.navigator.paths_found):
                 if dwa is None:  # the policy's own exploration, as in training: still its command
                     action = sample_action(self.policy, self.observations.observation(), self._rng)
-                    wheels = action_to_wheels(action, self.action_mode, self.limit)
+                    wheels = self.speed_limit(action_to_wheels(action, self.action_mode, self.limit), state.ranges)
                     return wheels if self.shield is None else self.shield.filter(state, wheels)
                 wheels = _dwa_wheels(dwa, self.navigator, state, self.robot, self.scan)
                 return wheels if self.shield is None else self.shield.filter(state, wheels, count=False)
         chooser = self.policy if self.selection is None else self.selection
         action = chooser(self.observations.observation())
-        wheels = action_to_wheels(action, self.action_mode, self.limit)
+        wheels = self.speed_limit(action_to_wheels(action, self.action_mode, self.limit), state.ranges)
         # The observation's encoder stand-in is the command actually sent (state.wheels), so the
         # policy sees what the shield did, as it would on the robot.
         return wheels if self.shield is None else self.shield.filter(state, wheels)

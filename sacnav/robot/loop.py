@@ -52,6 +52,7 @@ from sacnav.robot.motors import MotorDriver
 from sacnav.robot.pose import PoseEstimator
 from sacnav.robot.steplog import StepLog
 from sacnav.sim.kinematics import action_to_wheels
+from sacnav.sim.speed_limit import SpeedLimit
 
 # sacnav.errors: 0 done, 1 a failure while running (the loop stopped itself), 130 Ctrl-C.
 EXIT_CODES = {"goal_reached": 0, "max_steps": 0, "end_of_recording": 0, "interrupted": 130, "safety_abort": 1}
@@ -123,6 +124,8 @@ class ControlLoop:
         self.shield = None
         if shield is not None:
             self.shield = SafetyShield(shield, env.robot, ScanGeometry.of(env.lidar))
+        # The policy's own actuation (action.slow_clearance), on the ranges it acted on.
+        self.speed_limit = SpeedLimit(env.action, env.robot, ScanGeometry.of(env.lidar).angles)
         self.wheels = np.zeros(2)  # the last wheel command (rad/s): the observation's e1..e4
         self.steps = self.driven = self.stopped = self.overruns = 0
         self._started = False
@@ -169,7 +172,7 @@ class ControlLoop:
         if action.shape != (2,) or not np.all(np.isfinite(action)):
             raise RuntimeError(f"policy returned {action.tolist()} for a finite observation")
         limit = self.env.robot.max_wheel_speed
-        wheels = action_to_wheels(action, self.env.action.mode, limit)
+        wheels = self.speed_limit(action_to_wheels(action, self.env.action.mode, limit), ranges)
         if self.shield is not None:
             before = self.shield.interventions
             # The scan's own time, not the step's: people's speeds come from the time between scans,

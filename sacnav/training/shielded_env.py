@@ -17,6 +17,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from sacnav.config import ConfigError
 from sacnav.envs.nav_env import SkidSteerNavEnv
 from sacnav.navigation.shield import SafetyShield, ShieldConfig
 from sacnav.navigation.state import NavState, ScanGeometry
@@ -36,6 +37,10 @@ class ShieldedEnv(gym.Wrapper):
         if not isinstance(world, SkidSteerNavEnv):
             raise TypeError(f"the training shield needs a sacnav world (SkidSteerNavEnv), got {world!r}")
         cfg = world.config
+        if cfg.action.slow_clearance:
+            # The world would slow the filtered command again; the two are not built to stack.
+            raise ConfigError(f"shield.enabled=true with action.slow_clearance={cfg.action.slow_clearance!r}: train "
+                              "behind one of the two, not both")
         self.world: SkidSteerNavEnv = world
         self.shield = SafetyShield(config, cfg.robot, ScanGeometry.of(cfg.lidar))
         self._pose = np.zeros(3)
