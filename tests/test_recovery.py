@@ -5,6 +5,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 from sacnav.config import ConfigError, RobotConfig
 from sacnav.navigation.controllers import make_controller
@@ -145,9 +146,11 @@ def test_the_recovery_drives_dwa_when_the_policy_stalls():
     assert without.fallback_steps == 0
 
 
-@pytest.mark.parametrize("preset,claim", [("hybrid", "bench_thesis_hybrid_via05"),
-                                          ("hybrid_static", "bench_thesis_shield_recovery_via05")])
-def test_the_deployment_presets_compose_into_the_benchmarked_options(preset, claim):
+@pytest.mark.parametrize("preset,claim,controller", [
+    ("hybrid", "bench_thesis_hybrid_via05", "sac_astar_shield"),
+    ("hybrid_static", "bench_thesis_shield_recovery_via05", "sac_astar_shield"),
+    ("plain_two_rooms", "bench_smooth_select_via05_mapped", "sac_astar")])
+def test_the_deployment_presets_compose_into_the_benchmarked_options(preset, claim, controller):
     """+deploy=<preset> sets exactly what its benchmark claim passes as overrides, and leaves the
     rest of the filter and the recovery at their defaults."""
     from hydra import compose, initialize_config_dir
@@ -163,24 +166,26 @@ def test_the_deployment_presets_compose_into_the_benchmarked_options(preset, cla
         cfg = compose(config_name="evaluate", overrides=[f"+deploy={preset}", "checkpoint=x.npz"])
     config, env_raw = config_from_hydra(cfg)
     config.validate()
-    assert config.controller == ["sac_astar_shield"] and env_raw["world"] == "two_rooms"
+    assert config.controller == [controller] and env_raw["world"] == "two_rooms"
     spec = load_study("navigator", ROOT / "conf").claims[claim]
     expected = {"navigator.via_spacing": 0.5, "navigator.reach_radius": 0.25}
     for override in [*spec.overrides, *spec.controller_overrides]:
         key, value = override.split("=")
         if key not in ("env", "episodes"):
-            expected[key] = True if value == "true" else float(value)
+            parsed = yaml.safe_load(value)  # numbers, true, and lists such as navigator.bounds
+            expected[key] = tuple(float(v) for v in parsed) if isinstance(parsed, list) else parsed
     default = EvaluateConfig()
     for section in ("navigator", "shield", "recovery"):
         for name, value in vars(getattr(config, section)).items():
             want = expected.get(f"{section}.{name}", getattr(getattr(default, section), name))
-            assert value == want, f"{section}.{name}"
+            assert (tuple(value) if isinstance(value, list) else value) == want, f"{section}.{name}"
     # The benchmark scripts read the preset without Hydra (deploy_preset): the same options.
     read = deploy_preset(preset)
-    assert read.controller == "sac_astar_shield"
+    assert read.controller == controller
     for section in ("navigator", "dwa", "shield", "recovery"):
         assert getattr(read, section) == getattr(config, section), section
-    with pytest.raises(ConfigError, match=r"unknown deploy preset 'hybird'; valid choices: hybrid, hybrid_static"):
+    with pytest.raises(ConfigError, match=r"unknown deploy preset 'hybird'; valid choices: hybrid, hybrid_static, "
+                                          r"plain_two_rooms"):
         deploy_preset("hybird")
     # Overrides over the preset, as a script's --set passes them; bad ones name the key.
     berth = deploy_preset(preset, ["shield.moving_margin=0.45", "recovery.patience=4"])
