@@ -53,7 +53,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         smooth_select, bench_smooth_select_via05_bounded, bench_smooth_select_held_out_via05_bounded,
         restaurant_social_select, bench_restaurant_social_select, bench_restaurant_social_select_held_out,
         bench_restaurant_social_select_sf, bench_restaurant_social_select_held_out_sf,
-        bench_smooth_select_via05_mapped, smooth_slow, bench_smooth_slow_select_via05_mapped]
+        bench_smooth_select_via05_mapped, smooth_slow, bench_smooth_slow_select_via05_mapped,
+        bench_obs_scaled_via05_mapped, bench_curriculum_via05_mapped]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -1260,6 +1261,24 @@ claims:
       - *plain_vs_dwa
       - {better: sac_astar, worse: bench_smooth_select_via05_mapped/sac_astar,
          label: slowed near obstacles - not (each chosen by deployed score), metrics: [success_rate, collision_rate, spl]}
+  # The grid option on the other levers' policies (their held-out choice, as on the bounded
+  # navigator): does it help policies it was not chosen with?
+  bench_obs_scaled_via05_mapped:
+    template: two_rooms_bench_via05_mapped
+    title: the obs_scaled policy on the bounded navigator whose grid grazing rays do not erase
+    policies: obs_scaled/nav_obs_scaled
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_obs_scaled_via05_bounded/sac_astar, label: grid miss probability 0.45 - 0.4,
+         metrics: [success_rate, collision_rate, spl]}
+  bench_curriculum_via05_mapped:
+    template: two_rooms_bench_via05_mapped
+    title: the curriculum policy on the bounded navigator whose grid grazing rays do not erase
+    policies: curriculum/nav_curriculum
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_curriculum_via05_bounded/sac_astar, label: grid miss probability 0.45 - 0.4,
+         metrics: [success_rate, collision_rate, spl]}
   bench_smooth_select_held_out_via05_bounded:
     template: two_rooms_bench_via05_bounded
     title: the smooth policies trained again, each seed's best held-out checkpoint (best.pt, 8 milestones)
