@@ -54,7 +54,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         restaurant_social_select, bench_restaurant_social_select, bench_restaurant_social_select_held_out,
         bench_restaurant_social_select_sf, bench_restaurant_social_select_held_out_sf,
         bench_smooth_select_via05_mapped, smooth_slow, bench_smooth_slow_select_via05_mapped,
-        bench_obs_scaled_via05_mapped, bench_curriculum_via05_mapped]
+        bench_obs_scaled_via05_mapped, bench_curriculum_via05_mapped, bench_thesis_via05_mapped,
+        bench_smooth_select_held_out_via05_mapped]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -1252,6 +1253,8 @@ claims:
       - *plain_vs_dwa
       - {better: sac_astar, worse: bench_smooth_select_via05_bounded/sac_astar,
          label: grid miss probability 0.45 - 0.4 (each chosen on its own navigator), metrics: [success_rate, collision_rate, spl]}
+      - {better: sac_astar, worse: bench_smooth_select_held_out_via05_mapped/sac_astar,
+         label: chosen by deployed score - by held-out score (same runs), metrics: [success_rate, collision_rate, spl]}
   bench_smooth_slow_select_via05_mapped:
     template: two_rooms_bench_via05_mapped
     title: the smooth policies slowed near obstacles, chosen by their deployed score, on the bounded navigator whose grid grazing rays do not erase
@@ -1278,6 +1281,23 @@ claims:
     contrasts:
       - *plain_vs_dwa
       - {better: sac_astar, worse: bench_curriculum_via05_bounded/sac_astar, label: grid miss probability 0.45 - 0.4,
+         metrics: [success_rate, collision_rate, spl]}
+  bench_thesis_via05_mapped:
+    template: two_rooms_bench_via05_mapped
+    seeds: [0, 1, 2, 3, 4]  # the thesis policies of all five seeds
+    title: the thesis's policy on the bounded navigator whose grid grazing rays do not erase
+    policies: thesis:claim3/action_freq_5hz
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_thesis_via05/sac_astar, label: this navigator - the thesis navigator (both at 0.5 m),
+         metrics: [success_rate, collision_rate, spl]}
+  bench_smooth_select_held_out_via05_mapped:
+    template: two_rooms_bench_via05_mapped
+    title: the smooth policies trained again, each seed's best held-out checkpoint (best.pt, 8 milestones), on the bounded navigator whose grid grazing rays do not erase
+    policies: smooth_select/nav_smooth
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_smooth_select_held_out_via05_bounded/sac_astar, label: grid miss probability 0.45 - 0.4,
          metrics: [success_rate, collision_rate, spl]}
   bench_smooth_select_held_out_via05_bounded:
     template: two_rooms_bench_via05_bounded
