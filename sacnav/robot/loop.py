@@ -9,9 +9,9 @@ Each step (every ``1 / control_hz`` s, 0.2 s for the thesis's 5 Hz policies):
    :class:`~sacnav.envs.observation.ObservationBuilder` (18 min-pooled bins, relative goal, the
    previous wheel command, 4 frames newest first);
 4. run the exported policy and map its action to (left, right) wheel speeds with the simulator's
-   :func:`~sacnav.sim.kinematics.action_to_wheels`, slowed near obstacles by the same ranges
-   where the policy was trained so (``action.slow_clearance``, :mod:`sacnav.sim.speed_limit`);
-   with ``filter_commands=true``, pass them
+   :func:`~sacnav.sim.kinematics.action_to_wheels` and, for a policy trained with
+   ``action.slow_clearance``, slow them near obstacles from the same ranges
+   (:mod:`sacnav.sim.speed_limit`); with ``filter_commands=true``, pass them
    through the simulator's safety filter (:class:`~sacnav.navigation.shield.SafetyShield`, as
    ``sac_astar_shield``), which replaces a command that would hit the scan within its horizon;
 5. convert the wheel speeds to PWM with the calibration and send them to the Nanos;
