@@ -399,7 +399,7 @@ claims:
     thesis: ours (the same training as smooth, 10,000-step milestones; the selection is the lever)
     world: two_rooms, 5 Hz
     budget: 80000
-    seeds: [0, 1, 2]
+    seeds: [0, 1, 2, 3, 4]
     milestones: 8
     arms: [nav_smooth]
     contrasts: []  # the same runs as smooth's (no lever), compared by their benches
@@ -1245,6 +1245,7 @@ claims:
   bench_smooth_select_via05_mapped:
     template: two_rooms_bench_via05_mapped
     title: the smooth policies chosen by their deployed score, on the bounded navigator whose grid grazing rays do not erase
+    seeds: [0, 1, 2, 3, 4]
     policies: smooth_select/nav_smooth
     select: {controller: sac_astar, scenario: long_range, episodes: 50, seed: 3000000}
     references: [dwa_astar, pure_pursuit_astar]
