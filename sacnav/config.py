@@ -394,6 +394,12 @@ def check_positive(key: str, value: float) -> None:
         raise ConfigError(f"{key} must be a positive number, got {value!r}")
 
 
+def check_probability(key: str, value: float, lo: float = 0.0, hi: float = 1.0) -> None:
+    """:class:`ConfigError` naming ``key`` unless ``value`` is a number strictly between ``lo`` and ``hi``."""
+    if not (isinstance(value, (int, float)) and lo < value < hi):
+        raise ConfigError(f"{key} must be a probability in ({lo:g}, {hi:g}), got {value!r}")
+
+
 def check_non_negative(key: str, value: float) -> None:
     """:class:`ConfigError` naming ``key`` unless ``value`` is a finite number >= 0."""
     if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):

@@ -46,7 +46,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from sacnav.config import ConfigError, RobotConfig
+from sacnav.config import ConfigError, RobotConfig, check_probability
 from sacnav.errors import reset_first
 from sacnav.navigation.state import ScanGeometry
 from sacnav.planning import Costmap, CostmapConfig, GridConfig, OccupancyGrid, PlannerConfig, plan_path, via_points
@@ -103,10 +103,9 @@ class NavigatorConfig:
                     or not (b[0] < b[2] and b[1] < b[3])):
                 raise ConfigError("navigator.bounds must be [x_min, y_min, x_max, y_max] (m, world frame) with "
                                   f"x_min < x_max and y_min < y_max, got {b!r}")
-        for name, lo, hi in (("hit_probability", 0.5, 1.0), ("miss_probability", 0.0, 0.5)):
-            value = getattr(self, name)
-            if not (isinstance(value, (int, float)) and lo < value < hi):
-                raise ConfigError(f"navigator.{name} must be a probability in ({lo:g}, {hi:g}), got {value!r}")
+        # The grid's own bounds (GridConfig.validate), named as navigator keys.
+        check_probability("navigator.hit_probability", self.hit_probability, 0.5, 1.0)
+        check_probability("navigator.miss_probability", self.miss_probability, 0.0, 0.5)
         if self.check_every < 1:
             raise ConfigError(f"navigator.check_every must be >= 1, got {self.check_every!r}")
         if self.retry_min_steps < 1:

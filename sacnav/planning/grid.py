@@ -41,7 +41,7 @@ from typing import Protocol, runtime_checkable
 import numba
 import numpy as np
 
-from sacnav.config import ConfigError, check_positive
+from sacnav.config import ConfigError, check_positive, check_probability
 from sacnav.sim.geometry import Shapes, rasterize
 
 
@@ -80,12 +80,12 @@ class GridConfig:
             raise ConfigError(f"grid.size must be two extents (m) of at least one cell, got {self.size!r}")
         if len(self.origin) != 2 or not all(math.isfinite(o) for o in self.origin):
             raise ConfigError(f"grid.origin must be two finite coordinates (m), got {self.origin!r}")
-        _probability("grid.p_min", self.p_min, 0.0, 0.5)
-        _probability("grid.p_max", self.p_max, 0.5, 1.0)
-        _probability("grid.p_hit", self.p_hit, 0.5, 1.0)
-        _probability("grid.p_miss", self.p_miss, 0.0, 0.5)
-        _probability("grid.free_threshold", self.free_threshold, 0.0, 1.0)
-        _probability("grid.occupied_threshold", self.occupied_threshold, self.free_threshold, 1.0)
+        check_probability("grid.p_min", self.p_min, 0.0, 0.5)
+        check_probability("grid.p_max", self.p_max, 0.5, 1.0)
+        check_probability("grid.p_hit", self.p_hit, 0.5, 1.0)
+        check_probability("grid.p_miss", self.p_miss, 0.0, 0.5)
+        check_probability("grid.free_threshold", self.free_threshold, 0.0, 1.0)
+        check_probability("grid.occupied_threshold", self.occupied_threshold, self.free_threshold, 1.0)
         return self
 
     @property
@@ -95,10 +95,6 @@ class GridConfig:
         ny = math.ceil(self.size[1] / self.resolution - 1e-9)
         return ny, nx
 
-
-def _probability(key: str, value: float, lo: float, hi: float) -> None:
-    if not (isinstance(value, (int, float)) and lo < value < hi):
-        raise ConfigError(f"{key} must be a probability in ({lo:g}, {hi:g}), got {value!r}")
 
 
 @runtime_checkable

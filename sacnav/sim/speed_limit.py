@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sacnav.config import ActionConfig, ConfigError, RobotConfig
+from sacnav.config import ActionConfig, RobotConfig
 
 
 def chassis_extent(angles: np.ndarray, robot: RobotConfig) -> np.ndarray:
@@ -32,12 +32,10 @@ def chassis_extent(angles: np.ndarray, robot: RobotConfig) -> np.ndarray:
 
 
 class SpeedLimit:
-    """``action.slow_clearance`` for one scan geometry (``angles``, rad, robot frame)."""
+    """``action.slow_clearance`` for one scan geometry (``angles``, rad, robot frame); the values
+    are checked by :meth:`~sacnav.config.EnvConfig.validate`."""
 
     def __init__(self, config: ActionConfig, robot: RobotConfig, angles: np.ndarray):
-        if not config.slow_clearance >= 0 or not 0 < config.slow_min_scale <= 1:
-            raise ConfigError(f"action.slow_clearance must be >= 0 and action.slow_min_scale in (0, 1], got "
-                              f"{config.slow_clearance!r} and {config.slow_min_scale!r}")
         self.clearance_slow = float(config.slow_clearance)
         self.min_scale = float(config.slow_min_scale)
         self.extent = chassis_extent(np.asarray(angles, np.float64), robot)
