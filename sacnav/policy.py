@@ -149,7 +149,8 @@ def load_policy(path: str | Path) -> Policy:
 
 
 def load_torch_policy(path: str | Path) -> TorchPolicy:
-    """The actor of a sacnav training checkpoint; :class:`CheckpointError` if the file is missing,
+    """The deployed actor of a sacnav training checkpoint (the weight average of a run trained with
+    ``agent.actor_average``, else the actor); :class:`CheckpointError` if the file is missing,
     corrupt, or holds no actor."""
     path = Path(path)
     state = load_checkpoint(path)
@@ -161,7 +162,9 @@ def load_torch_policy(path: str | Path) -> TorchPolicy:
     except (KeyError, TypeError) as err:
         raise CheckpointError(f"checkpoint {path} holds no actor and config (missing {err})") from err
     actor = SquashedGaussianActor(obs_dim, act_dim, hidden)
-    actor_state = {k[len("actor."):]: v for k, v in model.items() if k.startswith("actor.")}
+    # A run with agent.actor_average deploys the weight average, not the online actor.
+    prefix = "actor_average." if any(k.startswith("actor_average.") for k in model) else "actor."
+    actor_state = {k[len(prefix):]: v for k, v in model.items() if k.startswith(prefix)}
     try:
         actor.load_state_dict(actor_state)
     except RuntimeError as err:

@@ -110,6 +110,48 @@ def test_polyak_update():
         torch.testing.assert_close(t, 0.75 * b + 0.25 * o)
 
 
+def _filled_buffer(n=50):
+    buf = ReplayBuffer(n, 3, 2, seed=0)
+    for _ in range(n):
+        buf.add(np.random.randn(3), np.random.uniform(-1, 1, 2), 1.0, np.random.randn(3), False, False)
+    return buf
+
+
+def test_actor_average_follows_the_actor_at_its_rate_and_is_what_deterministic_acting_uses():
+    agent = small_agent(actor_average=0.25)
+    average_before = [p.clone() for p in agent.actor_average.parameters()]
+    torch.testing.assert_close(average_before, [p.detach() for p in agent.actor.parameters()])
+    agent.update(_filled_buffer().sample(4))
+    online = [p.detach() for p in agent.actor.parameters()]
+    assert any(not torch.equal(a, o) for a, o in zip(average_before, online, strict=True))
+    for avg, before, o in zip(agent.actor_average.parameters(), average_before, online, strict=True):
+        torch.testing.assert_close(avg, 0.75 * before + 0.25 * o)
+    assert not any(p.requires_grad for p in agent.actor_average.parameters())
+    obs = np.array([0.3, -0.2, 1.0], np.float32)
+    o = torch.as_tensor(obs).unsqueeze(0)
+    a, env_a = agent.act(obs, deterministic=True)
+    np.testing.assert_allclose(a, agent.actor_average.deterministic(o).squeeze(0).numpy(), rtol=1e-6)
+    assert not np.array_equal(a, agent.actor.deterministic(o).detach().squeeze(0).numpy())
+    np.testing.assert_allclose(env_a, 5.0 * a)
+
+
+def test_actor_average_changes_no_learning_step():
+    """The online networks of an agent with the average are the same, bit for bit, as without."""
+    plain, averaged = small_agent(), small_agent(actor_average=0.01)
+    buf = _filled_buffer()
+    for _ in range(5):
+        torch.manual_seed(7)
+        batch = buf.sample(4)
+        torch.manual_seed(8)
+        plain.update(batch)
+        torch.manual_seed(8)
+        averaged.update(batch)
+    for key, value in plain.state_dict().items():
+        assert torch.equal(value, averaged.state_dict()[key]), key
+    assert set(averaged.state_dict()) - set(plain.state_dict()) == {
+        "actor_average." + k for k in plain.actor.state_dict()}
+
+
 def test_temperature_loss_and_gradient():
     agent = small_agent(init_alpha=0.5)
     assert agent.target_entropy == -2.0
@@ -164,6 +206,8 @@ def test_replay_buffer_ring_and_flags():
     ({"gamma": 1.5}, "agent.gamma"),
     ({"actor_lr": 0.0}, "agent.actor_lr"),
     ({"buffer_size": -1}, "agent.buffer_size"),
+    ({"actor_average": -0.1}, r"agent.actor_average must be in \[0, 1\]"),
+    ({"actor_average": 1.5}, "agent.actor_average"),
 ])
 def test_bad_agent_config(bad, match):
     with pytest.raises(ConfigError, match=match):

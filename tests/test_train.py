@@ -192,6 +192,38 @@ def test_init_from_loads_weights_and_checks_shapes(tmp_path):
         Workspace(wrong, tmp_path / "dst2")
 
 
+def test_actor_average_trains_the_same_and_deploys_the_average(tmp_path):
+    """agent.actor_average changes what is deployed (evaluations, checkpoints' policy), not training."""
+    from sacnav.policy import load_policy
+
+    common = ["total_steps=600", "eval.every=300", "deterministic=true", "seed=3"]
+    assert run_train(tmp_path / "plain", *common).returncode == 0
+    out = run_train(tmp_path / "avg", *common, "agent.actor_average=0.01")
+    assert out.returncode == 0, out.stderr
+
+    def rows(run, name, drop):
+        return [{k: v for k, v in r.items() if k not in drop} for r in csv.DictReader((run / name).open())]
+    assert rows(tmp_path / "plain", "train.csv", {"wall_time"}) == rows(tmp_path / "avg", "train.csv", {"wall_time"})
+    plain, avg = (load_checkpoint(tmp_path / r / "checkpoints" / "last.pt")["agent"]["model"] for r in ("plain", "avg"))
+    for key, value in plain.items():
+        assert torch.equal(value, avg[key]), key
+    # The evaluations are the average's: other returns than the online actor's.
+    assert rows(tmp_path / "plain", "eval.csv", set()) != rows(tmp_path / "avg", "eval.csv", set())
+    policy = load_policy(tmp_path / "avg" / "checkpoints" / "last.pt")
+    for name, value in policy.actor.state_dict().items():
+        assert torch.equal(value, avg["actor_average." + name]), name
+    assert not torch.equal(avg["actor_average.head.weight"], avg["actor.head.weight"])
+    # A run that starts from it restarts the average from the actor that goes on learning.
+    config = run_config_from_hydra(compose_run([*TINY, "total_steps=10", "agent.actor_average=0.01",
+                                                f"init_from={tmp_path / 'avg' / 'checkpoints' / 'last.pt'}"]))
+    ws = Workspace(config, tmp_path / "dst")
+    for name, value in ws.agent.actor_average.state_dict().items():
+        assert torch.equal(value, avg["actor." + name]), name
+    plain_dst = Workspace(run_config_from_hydra(compose_run(
+        [*TINY, "total_steps=10", f"init_from={tmp_path / 'avg' / 'checkpoints' / 'last.pt'}"])), tmp_path / "dst2")
+    assert plain_dst.agent.actor_average is None
+
+
 def test_learns_pendulum_with_the_real_agent_config(tmp_path):
     """The thesis agent (512-256-128, lr 1e-4, batch 128, gamma 0.995) on Pendulum-v1: a random
     policy scores about -1200 to -1500; after 5,000 steps SAC should be well above -800."""

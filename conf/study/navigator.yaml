@@ -55,7 +55,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         bench_restaurant_social_select_sf, bench_restaurant_social_select_held_out_sf,
         bench_smooth_select_via05_mapped, smooth_slow, bench_smooth_slow_select_via05_mapped,
         bench_obs_scaled_via05_mapped, bench_curriculum_via05_mapped, bench_thesis_via05_mapped,
-        bench_smooth_select_held_out_via05_mapped]
+        bench_smooth_select_held_out_via05_mapped, smooth_average, bench_smooth_average_select_via05_mapped,
+        bench_smooth_average_held_out_via05_mapped]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -423,6 +424,23 @@ claims:
       - {better: nav_smooth_slow, worse: smooth_select/nav_smooth, label: slowed near obstacles - not}
   # The restaurant lever closest to dwa_astar with plain sac_astar (restaurant_social), trained
   # again with every milestone's networks kept, for the benches below to choose by deployed score.
+  # The deployed score of the smooth policies swings between neighbouring milestones (seed 0:
+  # 0.96 at 60k, 0.68 at 70k; seed 3: 0.12 at 60k, 0.92 at 70k) and one run in five never gets
+  # far (seed 4). The same training, deploying a running average of the actor's weights.
+  smooth_average:
+    title: the smooth lever deploying a running average of its actor's weights
+    thesis: ours (the same runs as smooth_select, random number for random number; averaged weights steady the deployed policy)
+    world: two_rooms, 5 Hz
+    budget: 80000
+    seeds: [0, 1, 2, 3, 4]
+    milestones: 8
+    arms: [smooth_select/nav_smooth, nav_smooth_average]
+    contrasts:
+      - {better: nav_smooth_average, worse: smooth_select/nav_smooth, label: averaged actor - online actor}
+    note: "The online actor of these runs is smooth_select's: train.csv matches smooth_select's in
+      every column but the wall time (`diff <(cut -d, -f1-10 results/navigator/smooth_select/nav_smooth/seed0/train.csv)
+      <(cut -d, -f1-10 results/navigator/smooth_average/nav_smooth_average/seed0/train.csv)`), so
+      each contrast is paired on the same training data; only the deployed weights differ."
   restaurant_social_select:
     title: the restaurant among social-force people trained again with the networks of 8 milestones kept
     thesis: ours (restaurant_social's configuration, 7,000-step milestones; the selection is the lever)
@@ -1265,6 +1283,25 @@ claims:
       - *plain_vs_dwa
       - {better: sac_astar, worse: bench_smooth_select_via05_mapped/sac_astar,
          label: slowed near obstacles - not (each chosen by deployed score), metrics: [success_rate, collision_rate, spl]}
+  bench_smooth_average_select_via05_mapped:
+    template: two_rooms_bench_via05_mapped
+    title: the smooth policies deploying their actor's weight average, chosen by their deployed score, on the bounded navigator whose grid grazing rays do not erase
+    seeds: [0, 1, 2, 3, 4]
+    policies: smooth_average/nav_smooth_average
+    select: {controller: sac_astar, scenario: long_range, episodes: 50, seed: 3000000}
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_smooth_select_via05_mapped/sac_astar,
+         label: averaged actor - online actor (each chosen by deployed score), metrics: [success_rate, collision_rate, spl]}
+  bench_smooth_average_held_out_via05_mapped:
+    template: two_rooms_bench_via05_mapped
+    title: the smooth policies deploying their actor's weight average, chosen by their held-out score, on the bounded navigator whose grid grazing rays do not erase
+    seeds: [0, 1, 2, 3, 4]
+    policies: smooth_average/nav_smooth_average
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_smooth_select_held_out_via05_mapped/sac_astar,
+         label: averaged actor - online actor (each chosen by held-out score), metrics: [success_rate, collision_rate, spl]}
   # The grid option on the other levers' policies (their held-out choice, as on the bounded
   # navigator): does it help policies it was not chosen with?
   bench_obs_scaled_via05_mapped:

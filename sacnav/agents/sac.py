@@ -13,6 +13,10 @@ One gradient step computes three losses from the same parameters:
 
 then applies all three gradients in one backward pass and one fused Adam step, and finally
 4. **Targets.** Polyak averaging ``theta' <- (1 - tau) theta' + tau theta``, tau = 0.005.
+5. **Deployed actor** (``actor_average`` > 0, off by default): the same averaging of the actor's
+   weights at that rate, kept beside the online actor. The online actor keeps acting and learning
+   (training is unchanged, random number for random number); the average is what the
+   deterministic policy, the held-out evaluations and every checkpoint's deployed weights use.
 
 Update order: this is the *simultaneous* update of the SAC authors' softlearning code, where the
 actor's loss sees the critics before this step's critic update. CleanRL and SB3 update the critics
@@ -63,6 +67,10 @@ class SACConfig:
     target_entropy: float | None = None  # None: -dim(A)
     autotune_alpha: bool = True
     n_critics: int = 2
+    # Polyak rate of the deployed actor's weight average (0: deploy the online actor). The online
+    # actor's deployed score swings from milestone to milestone (docs/training.md); 2e-4 averages
+    # over about 5,000 updates, half a 10,000-step milestone interval.
+    actor_average: float = 0.0
 
     def validate(self) -> SACConfig:
         from sacnav.config import ConfigError
@@ -74,6 +82,8 @@ class SACConfig:
             raise ConfigError(f"agent.gamma must be in (0, 1], got {self.gamma!r}")
         if self.tau > 1.0:
             raise ConfigError(f"agent.tau must be in (0, 1], got {self.tau!r}")
+        if not 0.0 <= self.actor_average <= 1.0:
+            raise ConfigError(f"agent.actor_average must be in [0, 1] (0: off), got {self.actor_average!r}")
         for key in ("batch_size", "buffer_size", "train_freq", "gradient_steps", "n_critics"):
             if not (isinstance(getattr(self, key), int) and getattr(self, key) >= 1):
                 raise ConfigError(f"agent.{key} must be a positive integer, got {getattr(self, key)!r}")
@@ -99,6 +109,10 @@ class SAC(nn.Module):
         self.actor = SquashedGaussianActor(obs_dim, act_dim, config.hidden)
         self.critic = EnsembleCritic(obs_dim, act_dim, config.hidden, config.n_critics)
         self.critic_target = copy.deepcopy(self.critic).requires_grad_(False)
+        # Outside the optimiser: moved only by :meth:`average_actor`.
+        self.actor_average = copy.deepcopy(self.actor).requires_grad_(False) if config.actor_average > 0 else None
+        self._averaged: tuple[list[torch.Tensor], list[torch.Tensor]] | None = None if self.actor_average is None \
+            else (list(self.actor_average.parameters()), list(self.actor.parameters()))
         self.log_alpha = nn.Parameter(torch.tensor(float(np.log(config.init_alpha))))
         self.target_entropy = float(-act_dim if config.target_entropy is None else config.target_entropy)
         low = torch.as_tensor(np.asarray(action_low, np.float32))
@@ -123,12 +137,18 @@ class SAC(nn.Module):
     def alpha(self) -> torch.Tensor:
         return self.log_alpha.detach().exp()
 
+    @property
+    def deployed_actor(self) -> SquashedGaussianActor:
+        """The weight average with ``actor_average`` > 0, else the online actor."""
+        return self.actor if self.actor_average is None else self.actor_average
+
     # ------------------------------------------------------------------ acting
     @torch.no_grad()
     def act(self, obs: np.ndarray, deterministic: bool = False) -> tuple[np.ndarray, np.ndarray]:
-        """(policy action in [-1, 1], the same rescaled to the env's bounds) for one observation."""
+        """(policy action in [-1, 1], the same rescaled to the env's bounds) for one observation:
+        a sample of the online actor, or (``deterministic``) the deployed actor's mean."""
         o = torch.as_tensor(np.asarray(obs, np.float32), device=self.device).unsqueeze(0)
-        a = self.actor.deterministic(o) if deterministic else self.actor(o)[0]
+        a = self.deployed_actor.deterministic(o) if deterministic else self.actor(o)[0]
         a = a.squeeze(0).cpu().numpy()
         return a, self.to_env(a)
 
@@ -163,6 +183,7 @@ class SAC(nn.Module):
         total.backward()
         self.optimizer.step()
         self.polyak_update()
+        self.average_actor()
         return {
             "critic_loss": critic_loss.detach(), "actor_loss": actor_loss.detach(),
             "alpha_loss": alpha_loss.detach(), "alpha": self.alpha, "entropy": -log_prob.detach().mean(),
@@ -175,6 +196,12 @@ class SAC(nn.Module):
         target: list[torch.Tensor] = list(self.critic_target.parameters())
         source: list[torch.Tensor] = list(self.critic.parameters())
         torch._foreach_lerp_(target, source, self.config.tau)
+
+    @torch.no_grad()
+    def average_actor(self) -> None:
+        """theta_avg <- (1 - r) theta_avg + r theta over the actor's parameters (r = actor_average)."""
+        if self._averaged is not None:
+            torch._foreach_lerp_(*self._averaged, self.config.actor_average)
 
     # ------------------------------------------------------------------ checkpoints
     def training_state(self) -> dict:

@@ -267,7 +267,8 @@ class Workspace:
 
     def _init_from(self, path: str) -> None:
         """Network weights (actor, critics, targets, temperature) from another run; fresh
-        optimisers and an empty buffer (the thesis's static-to-dynamic transfer)."""
+        optimisers and an empty buffer (the thesis's static-to-dynamic transfer). A deployed
+        weight average, the other run's or this one's, starts again from the other run's actor."""
         state = load_checkpoint(path)
         meta = {k: v for k, v in self._meta().items() if k != "buffer_size"}
         check_compatible(state, meta, path)
@@ -278,6 +279,10 @@ class Workspace:
         if theirs is not None and not torch.equal(theirs.cpu(), ours.cpu()):
             raise CheckpointError(f"checkpoint {path} does not fit this run: its action box is "
                                   f"+-{theirs.tolist()}, this run's +-{ours.tolist()} (action.headroom)")
+        # The deployed average (agent.actor_average) restarts from the actor that goes on learning.
+        model = {k: v for k, v in model.items() if not k.startswith("actor_average.")}
+        if self.agent.actor_average is not None:
+            model |= {"actor_average." + k[len("actor."):]: v for k, v in model.items() if k.startswith("actor.")}
         self.agent.load_state_dict(model)
 
     # ------------------------------------------------------------------ loop
