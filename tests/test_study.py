@@ -486,8 +486,10 @@ def test_a_claim_with_its_own_seeds_runs_and_judges_only_those(tmp_path, capsys)
     """The 500k-step curve runs seed 0 only: the dry run lists that run, the report waits for no other."""
     study = load_study("navigator")
     claim = study.claims["budget_500k"]
-    assert claim.seeds == [0] and study.claims["smooth"].seeds == [0, 1, 2] and study.seeds == [0, 1, 2, 3, 4]
-    assert study.claims["bench_thesis_via05"].seeds == study.seeds  # the thesis policies of every seed
+    assert claim.seeds == [0] and study.claims["smooth"].seeds == [0, 1, 2]
+    assert study.seeds == [0, 1, 2, 3, 4, 5, 6] and study.default_seeds == [0, 1, 2, 3, 4]
+    assert study.claims["bench_thesis_via05"].seeds == [0, 1, 2, 3, 4]  # a claim naming none: the default
+    assert study.claims["smooth_average"].seeds == [0, 1, 2, 3, 4, 5, 6]  # one naming more than the default
     assert study_main(["navigator", "--claims", "budget_500k", "--results", str(tmp_path), "--dry-run"]) == 0
     out = capsys.readouterr().out
     assert "budget_500k: 0 of 1 runs complete; to run: 1 x 500000 steps" in out
@@ -503,7 +505,11 @@ def test_a_claim_with_its_own_seeds_runs_and_judges_only_those(tmp_path, capsys)
     assert edited != text
     (conf / "study" / "navigator.yaml").write_text(edited)
     with pytest.raises(ConfigError, match=r"claims.budget_500k.seeds \[7\] are not among the study's seeds "
-                                          r"\[0, 1, 2, 3, 4\]"):
+                                          r"\[0, 1, 2, 3, 4, 5, 6\]"):
+        load_study("navigator", conf=conf)
+    bad_default = text.replace("default_seeds: [0, 1, 2, 3, 4]", "default_seeds: [0, 9]")
+    (conf / "study" / "navigator.yaml").write_text(bad_default)
+    with pytest.raises(ConfigError, match=r"default_seeds \[0, 9\] must be a non-empty subset of the study's seeds"):
         load_study("navigator", conf=conf)
 
 

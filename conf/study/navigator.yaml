@@ -10,7 +10,9 @@ report: docs/navigator.md   # written by every run of the study and by --report-
 title: "The learned navigator: each lever against the thesis policy"
 # Training levers run seeds 0-2 (each claim says so); the thesis's own policies exist for seeds
 # 0-4 (results/thesis), so their benchmark claims at the best deployment settings use all five.
-seeds: [0, 1, 2, 3, 4]
+# Seeds 5-6 exist for the claims that name them (the weight average against the online actor).
+seeds: [0, 1, 2, 3, 4, 5, 6]
+default_seeds: [0, 1, 2, 3, 4]
 eval:
   episodes: 100
   seed: 1000000
@@ -400,7 +402,7 @@ claims:
     thesis: ours (the same training as smooth, 10,000-step milestones; the selection is the lever)
     world: two_rooms, 5 Hz
     budget: 80000
-    seeds: [0, 1, 2, 3, 4]
+    seeds: [0, 1, 2, 3, 4, 5, 6]
     milestones: 8
     arms: [nav_smooth]
     contrasts: []  # the same runs as smooth's (no lever), compared by their benches
@@ -432,7 +434,7 @@ claims:
     thesis: ours (the same runs as smooth_select, random number for random number; averaged weights steady the deployed policy)
     world: two_rooms, 5 Hz
     budget: 80000
-    seeds: [0, 1, 2, 3, 4]
+    seeds: [0, 1, 2, 3, 4, 5, 6]
     milestones: 8
     arms: [smooth_select/nav_smooth, nav_smooth_average]
     contrasts:
@@ -1263,7 +1265,7 @@ claims:
   bench_smooth_select_via05_mapped:
     template: two_rooms_bench_via05_mapped
     title: the smooth policies chosen by their deployed score, on the bounded navigator whose grid grazing rays do not erase
-    seeds: [0, 1, 2, 3, 4]
+    seeds: [0, 1, 2, 3, 4, 5, 6]
     policies: smooth_select/nav_smooth
     select: {controller: sac_astar, scenario: long_range, episodes: 50, seed: 3000000}
     references: [dwa_astar, pure_pursuit_astar]
@@ -1286,7 +1288,7 @@ claims:
   bench_smooth_average_select_via05_mapped:
     template: two_rooms_bench_via05_mapped
     title: the smooth policies deploying their actor's weight average, chosen by their deployed score, on the bounded navigator whose grid grazing rays do not erase
-    seeds: [0, 1, 2, 3, 4]
+    seeds: [0, 1, 2, 3, 4, 5, 6]
     policies: smooth_average/nav_smooth_average
     select: {controller: sac_astar, scenario: long_range, episodes: 50, seed: 3000000}
     contrasts:
@@ -1296,7 +1298,7 @@ claims:
   bench_smooth_average_held_out_via05_mapped:
     template: two_rooms_bench_via05_mapped
     title: the smooth policies deploying their actor's weight average, chosen by their held-out score, on the bounded navigator whose grid grazing rays do not erase
-    seeds: [0, 1, 2, 3, 4]
+    seeds: [0, 1, 2, 3, 4, 5, 6]
     policies: smooth_average/nav_smooth_average
     contrasts:
       - *plain_vs_dwa
@@ -1332,7 +1334,7 @@ claims:
   bench_smooth_select_held_out_via05_mapped:
     template: two_rooms_bench_via05_mapped
     title: the smooth policies trained again, each seed's best held-out checkpoint (best.pt, 8 milestones), on the bounded navigator whose grid grazing rays do not erase
-    seeds: [0, 1, 2, 3, 4]
+    seeds: [0, 1, 2, 3, 4, 5, 6]
     policies: smooth_select/nav_smooth
     contrasts:
       - *plain_vs_dwa

@@ -129,6 +129,9 @@ class Study:
     claims: dict[str, Claim]
     report: str = ""  # the report's path from the repository root (conf's ``report``; docs/<name>.md)
     title: str = ""  # the report's heading (conf's ``title``)
+    # The seeds of a claim that names none (conf's ``default_seeds``; all of ``seeds`` without it):
+    # a study may allow more seeds than most of its claims run.
+    default_seeds: list[int] = field(default_factory=list)
 
     @property
     def kept_weights(self) -> set[str]:
@@ -216,14 +219,19 @@ def load_study(name: str, conf: Path = CONF) -> Study:
             claims[key] = Claim(key=key, contrasts=contrasts, arms=arms, starts_from=starts, **c)
         except TypeError as err:
             raise ConfigError(f"{path}: claims.{key}: {err}") from err
-    study = Study(raw["name"], [int(s) for s in raw["seeds"]], int(raw["eval"]["episodes"]), int(raw["eval"]["seed"]),
+    seeds = [int(s) for s in raw["seeds"]]
+    default_seeds = [int(s) for s in raw.get("default_seeds", seeds)]
+    if not default_seeds or any(s not in seeds for s in default_seeds):
+        raise ConfigError(f"{path}: default_seeds {default_seeds} must be a non-empty subset of the study's "
+                          f"seeds {seeds}")
+    study = Study(raw["name"], seeds, int(raw["eval"]["episodes"]), int(raw["eval"]["seed"]),
                   list(raw.get("order", claims)), claims, str(raw.get("report", f"docs/{raw['name']}.md")),
-                  str(raw.get("title", f"Reproduction: the study `{raw['name']}`")))
+                  str(raw.get("title", f"Reproduction: the study `{raw['name']}`")), default_seeds)
     for c in claims.values():
         bad = [x for x in c.seeds if x not in study.seeds]
         if bad:
             raise ConfigError(f"{path}: claims.{c.key}.seeds {bad} are not among the study's seeds {study.seeds}")
-        c.seeds = [int(x) for x in c.seeds] or list(study.seeds)
+        c.seeds = [int(x) for x in c.seeds] or list(study.default_seeds)
     _check(study, conf, path)
     return study
 

@@ -2,7 +2,7 @@ controller:
 - sac_astar
 episodes: 100
 seed: 2000000
-scenario: long_range
+scenario: same_room
 min_distance: 8.0
 checkpoint: /work/main/results/navigator/bench_smooth_average_select_via05_mapped/seed4/actor.npz
 out: /work/main/results/navigator/bench_smooth_average_select_via05_mapped/seed4

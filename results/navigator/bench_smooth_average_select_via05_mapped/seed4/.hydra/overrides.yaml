@@ -6,7 +6,7 @@
 - navigator.bounds=[0,0,12,6]
 - navigator.relaxed_margin=0.0
 - navigator.miss_probability=0.45
-- scenario=long_range
+- scenario=same_room
 - out=/work/main/results/navigator/bench_smooth_average_select_via05_mapped/seed4
 - figures=false
 - workers=2
