@@ -498,6 +498,11 @@ def test_a_claim_with_its_own_seeds_runs_and_judges_only_those(tmp_path, capsys)
               list(np.linspace(0.3, 0.8, claim.milestones)))
     result = collect(tmp_path, study)["budget_500k"]
     assert not result.pending and list(result.curves["budget_500k/action_freq_5hz"]) == [0]
+    # A curve with no contrast waits for nothing once its run is in; the claims still missing runs do.
+    text = write_report(tmp_path, study, tmp_path / "navigator.md").read_text()
+    pending = next(line for line in text.splitlines() if line.startswith("Pending, no verdict yet: "))
+    complete = next(line for line in text.splitlines() if line.startswith("Complete, no contrast of their own"))
+    assert "`budget_500k`" in complete and "`budget_500k`" not in pending and "`smooth_select`" in pending
 
     conf, text = _navigator_conf(tmp_path)
     arms = "\n    arms: [action_freq_5hz]"

@@ -446,7 +446,11 @@ def _summary(study: Study, collected: dict[str, ClaimResult]) -> list[str]:
         return "-" if row is None else f"{_fmt_diff(row.diff)} **{row.verdict}**"
 
     started = [k for k in study.order if any(row.verdict != "pending" for row in collected[k].rows)]
-    waiting = [k for k in study.order if k not in started]
+    # A claim with no contrast of its own (a curve, or runs that benches choose from) waits for
+    # nothing once its runs are in.
+    complete = [k for k in study.order if k not in started and not collected[k].claim.contrasts
+                and not collected[k].pending]
+    waiting = [k for k in study.order if k not in started and k not in complete]
     lines: list[str] = []
     train = [k for k in started if collected[k].claim.kind == "train"]
     if train:
@@ -475,6 +479,10 @@ def _summary(study: Study, collected: dict[str, ClaimResult]) -> list[str]:
         lines += [""] if lines else []
         lines += ["Pending, no verdict yet: " + ", ".join(f"`{k}`" for k in waiting)
                   + " (each claim's section below lists the runs or seeds missing)."]
+    if complete:
+        lines += [""] if lines else []
+        lines += ["Complete, no contrast of their own (compared where their policies are benchmarked, or a "
+                  "curve): " + ", ".join(f"`{k}`" for k in complete) + "."]
     return lines
 
 
