@@ -493,11 +493,11 @@ def test_a_claim_with_its_own_seeds_runs_and_judges_only_those(tmp_path, capsys)
     assert study_main(["navigator", "--claims", "budget_500k", "--results", str(tmp_path), "--dry-run"]) == 0
     out = capsys.readouterr().out
     assert "budget_500k: 0 of 1 runs complete; to run: 1 x 500000 steps" in out
-    assert "budget_500k/action_freq_5hz/seed0 (missing)" in out and "seed1" not in out
-    _fake_run(run_dir(tmp_path, study, "budget_500k/action_freq_5hz", 0), claim.budget, claim.milestones,
+    assert "budget_500k/nav_smooth/seed0 (missing)" in out and "seed1" not in out
+    _fake_run(run_dir(tmp_path, study, "budget_500k/nav_smooth", 0), claim.budget, claim.milestones,
               list(np.linspace(0.3, 0.8, claim.milestones)))
     result = collect(tmp_path, study)["budget_500k"]
-    assert not result.pending and list(result.curves["budget_500k/action_freq_5hz"]) == [0]
+    assert not result.pending and list(result.curves["budget_500k/nav_smooth"]) == [0]
     # A curve with no contrast waits for nothing once its run is in; the claims still missing runs do.
     text = write_report(tmp_path, study, tmp_path / "navigator.md").read_text()
     pending = next(line for line in text.splitlines() if line.startswith("Pending, no verdict yet: "))
@@ -505,7 +505,7 @@ def test_a_claim_with_its_own_seeds_runs_and_judges_only_those(tmp_path, capsys)
     assert "`budget_500k`" in complete and "`budget_500k`" not in pending and "`smooth_select`" in pending
 
     conf, text = _navigator_conf(tmp_path)
-    arms = "\n    arms: [action_freq_5hz]"
+    arms = "\n    arms: [nav_smooth]"
     edited = text.replace("    seeds: [0]" + arms, "    seeds: [0, 7]" + arms)
     assert edited != text
     (conf / "study" / "navigator.yaml").write_text(edited)

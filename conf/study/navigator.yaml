@@ -25,7 +25,7 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         bench_frame_stack1_via05, bench_obs_scaled_via05, restaurant_social,
         bench_restaurant_thesis, bench_restaurant_thesis_sf, bench_restaurant_social, bench_restaurant_social_sf,
         bench_restaurant_thesis_via05, bench_restaurant_thesis_sf_via05, bench_planner_in_loop_1m_via05,
-        bench_collision_discounted_via05, bench_goal_4m_via05, bench_budget_500k_via05,
+        bench_collision_discounted_via05, bench_goal_4m_via05, bench_budget_500k_select_via05_mapped, bench_budget_500k_held_out_via05_mapped,
         restaurant_goal_4m, bench_restaurant_goal_4m_via05, bench_restaurant_goal_4m_sf_via05,
         bench_thesis_shield_via05, bench_restaurant_thesis_shield_via05, bench_restaurant_thesis_shield_sf_via05,
         bench_thesis_shield_recovery_via05, bench_restaurant_thesis_predict_via05, bench_restaurant_thesis_predict_sf_via05,
@@ -459,16 +459,18 @@ claims:
       so these are new runs of the same configuration. Each bench therefore sets the deployed choice
       against the held-out choice (best.pt) of these runs."
   budget_500k:
-    title: the thesis's 5 Hz configuration trained to 500,000 steps
+    title: the best lever's configuration (nav_smooth) trained to 500,000 steps
     thesis: ours (the budget/benefit curve; published lidar-navigation MLPs went from 13 % at 100k transitions to 58 % at 500k)
     world: two_rooms, 5 Hz
     budget: 500000
     milestones: 10
-    # One seed: about 2.8 h on a 2-core Zen 2 (the dry run's estimate from the study's own runs);
-    # on Sapphire Rapids make bench-sac's 106 steps/s give about 80 min before evaluations.
+    # One seed, one run alone with 2 torch threads: about 85 env steps/s on a 2-core Zen 3 (AMD
+    # EPYC family 25 model 1) before evaluations, so about 100 min plus 10 held-out evaluations.
+    # The smooth lever, not the thesis's configuration: the issue asks the curve of the best
+    # configuration, and nav_smooth's policies are the best plain sac_astar ones (docs/training.md).
     seeds: [0]
-    arms: [action_freq_5hz]
-    contrasts: []  # a curve, no verdict: the thesis arm ran another budget (80,000 steps)
+    arms: [nav_smooth]
+    contrasts: []  # a curve, no verdict: its benches compare it with the 80,000-step runs
   bench_thesis:
     template: two_rooms_bench
     title: the thesis's policy on the navigation benchmark
@@ -818,11 +820,25 @@ claims:
     title: the goal_4m policy with via-points 0.5 m apart, reached at 0.25 m
     policies: goal_4m/nav_goal_4m
     seeds: [0, 1, 2, 3, 4]  # as goal_4m
-  bench_budget_500k_via05:
-    template: two_rooms_bench_via05
-    title: the thesis configuration trained to 500,000 steps, via-points 0.5 m apart, reached at 0.25 m
-    policies: budget_500k/action_freq_5hz
+  bench_budget_500k_select_via05_mapped:
+    template: two_rooms_bench_via05_mapped
+    title: the smooth configuration trained to 500,000 steps, the milestone chosen by its deployed score, on the bounded navigator whose grid grazing rays do not erase
     seeds: [0]  # one policy: McNemar against dwa_astar per episode, no interval across seeds
+    policies: budget_500k/nav_smooth
+    select: {controller: sac_astar, scenario: long_range, episodes: 50, seed: 3000000}
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_smooth_select_via05_mapped/sac_astar,
+         label: 500000 - 80000 steps (each chosen by deployed score), metrics: [success_rate, collision_rate, spl]}
+  bench_budget_500k_held_out_via05_mapped:
+    template: two_rooms_bench_via05_mapped
+    title: the smooth configuration trained to 500,000 steps, its best held-out checkpoint (best.pt, 10 milestones), on the bounded navigator whose grid grazing rays do not erase
+    seeds: [0]
+    policies: budget_500k/nav_smooth
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_budget_500k_select_via05_mapped/sac_astar,
+         label: chosen by held-out score - by deployed score (same run), metrics: [success_rate, collision_rate, spl]}
   bench_restaurant_goal_4m_via05:
     template: restaurant_bench
     title: the restaurant_goal_4m policy among random-walk people, via-points 0.5 m apart
