@@ -998,3 +998,93 @@ def test_choose_prefers_success_then_fewer_collisions_then_spl_then_the_later_st
     assert choose([row(1, 0.9, 0.05, 0.5), row(2, 0.9, 0.1, 0.9)])["step"] == 1
     assert choose([row(1, 0.9, 0.1, 0.8), row(2, 0.9, 0.1, 0.7)])["step"] == 1
     assert choose([row(1, 0.9, 0.1, 0.8), row(2, 0.9, 0.1, 0.8)])["step"] == 2
+
+
+def test_a_confirmed_selection_scores_the_best_again_and_chooses_on_all_their_episodes(tmp_path, monkeypatch):
+    """select.confirm_top: the best milestones of the 50-episode scores are scored on the
+    confirmation's further episodes (the same sequence continued, none repeated), and the choice
+    among them is on all their validation episodes pooled; selection.csv and the report say so."""
+    import sacnav.study.evaluation as ev
+    from sacnav.study.report import _selection_table
+
+    study = load_study("navigator")
+    claim = study.claims["bench_budget_500k_confirm_via05_mapped"]
+    assert claim.select is not None and (claim.select.confirm_top, claim.select.confirm_episodes) == (3, 150)
+    trainer = study.claims["budget_500k"]
+    run = run_dir(tmp_path, study, "budget_500k/nav_smooth", 0)
+    _fake_run(run, trainer.budget, trainer.milestones, list(np.linspace(0.5, 0.7, trainer.milestones)))
+    steps = [int(r["step"]) for r in csv.DictReader((run / "eval.csv").open())]
+    (run / "checkpoints").mkdir()
+    for step in steps:
+        (run / "checkpoints" / f"eval_{step}.pt").write_bytes(b"")
+    (status,) = ev.evaluation_status(tmp_path, study, claim, [0])
+    assert status.state == "missing" and list(status.candidates) == steps
+    rates = ev.RecordedRates({("sac_astar", "two_rooms", sc): 1.0 for sc in claim.scenarios}, {})
+    assert ev.estimated_evaluation_seconds(claim, status, rates)[0] == 10 * 50 + 3 * 150 + 3 * 100
+
+    network, actor = run / "checkpoints" / f"eval_{steps[0]}.pt", tmp_path / "a.npz"
+    cmd = ev.confirm_command(claim, network, actor, tmp_path / "out", 2)
+    assert [c for c in cmd if c.startswith(("episodes=", "seed=", "scenario="))] == [
+        "scenario=long_range", "seed=3000000", "episodes=200"]
+    assert f"only=[{','.join(str(k) for k in range(50, 200))}]" in cmd
+
+    # 50-episode scores: milestones 3, 6 and 9 tie at 1.00 (9 the later, ranked first), 5 at 0.98;
+    # on the next 150 episodes milestone 6 holds best (pooled 197/200) and is chosen.
+    first = {steps[i]: (1.0, 0.0) for i in (3, 6, 9)} | {steps[5]: (0.98, 0.02)}
+    more = {steps[3]: (0.96, 0.04), steps[6]: (0.98, 0.02), steps[9]: (0.94, 0.04)}
+    launched = []
+
+    def fake_launch(cmd, log):
+        out = Path(next(c for c in cmd if c.startswith("out=")).split("=", 1)[1])
+        confirming = out.name == "confirm"
+        step = int((out.parent if confirming else out).name.removeprefix("step"))
+        launched.append((step, confirming))
+        success, collision = (more if confirming else first).get(step, (0.5, 0.3))
+        out.mkdir(parents=True)
+        metrics = {"success_rate": {"value": success}, "collision_rate": {"value": collision},
+                   "timeout_rate": {"value": 1 - success - collision}, "spl": {"value": success * 0.9}}
+        (out / "summary.json").write_text(json.dumps([{"controller": "sac_astar", "scenario": "long_range",
+                                                       "metrics": metrics}]))
+        return 0
+
+    def fake_export(checkpoint, fmt, out):
+        Path(out).write_bytes(Path(checkpoint).name.encode())
+        return Path(out), 0.0
+
+    monkeypatch.setattr("sacnav.export.export", fake_export)
+    monkeypatch.setattr(ev, "launch", fake_launch)
+    assert ev.select_checkpoint(claim, status, 2, tmp_path / "log") == 0
+    assert launched == [(s, False) for s in steps] + [(steps[9], True), (steps[6], True), (steps[3], True)]
+    assert (status.path / "actor.npz").read_bytes() == f"eval_{steps[6]}.pt".encode()
+    rows = ev.read_selection(status.path)
+    assert [r["confirmed"] for r in rows] == [0, 0, 0, 1, 0, 0, 1, 0, 0, 1]
+    assert [r["chosen"] for r in rows] == [0] * 6 + [1] + [0] * 3
+    assert rows[6]["pooled_success_rate"] == pytest.approx((50 * 1.0 + 150 * 0.98) / 200)
+    assert rows[3]["pooled_collision_rate"] == pytest.approx((50 * 0.0 + 150 * 0.04) / 200)
+    assert np.isnan(rows[5]["pooled_success_rate"])
+    text = "\n".join(_selection_table(tmp_path, study, claim))
+    assert "scored on 150 more validation episodes" in text
+    assert "| 350,000 | 0.63 | **1.00 (0.00) -> 0.985 (0.015)** |" in text
+    assert "| 500,000 | 0.70* | 1.00 (0.00) -> 0.955 (0.030) |" in text
+    # A crashed selection goes on where it stopped: nothing is scored twice.
+    (status.path / "selection.csv").unlink()
+    launched.clear()
+    assert ev.select_checkpoint(claim, ev.evaluation_status(tmp_path, study, claim, [0])[0], 2, tmp_path / "l") == 0
+    assert launched == []
+
+
+def test_a_confirmation_is_validated(tmp_path):
+    conf, text = _navigator_conf(tmp_path)
+    old = "select: {controller: sac_astar, scenario: long_range, episodes: 50, seed: 3000000, confirm_top: 3, " \
+          "confirm_episodes: 150}"
+    where = r"claims.bench_budget_500k_confirm_via05_mapped.select"
+    _refused(conf, text, old, old.replace("confirm_top: 3", "confirm_top: 0"),
+             where + r".confirm_episodes=150 with confirm_top=0")
+    _refused(conf, text, old, old.replace("confirm_top: 3", "confirm_top: 1"),
+             where + r": confirm_top must be 0 \(no confirmation\) or >= 2 with confirm_episodes >= 1, got "
+                     r"confirm_top=1, confirm_episodes=150")
+    _refused(conf, text, old, old.replace("confirm_episodes: 150", "confirm_episodes: 0"),
+             where + r": confirm_top must be 0 .* got confirm_top=3, confirm_episodes=0")
+    # The confirmation's episodes count in the overlap with the held-out goals.
+    _refused(conf, text, old, old.replace("seed: 3000000", "seed: 999850"),
+             where + r": validation seeds 999850..1000049 overlap the held-out goals' seeds")

@@ -25,7 +25,7 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         bench_frame_stack1_via05, bench_obs_scaled_via05, restaurant_social,
         bench_restaurant_thesis, bench_restaurant_thesis_sf, bench_restaurant_social, bench_restaurant_social_sf,
         bench_restaurant_thesis_via05, bench_restaurant_thesis_sf_via05, bench_planner_in_loop_1m_via05,
-        bench_collision_discounted_via05, bench_goal_4m_via05, bench_budget_500k_select_via05_mapped, bench_budget_500k_held_out_via05_mapped,
+        bench_collision_discounted_via05, bench_goal_4m_via05, bench_budget_500k_select_via05_mapped, bench_budget_500k_confirm_via05_mapped, bench_budget_500k_held_out_via05_mapped,
         restaurant_goal_4m, bench_restaurant_goal_4m_via05, bench_restaurant_goal_4m_sf_via05,
         bench_thesis_shield_via05, bench_restaurant_thesis_shield_via05, bench_restaurant_thesis_shield_sf_via05,
         bench_thesis_shield_recovery_via05, bench_restaurant_thesis_predict_via05, bench_restaurant_thesis_predict_sf_via05,
@@ -830,6 +830,18 @@ claims:
       - *plain_vs_dwa
       - {better: sac_astar, worse: bench_smooth_select_via05_mapped/sac_astar,
          label: 500000 - 80000 steps (each chosen by deployed score), metrics: [success_rate, collision_rate, spl]}
+  # The same run's milestones chosen by a longer validation: the best 3 of the 50-episode scores
+  # each scored on 150 more validation episodes, the choice made on all 200 (select.confirm_top).
+  bench_budget_500k_confirm_via05_mapped:
+    template: two_rooms_bench_via05_mapped
+    title: the smooth configuration trained to 500,000 steps, the milestone chosen by its deployed score on 200 validation episodes for the best 3 of 50, on the bounded navigator whose grid grazing rays do not erase
+    seeds: [0]
+    policies: budget_500k/nav_smooth
+    select: {controller: sac_astar, scenario: long_range, episodes: 50, seed: 3000000, confirm_top: 3, confirm_episodes: 150}
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_budget_500k_select_via05_mapped/sac_astar,
+         label: chosen on 200 validation episodes - on 50 (same run), metrics: [success_rate, collision_rate, spl]}
   bench_budget_500k_held_out_via05_mapped:
     template: two_rooms_bench_via05_mapped
     title: the smooth configuration trained to 500,000 steps, its best held-out checkpoint (best.pt, 10 milestones), on the bounded navigator whose grid grazing rays do not erase

@@ -29,6 +29,10 @@ from sacnav.study.spec import Claim, Selection, Study
 
 SELECTION_COLUMNS = ("step", "held_out_success_rate", "held_out_best", "success_rate", "collision_rate",
                      "timeout_rate", "spl", "chosen")
+# With select.confirm_top: whether the milestone was scored again, and its scores over all its
+# validation episodes pooled (NaN where it was not).
+CONFIRM_COLUMNS = ("confirmed", "pooled_success_rate", "pooled_collision_rate", "pooled_timeout_rate", "pooled_spl")
+METRICS = ("success_rate", "collision_rate", "timeout_rate", "spl")
 
 
 @dataclass
@@ -105,10 +109,11 @@ def estimated_evaluation_seconds(claim: Claim, status: EvaluationStatus, rates: 
         done = sum(s.scenario in _done_scenarios(status.path / "selection" / f"step{k}", [s.controller])
                    for k in status.candidates)
         todo = max(len(status.candidates), status.expected) - done
+        confirm = 0 if (status.path / "selection.csv").exists() else s.confirm_top * s.confirm_episodes
         if rate is None:
             unknown.append(f"{s.controller} on {world} {s.scenario}")
         else:
-            seconds += rate * s.episodes * todo
+            seconds += rate * (s.episodes * todo + confirm)
     for scenario in status.missing:
         for controller in status.controllers:
             rate = rates.per_episode.get((controller, world, scenario))
@@ -192,6 +197,38 @@ def selection_command(claim: Claim, network: Path, actor: Path, out: Path, worke
     return cmd
 
 
+def confirm_command(claim: Claim, network: Path, actor: Path, out: Path, workers: int) -> list[str]:
+    """The command scoring one milestone on the confirmation's validation episodes: the same
+    sequence from the selection's seed, its episodes ``episodes`` on (``only``), so none repeats."""
+    s = claim.select
+    assert s is not None and s.confirm_top > 0
+    total = s.episodes + s.confirm_episodes
+    cmd = [c for c in selection_command(claim, network, actor, out, workers) if not c.startswith("episodes=")]
+    return [*cmd, f"episodes={total}", f"only=[{','.join(str(k) for k in range(s.episodes, total))}]"]
+
+
+def _validation_metrics(out: Path, s: Selection) -> dict[str, float]:
+    entry = next(e for e in json.loads((out / "summary.json").read_text())
+                 if e["controller"] == s.controller and e["scenario"] == s.scenario)
+    return {name: entry["metrics"][name]["value"] for name in METRICS}
+
+
+def _score(out: Path, s: Selection, network: Path, command, claim: Claim, workers: int, log: Path,
+           what: str) -> dict[str, float] | None:
+    """The validation metrics in ``out``, evaluated first where they are not there yet (scored
+    milestones are kept: a crashed selection goes on where it stopped); None if that failed."""
+    from sacnav.export import export
+
+    if s.scenario not in _done_scenarios(out, [s.controller]):
+        print(f"{claim.key}: scoring {what} (log: {log})", flush=True)
+        with tempfile.TemporaryDirectory() as tmp:
+            actor, _ = export(network, "npz", Path(tmp) / "actor.npz")
+            if launch(command(claim, network, actor, out, workers), log):
+                print(f"{claim.key}: scoring {what} failed; see {log}", file=sys.stderr)
+                return None
+    return _validation_metrics(out, s)
+
+
 def _held_out(run: Path) -> tuple[dict[int, float], int | None]:
     """The run's held-out success by step, and the step its best.pt holds (the workspace's rule,
     for the sacnav worlds a study trains in)."""
@@ -212,14 +249,29 @@ def _held_out(run: Path) -> tuple[dict[int, float], int | None]:
     return success, best
 
 
+def _preference(r: dict, prefix: str = "") -> tuple:
+    return r[prefix + "success_rate"], -r[prefix + "collision_rate"], r[prefix + "spl"], r["step"]
+
+
 def choose(rows: list[dict]) -> dict:
     """The row :class:`Selection` prefers: highest success, fewer collisions, higher SPL, later step."""
-    return max(rows, key=lambda r: (r["success_rate"], -r["collision_rate"], r["spl"], r["step"]))
+    return max(rows, key=_preference)
+
+
+def confirm_candidates(rows: list[dict], top: int) -> list[dict]:
+    """The ``top`` rows :func:`choose` ranks first, best first."""
+    return sorted(rows, key=_preference, reverse=True)[:top]
+
+
+def pooled(first: dict[str, float], n_first: int, second: dict[str, float], n_second: int) -> dict[str, float]:
+    """Rates (and SPL, a mean over episodes) over two sets of episodes together."""
+    return {name: (first[name] * n_first + second[name] * n_second) / (n_first + n_second) for name in METRICS}
 
 
 def select_checkpoint(claim: Claim, status: EvaluationStatus, workers: int, log: Path) -> int:
     """Score every milestone network of the status's run on the validation episodes (those already
-    scored are kept), write ``selection.csv`` and the chosen ``actor.npz``; 1 if an evaluation failed."""
+    scored are kept), the best ``confirm_top`` again on the confirmation's episodes where the
+    selection asks it, write ``selection.csv`` and the chosen ``actor.npz``; 1 if an evaluation failed."""
     from sacnav.export import export
 
     s: Selection | None = claim.select
@@ -227,23 +279,29 @@ def select_checkpoint(claim: Claim, status: EvaluationStatus, workers: int, log:
     held_out, best = _held_out(status.run)
     rows = []
     for step, network in status.candidates.items():
-        out = status.path / "selection" / f"step{step}"
-        if s.scenario not in _done_scenarios(out, [s.controller]):
-            print(f"{claim.key}: scoring {status.label} step {step} on {s.episodes} validation episodes of "
-                  f"{s.scenario} (log: {log})", flush=True)
-            with tempfile.TemporaryDirectory() as tmp:
-                actor, _ = export(network, "npz", Path(tmp) / "actor.npz")
-                if launch(selection_command(claim, network, actor, out, workers), log):
-                    print(f"{claim.key}: scoring {status.label} step {step} failed; see {log}", file=sys.stderr)
-                    return 1
-        entry = next(e for e in json.loads((out / "summary.json").read_text())
-                     if e["controller"] == s.controller and e["scenario"] == s.scenario)
-        m = entry["metrics"]
+        m = _score(status.path / "selection" / f"step{step}", s, network, selection_command, claim, workers, log,
+                   f"{status.label} step {step} on {s.episodes} validation episodes of {s.scenario}")
+        if m is None:
+            return 1
         rows.append({"step": step, "held_out_success_rate": held_out.get(step, float("nan")),
-                     "held_out_best": int(step == best), "success_rate": m["success_rate"]["value"],
-                     "collision_rate": m["collision_rate"]["value"], "timeout_rate": m["timeout_rate"]["value"],
-                     "spl": m["spl"]["value"], "chosen": 0})
-    chosen = choose(rows)
+                     "held_out_best": int(step == best), **m, "chosen": 0})
+    columns = SELECTION_COLUMNS
+    if s.confirm_top:
+        columns += CONFIRM_COLUMNS
+        nan = {"confirmed": 0, **{f"pooled_{name}": float("nan") for name in METRICS}}
+        rows = [r | nan for r in rows]
+        for r in confirm_candidates(rows, s.confirm_top):
+            m = _score(status.path / "selection" / f"step{r['step']}" / "confirm", s, status.candidates[r["step"]],
+                       confirm_command, claim, workers, log,
+                       f"{status.label} step {r['step']} on {s.confirm_episodes} more validation episodes")
+            if m is None:
+                return 1
+            first = {name: r[name] for name in METRICS}
+            r |= {"confirmed": 1, **{f"pooled_{k}": v for k, v in pooled(first, s.episodes, m,
+                                                                          s.confirm_episodes).items()}}
+        chosen = max((r for r in rows if r["confirmed"]), key=lambda r: _preference(r, "pooled_"))
+    else:
+        chosen = choose(rows)
     chosen["chosen"] = 1
     network = status.candidates[chosen["step"]]
     status.path.mkdir(parents=True, exist_ok=True)
@@ -252,11 +310,13 @@ def select_checkpoint(claim: Claim, status: EvaluationStatus, workers: int, log:
         write_weights(network, status.path / claim.critic)
     # Written last: with actor.npz, it marks the choice made.
     with (status.path / "selection.csv").open("w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=SELECTION_COLUMNS)
+        writer = csv.DictWriter(f, fieldnames=columns)
         writer.writeheader()
         writer.writerows(rows)
+    pooled_note = (f", {chosen['pooled_success_rate']:.3f} over {s.episodes + s.confirm_episodes}"
+                   if s.confirm_top else "")
     print(f"{claim.key}: {status.label} chose step {chosen['step']} (validation success "
-          f"{chosen['success_rate']:.2f}; held-out best step {best})", flush=True)
+          f"{chosen['success_rate']:.2f}{pooled_note}; held-out best step {best})", flush=True)
     return 0
 
 
@@ -264,7 +324,8 @@ def read_selection(path: Path) -> list[dict]:
     """The rows of a ``selection.csv`` (numbers parsed), empty if there is none."""
     try:
         with (path / "selection.csv").open(newline="") as f:
-            return [{k: (int(float(v)) if k in ("step", "held_out_best", "chosen") else float(v)) for k, v in r.items()}
+            return [{k: (int(float(v)) if k in ("step", "held_out_best", "chosen", "confirmed") else float(v))
+                     for k, v in r.items()}
                     for r in csv.DictReader(f)]
     except FileNotFoundError:
         return []

@@ -356,6 +356,10 @@ def _selection_table(results: Path, study: Study, claim: Claim) -> list[str]:
             f"{s.scenario} (seed {s.seed:,} on; not the test sets), success (collisions), against its held-out "
             "policy-alone success; * the step best.pt holds (the held-out choice), **bold** the chosen one "
             "(highest validation success, then fewer collisions, higher SPL, later step).")
+    if s.confirm_top:
+        head += (f" The best {s.confirm_top} of each seed were scored on {s.confirm_episodes} more validation "
+                 f"episodes (the same sequence continued) and the choice among them made on all "
+                 f"{s.episodes + s.confirm_episodes} pooled, given after the arrow.")
     if not chosen:
         return [head, "", "No selection made yet."]
     # Evaluations fall at the first episode end past each milestone, so seeds differ in the step:
@@ -379,6 +383,8 @@ def _selection_table(results: Path, study: Study, claim: Claim) -> list[str]:
                 continue
             held = f"{r['held_out_success_rate']:.2f}" + ("*" if r["held_out_best"] else "")
             val = f"{r['success_rate']:.2f} ({r['collision_rate']:.2f})"
+            if r.get("confirmed"):
+                val += f" -> {r['pooled_success_rate']:.3f} ({r['pooled_collision_rate']:.3f})"
             cells += [held, f"**{val}**" if r["chosen"] else val]
         lines.append(f"| {step:,} | " + " | ".join(cells) + " |")
     return lines

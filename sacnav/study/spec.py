@@ -63,14 +63,20 @@ class Selection:
     (``checkpoints/eval_<step>.pt``, kept by ``eval.keep_weights``): ``controller`` (one of the
     claim's) drives each on ``episodes`` validation episodes of ``scenario`` from ``seed`` on, under
     the claim's overrides; the highest success wins, then the fewer collisions, then the higher SPL,
-    then the later step. Without it a claim evaluates the run's ``actor.npz``, the best held-out
-    policy-alone score, which need not be the best deployed."""
+    then the later step. With ``confirm_top`` > 0 the best that many go on to ``confirm_episodes``
+    more validation episodes (the same sequence continued: episodes ``episodes`` to ``episodes +
+    confirm_episodes - 1``), and the choice among them is by the same order over all their
+    validation episodes pooled (50 episodes hardly tell 0.96 from 1.00). Without ``select`` a
+    claim evaluates the run's ``actor.npz``, the best held-out policy-alone score, which need not
+    be the best deployed."""
 
     controller: str = "sac_astar"
     scenario: str = "long_range"
     episodes: int = 50
     # Away from the test sets (sacnav.evaluate's 2,000,000 on) and the held-out goals (1,000,000 on).
     seed: int = 3_000_000
+    confirm_top: int = 0  # 0: no confirmation; else the best this many (>= 2) are scored again
+    confirm_episodes: int = 0  # the confirmation's further validation episodes (>= 1 with confirm_top)
 
 
 @dataclass
@@ -340,6 +346,12 @@ def _check_selection(study: Study, c: Claim, path: Path) -> None:
         raise ConfigError(f"{where}.scenario {s.scenario!r}; expected one of {SCENARIOS}")
     if s.episodes < 1:
         raise ConfigError(f"{where}.episodes must be >= 1, got {s.episodes!r}")
+    if s.confirm_top == 0 and s.confirm_episodes != 0:
+        raise ConfigError(f"{where}.confirm_episodes={s.confirm_episodes!r} with confirm_top=0; set confirm_top "
+                          f"(>= 2 milestones scored again) or leave confirm_episodes at 0")
+    if s.confirm_top != 0 and not (s.confirm_top >= 2 and s.confirm_episodes >= 1):
+        raise ConfigError(f"{where}: confirm_top must be 0 (no confirmation) or >= 2 with confirm_episodes >= 1, "
+                          f"got confirm_top={s.confirm_top!r}, confirm_episodes={s.confirm_episodes!r}")
     owner, _ = split_arm(c.policies, study.name)
     if owner != study.name:
         raise ConfigError(f"{where}: policies {c.policies!r} are trained by study {owner!r}; a selection reads "
@@ -354,8 +366,9 @@ def _check_selection(study: Study, c: Claim, path: Path) -> None:
         # A filtered test set (same_room, long_range) skips seeds, so it reaches past first + count:
         # every family of seeds is given SEED_FAMILY of them.
         last = first + max(count, SEED_FAMILY) - 1
-        if s.seed <= last and first < s.seed + s.episodes:
-            raise ConfigError(f"{where}: validation seeds {s.seed}..{s.seed + s.episodes - 1} overlap "
+        n = s.episodes + s.confirm_episodes
+        if s.seed <= last and first < s.seed + n:
+            raise ConfigError(f"{where}: validation seeds {s.seed}..{s.seed + n - 1} overlap "
                               f"{name}' seeds ({first}..{last}); choose a seed outside them")
 
 
