@@ -10,7 +10,9 @@ A claim with ``select`` evaluates instead the checkpoint it chooses among the ru
 networks (``checkpoints/eval_<step>.pt``) by their deployed score on validation episodes: each
 milestone's evaluation goes to ``seed<k>/selection/step<step>/``, the scores to
 ``seed<k>/selection.csv`` and the chosen actor to ``seed<k>/actor.npz``, which the test sets then
-evaluate (and ``--verify`` re-runs). The milestone networks are not committed; what was chosen is.
+evaluate (and ``--verify`` re-runs). With ``select.confirm_top`` the best milestones are scored again
+on further validation episodes (``selection/step<step>/confirm/``) and the choice is made on all of
+theirs pooled. The milestone networks are not committed; what was chosen is.
 """
 
 from __future__ import annotations
