@@ -306,6 +306,34 @@ def test_incompatible_checkpoint_is_named(checkpoint, tmp_path):
         evaluate(config, {"world": "two_rooms", "control_hz": 20.0}, progress=False)
 
 
+def test_a_policy_with_its_own_lidar_bins_drives_the_same_episodes(tmp_path):
+    """The SAC controllers pool the raw rays into the policy's own bins, so a policy trained on 36
+    bins evaluates on the world's default (18-bin) config; another lidar (its rays) is refused."""
+    from dataclasses import replace
+
+    from sacnav.navigation.evaluation import evaluation_env_config
+    from sacnav.policy import load_policy
+
+    register_configs()
+    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+        cfg = compose(config_name="config", overrides=[
+            "+experiment=action_freq_5hz", "env.lidar.n_bins=36", "agent.hidden=[16,16]", "agent.learning_starts=40",
+            "agent.batch_size=16", "agent.buffer_size=400", "total_steps=60", "eval.episodes=0", "eval.every=0",
+            "logging.progress=false", "logging.tensorboard=false", "threads=1", "env.task.max_episode_steps=40"])
+    run = tmp_path / "run"
+    Workspace(run_config_from_hydra(cfg), run).train()
+    policy = load_policy(run / "checkpoints" / "last.pt")
+    assert policy.env_config.lidar.n_bins == 36 and policy.obs_dim == 4 * (2 + 2 + 4 + 36)
+    env = {"world": "two_rooms", "task": {"max_episode_steps": 30}}
+    assert evaluation_env_config(env, policy).lidar.n_bins == 18
+    result = evaluate(EvaluateConfig(controller=["sac_astar"], episodes=2, checkpoint=str(run / "checkpoints" / "last.pt"),
+                                     out=str(tmp_path / "eval"), figures=False), env, progress=False)
+    assert [r.row()["steps"] for r in result["records"]] and all(r.row()["steps"] > 0 for r in result["records"])
+    policy.env_config = replace(policy.env_config, lidar=replace(policy.env_config.lidar, n_rays=720))
+    with pytest.raises(CheckpointError, match="does not fit this evaluation env: lidar"):
+        evaluation_env_config(env, policy)
+
+
 def test_parallel_workers_give_the_same_episodes(checkpoint, tmp_path):
     env = {"world": "two_rooms", "task": {"max_episode_steps": 40}}
     results = [evaluate(EvaluateConfig(controller=["sac_astar", "dwa_astar"], episodes=4, checkpoint=str(checkpoint),

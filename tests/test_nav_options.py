@@ -340,6 +340,28 @@ def test_the_slowed_preset_is_nav_smooth_with_the_speed_limit_and_nothing_else()
     assert evaluation_env_config(slow.env).action == slow.env.action
 
 
+def test_the_36_bin_preset_is_nav_smooth_with_finer_bins_and_the_penalty_per_bin_halved():
+    """nav_smooth_bins36 pools the same 360 rays into 36 bins and halves eq. 4.10's a, nothing
+    else; the summed penalty stays close to the 18-bin one beside a wall and in a door."""
+    from dataclasses import replace
+
+    import numpy as np
+
+    from sacnav.envs.reward import collision_constants, collision_penalty
+    from sacnav.sim.lidar import pool_min_bins
+
+    fine, smooth = _preset("nav_smooth_bins36"), _preset("nav_smooth")
+    assert (fine.env.lidar.n_bins, smooth.env.lidar.n_bins) == (36, 18)
+    assert (fine.env.reward.front_back_a, fine.env.reward.side_a) == (2.5, 1.0)
+    assert replace(fine, env=replace(fine.env, lidar=smooth.env.lidar, reward=smooth.env.reward)) == smooth
+    # Walls 0.3 m either side (a door): ray i at i degrees meets them at 0.3 / |sin|.
+    angles = np.deg2rad(np.arange(360.0))
+    ranges = np.clip(0.3 / np.maximum(np.abs(np.sin(angles)), 1e-9), 0.15, 8.0)
+    penalties = [collision_penalty(pool_min_bins(ranges, p.env.lidar.n_bins),
+                                   *collision_constants(p.env.reward, p.env.lidar.n_bins)) for p in (fine, smooth)]
+    assert penalties[0] == pytest.approx(penalties[1], rel=0.05)
+
+
 def test_the_fine_tune_presets_are_their_from_scratch_presets_at_24000_steps():
     """nav_smooth_finetune(_narrow_door) are nav_smooth and nav_smooth_narrow_door cut to 24,000
     steps, nothing else, so the pair differs only in the doors; both score on the fixed door."""

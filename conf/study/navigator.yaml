@@ -58,7 +58,7 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         bench_smooth_select_via05_mapped, smooth_slow, bench_smooth_slow_select_via05_mapped,
         bench_obs_scaled_via05_mapped, bench_curriculum_via05_mapped, bench_thesis_via05_mapped,
         bench_smooth_select_held_out_via05_mapped, smooth_average, bench_smooth_average_select_via05_mapped,
-        bench_smooth_average_held_out_via05_mapped]
+        bench_smooth_average_held_out_via05_mapped, smooth_bins36, bench_smooth_bins36_select_via05_mapped]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -443,6 +443,19 @@ claims:
       every column but the wall time (`diff <(cut -d, -f1-10 results/navigator/smooth_select/nav_smooth/seed0/train.csv)
       <(cut -d, -f1-10 results/navigator/smooth_average/nav_smooth_average/seed0/train.csv)`), so
       each contrast is paired on the same training data; only the deployed weights differ."
+  # The tight passages again, from the sensor side: the lidar pooled into 36 bins of 10 degrees
+  # (the penalty's constants halved, so the sum over the bins charges what it did), 8 milestones
+  # kept for the deployed-score choice.
+  smooth_bins36:
+    title: the smooth lever with the lidar pooled into 36 bins of 10 degrees
+    thesis: ours (the tight passages by the door are a few cm wider than the chassis; a 20-degree bin blurs where the gap is)
+    world: two_rooms, 5 Hz
+    budget: 80000
+    seeds: [0, 1, 2]
+    milestones: 8
+    arms: [smooth_select/nav_smooth, nav_smooth_bins36]
+    contrasts:
+      - {better: nav_smooth_bins36, worse: smooth_select/nav_smooth, label: 36 lidar bins - 18}
   restaurant_social_select:
     title: the restaurant among social-force people trained again with the networks of 8 milestones kept
     thesis: ours (restaurant_social's configuration, 7,000-step milestones; the selection is the lever)
@@ -1313,6 +1326,15 @@ claims:
       - *plain_vs_dwa
       - {better: sac_astar, worse: bench_smooth_select_via05_mapped/sac_astar,
          label: slowed near obstacles - not (each chosen by deployed score), metrics: [success_rate, collision_rate, spl]}
+  bench_smooth_bins36_select_via05_mapped:
+    template: two_rooms_bench_via05_mapped
+    title: the smooth policies on 36 lidar bins, chosen by their deployed score, on the bounded navigator whose grid grazing rays do not erase
+    policies: smooth_bins36/nav_smooth_bins36
+    select: {controller: sac_astar, scenario: long_range, episodes: 50, seed: 3000000}
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_smooth_select_via05_mapped/sac_astar,
+         label: 36 lidar bins - 18 (each chosen by deployed score), metrics: [success_rate, collision_rate, spl]}
   bench_smooth_average_select_via05_mapped:
     template: two_rooms_bench_via05_mapped
     title: the smooth policies deploying their actor's weight average, chosen by their deployed score, on the bounded navigator whose grid grazing rays do not erase

@@ -17,7 +17,7 @@ import csv
 import json
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -219,10 +219,13 @@ def run_episode(env, controller: Controller, spec: EpisodeSpec, scenario: str, r
 # ---------------------------------------------------------------------- the evaluation
 def evaluation_env_config(env_raw: dict[str, Any], policy=None) -> EnvConfig:
     """The env of the evaluation: the world's config with wheel-speed (decoupled) actions; for a
-    policy, its robot, lidar and control rate must match (the observation is the policy's own)."""
+    policy, its robot, lidar and control rate must match (the observation is the policy's own).
+    The lidar's ``n_bins`` need not: the SAC controllers pool the raw rays into the policy's own
+    bins (as the robot loop does), so a policy trained on another binning drives the same episodes."""
     env_config = env_config_from_dict(env_raw, action={"mode": "decoupled"})
     if policy is not None:
         trained = policy.env_config
+        trained = replace(trained, lidar=replace(trained.lidar, n_bins=env_config.lidar.n_bins))
         keys = ("robot", "lidar", "control_hz", "physics_hz")
         wrong = [f"{k}: checkpoint {getattr(trained, k)!r}, evaluation {getattr(env_config, k)!r}"
                  for k in keys if getattr(trained, k) != getattr(env_config, k)]
