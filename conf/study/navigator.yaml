@@ -451,7 +451,7 @@ claims:
     thesis: ours (the tight passages by the door are a few cm wider than the chassis; a 20-degree bin blurs where the gap is)
     world: two_rooms, 5 Hz
     budget: 80000
-    seeds: [0, 1, 2]
+    seeds: [0, 1, 2, 3, 4]
     milestones: 8
     arms: [smooth_select/nav_smooth, nav_smooth_bins36]
     contrasts:
@@ -479,6 +479,9 @@ claims:
     milestones: 10
     # One seed, one run alone with 2 torch threads: about 85 env steps/s on a 2-core Zen 3 (AMD
     # EPYC family 25 model 1) before evaluations, so about 100 min plus 10 held-out evaluations.
+    # Start it early in a session: its snapshot (with the replay buffer) stays out of git, so a run
+    # cut off with the machine starts again from step 0. The first try (2026-12-22) was cut off at
+    # step 74,292; its train.csv matched smooth_select's seed 0 run row for row to there.
     # The smooth lever, not the thesis's configuration: the issue asks the curve of the best
     # configuration, and nav_smooth's policies are the best plain sac_astar ones (docs/training.md).
     seeds: [0]
@@ -1329,6 +1332,7 @@ claims:
   bench_smooth_bins36_select_via05_mapped:
     template: two_rooms_bench_via05_mapped
     title: the smooth policies on 36 lidar bins, chosen by their deployed score, on the bounded navigator whose grid grazing rays do not erase
+    seeds: [0, 1, 2, 3, 4]
     policies: smooth_bins36/nav_smooth_bins36
     select: {controller: sac_astar, scenario: long_range, episodes: 50, seed: 3000000}
     contrasts:
