@@ -326,7 +326,8 @@ def test_a_policy_with_its_own_lidar_bins_drives_the_same_episodes(tmp_path):
     assert policy.env_config.lidar.n_bins == 36 and policy.obs_dim == 4 * (2 + 2 + 4 + 36)
     env = {"world": "two_rooms", "task": {"max_episode_steps": 30}}
     assert evaluation_env_config(env, policy).lidar.n_bins == 18
-    result = evaluate(EvaluateConfig(controller=["sac_astar"], episodes=2, checkpoint=str(run / "checkpoints" / "last.pt"),
+    checkpoint = str(run / "checkpoints" / "last.pt")
+    result = evaluate(EvaluateConfig(controller=["sac_astar"], episodes=2, checkpoint=checkpoint,
                                      out=str(tmp_path / "eval"), figures=False), env, progress=False)
     assert [r.row()["steps"] for r in result["records"]] and all(r.row()["steps"] > 0 for r in result["records"])
     policy.env_config = replace(policy.env_config, lidar=replace(policy.env_config.lidar, n_rays=720))

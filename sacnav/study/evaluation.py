@@ -279,7 +279,7 @@ def select_checkpoint(claim: Claim, status: EvaluationStatus, workers: int, log:
     s: Selection | None = claim.select
     assert s is not None and status.run is not None
     held_out, best = _held_out(status.run)
-    rows = []
+    rows: list[dict] = []
     for step, network in status.candidates.items():
         m = _score(status.path / "selection" / f"step{step}", s, network, selection_command, claim, workers, log,
                    f"{status.label} step {step} on {s.episodes} validation episodes of {s.scenario}")
@@ -287,7 +287,7 @@ def select_checkpoint(claim: Claim, status: EvaluationStatus, workers: int, log:
             return 1
         rows.append({"step": step, "held_out_success_rate": held_out.get(step, float("nan")),
                      "held_out_best": int(step == best), **m, "chosen": 0})
-    columns = SELECTION_COLUMNS
+    columns: tuple[str, ...] = SELECTION_COLUMNS
     if s.confirm_top:
         columns += CONFIRM_COLUMNS
         nan = {"confirmed": 0, **{f"pooled_{name}": float("nan") for name in METRICS}}
@@ -305,7 +305,7 @@ def select_checkpoint(claim: Claim, status: EvaluationStatus, workers: int, log:
     else:
         chosen = choose(rows)
     chosen["chosen"] = 1
-    network = status.candidates[chosen["step"]]
+    network = status.candidates[int(chosen["step"])]
     status.path.mkdir(parents=True, exist_ok=True)
     export(network, "npz", status.path / "actor.npz")
     if claim.critic:
