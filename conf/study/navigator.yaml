@@ -1339,6 +1339,19 @@ claims:
       - *plain_vs_dwa
       - {better: sac_astar, worse: bench_smooth_select_via05_mapped/sac_astar,
          label: 36 lidar bins - 18 (each chosen by deployed score), metrics: [success_rate, collision_rate, spl]}
+  # The confirmation stage on the same five runs: the best 3 of the 8 milestones scored again on
+  # 150 more validation episodes, chosen on all 200 (the budget_500k bench's selection, tried first
+  # where every milestone's networks are still on disk).
+  bench_smooth_bins36_confirm_via05_mapped:
+    template: two_rooms_bench_via05_mapped
+    title: the smooth policies on 36 lidar bins, the milestone chosen by its deployed score on 200 validation episodes for the best 3 of 8, on the bounded navigator whose grid grazing rays do not erase
+    seeds: [0, 1, 2, 3, 4]
+    policies: smooth_bins36/nav_smooth_bins36
+    select: {controller: sac_astar, scenario: long_range, episodes: 50, seed: 3000000, confirm_top: 3, confirm_episodes: 150}
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_smooth_bins36_select_via05_mapped/sac_astar,
+         label: chosen on 200 validation episodes - on 50 (same runs), metrics: [success_rate, collision_rate, spl]}
   bench_smooth_average_select_via05_mapped:
     template: two_rooms_bench_via05_mapped
     title: the smooth policies deploying their actor's weight average, chosen by their deployed score, on the bounded navigator whose grid grazing rays do not erase
