@@ -908,6 +908,14 @@ def test_a_checkpoint_selection_is_validated(tmp_path):
              where + r": policies 'thesis:claim3/action_freq_5hz' are trained by study 'thesis'")
 
 
+def _write_validation_summary(out: Path, success: float, collision: float) -> None:
+    """A ``summary.json`` as ``sacnav.evaluate`` writes it, for one sac_astar long-range score."""
+    metrics = {"success_rate": {"value": success}, "collision_rate": {"value": collision},
+               "timeout_rate": {"value": 1 - success - collision}, "spl": {"value": success * 0.9}}
+    (out / "summary.json").write_text(json.dumps([{"controller": "sac_astar", "scenario": "long_range",
+                                                   "metrics": metrics}]))
+
+
 def test_a_selection_waits_for_every_milestone_network_then_scores_each(tmp_path, monkeypatch):
     """A claim with select is blocked until its run is complete with all its milestones' networks
     (the smooth runs that predate eval.keep_weights have none); then every milestone is scored on
@@ -960,10 +968,7 @@ def test_a_selection_waits_for_every_milestone_network_then_scores_each(tmp_path
         success, collision = scores[step]
         out = Path(next(c for c in cmd if c.startswith("out=")).split("=", 1)[1])
         out.mkdir(parents=True)
-        metrics = {"success_rate": {"value": success}, "collision_rate": {"value": collision},
-                   "timeout_rate": {"value": 1 - success - collision}, "spl": {"value": success * 0.9}}
-        (out / "summary.json").write_text(json.dumps([{"controller": "sac_astar", "scenario": "long_range",
-                                                       "metrics": metrics}]))
+        _write_validation_summary(out, success, collision)
         return 0
 
     monkeypatch.setattr("sacnav.export.export", fake_export)
@@ -1041,10 +1046,7 @@ def test_a_confirmed_selection_scores_the_best_again_and_chooses_on_all_their_ep
         launched.append((step, confirming))
         success, collision = (more if confirming else first).get(step, (0.5, 0.3))
         out.mkdir(parents=True)
-        metrics = {"success_rate": {"value": success}, "collision_rate": {"value": collision},
-                   "timeout_rate": {"value": 1 - success - collision}, "spl": {"value": success * 0.9}}
-        (out / "summary.json").write_text(json.dumps([{"controller": "sac_astar", "scenario": "long_range",
-                                                       "metrics": metrics}]))
+        _write_validation_summary(out, success, collision)
         return 0
 
     def fake_export(checkpoint, fmt, out):
@@ -1075,8 +1077,9 @@ def test_a_confirmed_selection_scores_the_best_again_and_chooses_on_all_their_ep
 
 def test_a_confirmation_is_validated(tmp_path):
     conf, text = _navigator_conf(tmp_path)
-    old = "select: {controller: sac_astar, scenario: long_range, episodes: 50, seed: 3000000, confirm_top: 3, " \
-          "confirm_episodes: 150}"
+    # Two claims confirm the same way; the policies line names budget_500k's.
+    old = "policies: budget_500k/nav_smooth\n    select: {controller: sac_astar, scenario: long_range, episodes: 50, " \
+          "seed: 3000000, confirm_top: 3, confirm_episodes: 150}"
     where = r"claims.bench_budget_500k_confirm_via05_mapped.select"
     _refused(conf, text, old, old.replace("confirm_top: 3", "confirm_top: 0"),
              where + r".confirm_episodes=150 with confirm_top=0")
