@@ -1091,3 +1091,12 @@ def test_a_confirmation_is_validated(tmp_path):
     # The confirmation's episodes count in the overlap with the held-out goals.
     _refused(conf, text, old, old.replace("seed: 3000000", "seed: 999850"),
              where + r": validation seeds 999850..1000049 overlap the held-out goals' seeds")
+
+
+def test_a_claim_left_out_of_the_order_is_refused(tmp_path):
+    """Every claim is in ``order``: one left out would be neither run by default nor reported."""
+    conf, text = _navigator_conf(tmp_path)
+    _refused(conf, text, ",\n        bench_smooth_bins36_confirm_via05_mapped]", "]",
+             r"order leaves out claims \['bench_smooth_bins36_confirm_via05_mapped'\]")
+    _refused(conf, text, "order: [planner_in_loop, ", "order: [not_a_claim, planner_in_loop, ",
+             r"order names unknown claims \['not_a_claim'\]")

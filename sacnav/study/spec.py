@@ -329,6 +329,11 @@ def _check(study: Study, conf: Path, path: Path) -> None:
     unknown = set(study.order) - set(study.claims)
     if unknown:
         raise ConfigError(f"{path}: order names unknown claims {sorted(unknown)}")
+    # A claim left out of order would be neither run by default nor reported.
+    left_out = [k for k in study.claims if k not in study.order]
+    if left_out:
+        raise ConfigError(f"{path}: order leaves out claims {left_out}; list each claim there (it sets what "
+                          f"a study run without --claims does first and the report's order)")
 
 
 def _check_selection(study: Study, c: Claim, path: Path) -> None:
