@@ -1096,7 +1096,7 @@ def test_a_confirmation_is_validated(tmp_path):
 def test_a_claim_left_out_of_the_order_is_refused(tmp_path):
     """Every claim is in ``order``: one left out would be neither run by default nor reported."""
     conf, text = _navigator_conf(tmp_path)
-    _refused(conf, text, ",\n        bench_smooth_bins36_confirm_via05_mapped]", "]",
-             r"order leaves out claims \['bench_smooth_bins36_confirm_via05_mapped'\]")
+    _refused(conf, text, " smooth_bins36, bench_smooth_bins36_select", " bench_smooth_bins36_select",
+             r"order leaves out claims \['smooth_bins36'\]")
     _refused(conf, text, "order: [planner_in_loop, ", "order: [not_a_claim, planner_in_loop, ",
              r"order names unknown claims \['not_a_claim'\]")
