@@ -27,6 +27,7 @@ ORIENTATIONS = ("angle", "sincos")
 ENCODER_SOURCES = ("previous_action", "wheel_speed")
 GOAL_FRAMES = ("robot", "world")
 ACTION_MODES = ("decoupled", "coupled")
+SLOW_MODES = ("both", "forward")
 REWARD_MODES = ("eq4_6", "eq4_7", "eq4_8", "eq4_8_smooth")
 COLLISION_MODES = ("fixed", "discounted")
 PEDESTRIAN_MODELS = ("random_walk", "social_force")
@@ -133,12 +134,16 @@ class ActionConfig:
     path's curvature kept), linearly from 1 at ``slow_clearance`` to ``slow_min_scale`` at
     contact (:mod:`sacnav.sim.speed_limit`). Part of the policy's actuation: the training env, the
     SAC controllers and the robot loop apply it to the policy's command from the scan it acted on.
+    ``slow_mode``: ``both`` scales both wheel speeds (the arc kept, the turn rate slowed with the
+    forward speed); ``forward`` scales only their mean (the forward speed, A1 in coupled terms) and
+    keeps their half-difference (the turn), so the robot can still turn away at full rate.
     """
 
     mode: str = "coupled"
     headroom: float = 1.0
     slow_clearance: float = 0.0
     slow_min_scale: float = 0.25
+    slow_mode: str = "both"
 
 
 @dataclass
@@ -307,6 +312,7 @@ class EnvConfig:
         if not (isinstance(self.action.slow_min_scale, (int, float)) and 0.0 < self.action.slow_min_scale <= 1.0):
             raise ConfigError(f"action.slow_min_scale must be in (0, 1] (the wheel-speed scale at contact), got "
                               f"{self.action.slow_min_scale!r}")
+        _choice("action.slow_mode", self.action.slow_mode, SLOW_MODES)
         _choice("reward.mode", self.reward.mode, REWARD_MODES)
         _choice("reward.collision_mode", self.reward.collision_mode, COLLISION_MODES)
         check_non_negative("reward.turn_weight", self.reward.turn_weight)

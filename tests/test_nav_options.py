@@ -340,6 +340,14 @@ def test_the_slowed_preset_is_nav_smooth_with_the_speed_limit_and_nothing_else()
     assert evaluation_env_config(slow.env).action == slow.env.action
 
 
+def test_the_forward_slowed_preset_is_nav_smooth_slow_with_the_turn_kept_and_nothing_else():
+    from dataclasses import replace
+
+    forward, slow = _preset("nav_smooth_slow_forward"), _preset("nav_smooth_slow")
+    assert (forward.env.action.slow_mode, slow.env.action.slow_mode) == ("forward", "both")
+    assert replace(forward, env=replace(forward.env, action=slow.env.action)) == slow
+
+
 def test_the_36_bin_preset_is_nav_smooth_with_finer_bins_and_the_penalty_per_bin_halved():
     """nav_smooth_bins36 pools the same 360 rays into 36 bins and halves eq. 4.10's a, nothing
     else; the summed penalty stays close to the 18-bin one beside a wall and in a door."""

@@ -268,12 +268,14 @@ def test_loop_reproduces_motion_entries_and_a_wider_action_box(calibration, tmp_
     np.testing.assert_allclose(_logged(tmp_path, "wheel_left", "wheel_right"), recording.wheels, atol=1e-3)
 
 
-def test_loop_slows_near_obstacles_as_the_simulator_does(calibration, tmp_path):
-    """action.slow_clearance through the robot runtime: from the ranges the lidar's points give,
-    the loop slows the same commands by the same scale as the simulator did."""
+@pytest.mark.parametrize("mode", ["both", "forward"])
+def test_loop_slows_near_obstacles_as_the_simulator_does(calibration, tmp_path, mode):
+    """action.slow_clearance (either slow_mode) through the robot runtime: from the ranges the
+    lidar's points give, the loop slows the same commands by the same scale as the simulator did."""
     from sacnav.sim.kinematics import action_to_wheels
 
-    env_cfg = env_config_from_dict({"world": "two_rooms", "control_hz": 5, "action": {"slow_clearance": 0.3}})
+    env_cfg = env_config_from_dict({"world": "two_rooms", "control_hz": 5,
+                                    "action": {"slow_clearance": 0.3, "slow_mode": mode}})
     recording, observations = record_episode(SkidSteerNavEnv(config=env_cfg),
                                              random_policy(env_cfg, gain=0.5, forward=4.0), seed=2, max_steps=60)
     policy = random_policy(env_cfg, cls=SpyPolicy, gain=0.5, forward=4.0)

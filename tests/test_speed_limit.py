@@ -44,12 +44,24 @@ def test_the_scale_falls_linearly_from_one_at_the_clearance_to_the_minimum_at_co
     np.testing.assert_allclose(limit(np.array([4.0, -2.0]), ranges), [4.0 * scale, -2.0 * scale])
 
 
+@pytest.mark.parametrize(("gap", "scale"), [(0.6, 1.0), (0.15, 0.25 + 0.75 * 0.5), (0.0, 0.25)])
+def test_the_forward_mode_scales_the_mean_wheel_speed_and_keeps_the_turn(gap, scale):
+    limit = SpeedLimit(ActionConfig(slow_clearance=0.3, slow_min_scale=0.25, slow_mode="forward"), ROBOT, ANGLES)
+    left, right = limit(np.array([4.0, -2.0]), wall_ahead(gap))  # forward 1, turn 3 (rad/s)
+    assert (left + right) / 2 == pytest.approx(1.0 * scale)
+    assert (left - right) / 2 == pytest.approx(3.0)
+    np.testing.assert_allclose(limit(np.array([-2.5, -2.5]), wall_ahead(gap)), [-2.5 * scale] * 2)  # reversing
+
+
 def test_off_by_default_and_bad_values_are_named():
     assert SpeedLimit(ActionConfig(), ROBOT, ANGLES).scale(wall_ahead(0.0)) == 1.0
+    assert ActionConfig().slow_mode == "both"
     for key, value in (("slow_clearance", -0.1), ("slow_clearance", 9.0), ("slow_min_scale", 0.0),
                        ("slow_min_scale", 1.5)):
         with pytest.raises(ConfigError, match=rf"action\.{key} must be"):
             env_config_from_dict({"action": {key: value}}).validate()
+    with pytest.raises(ConfigError, match=r"unknown action\.slow_mode 'turn'; valid choices: both, forward"):
+        env_config_from_dict({"action": {"slow_mode": "turn"}}).validate()
 
 
 def policy_for(env_cfg, seed=0) -> NumpyPolicy:
@@ -64,12 +76,13 @@ def policy_for(env_cfg, seed=0) -> NumpyPolicy:
     return NumpyPolicy(trunk, head, PolicyMetadata(sizes[0], 2, [16], [-box] * 2, [box] * 2, env_cfg))
 
 
-def test_env_and_controller_slow_the_same_command_by_the_scan_the_policy_saw():
+@pytest.mark.parametrize("mode", ["both", "forward"])
+def test_env_and_controller_slow_the_same_command_by_the_scan_the_policy_saw(mode):
     """two_rooms with a forward-driving policy: the env's wheel command is the mapped action
-    scaled by the previous scan's clearance, the controller's is the same, the reward's action
+    slowed by the previous scan's clearance, the controller's is the same, the reward's action
     terms see the policy's action, and near walls the robot is slowed."""
     cfg = env_config_from_dict({"world": "two_rooms", "control_hz": 5, "reward": {"mode": "eq4_8_smooth"},
-                                "action": {"slow_clearance": 0.3, "slow_min_scale": 0.25}})
+                                "action": {"slow_clearance": 0.3, "slow_min_scale": 0.25, "slow_mode": mode}})
     env, policy = SkidSteerNavEnv(config=cfg), policy_for(cfg)
     limit = SpeedLimit(cfg.action, cfg.robot, ANGLES)
     controller = SACController(policy)
@@ -83,7 +96,10 @@ def test_env_and_controller_slow_the_same_command_by_the_scan_the_policy_saw():
         scan = env.ranges.copy()
         obs, _, terminated, truncated, info = env.step(action)
         mapped = action_to_wheels(action, cfg.action.mode, 5.0)
-        np.testing.assert_allclose(env.wheels, mapped * limit.scale(scan))
+        expected = mapped * limit.scale(scan)
+        if mode == "forward":
+            expected = expected + (1.0 - limit.scale(scan)) * 0.5 * (mapped[0] - mapped[1]) * np.array([1.0, -1.0])
+        np.testing.assert_allclose(env.wheels, expected)
         np.testing.assert_allclose(wheels, env.wheels)
         clipped = np.clip(action, -5.0, 5.0)
         w = cfg.reward.smoothness_weight

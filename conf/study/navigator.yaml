@@ -59,7 +59,7 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         bench_obs_scaled_via05_mapped, bench_curriculum_via05_mapped, bench_thesis_via05_mapped,
         bench_smooth_select_held_out_via05_mapped, smooth_average, bench_smooth_average_select_via05_mapped,
         bench_smooth_average_held_out_via05_mapped, smooth_bins36, bench_smooth_bins36_select_via05_mapped,
-        bench_smooth_bins36_confirm_via05_mapped]
+        bench_smooth_bins36_confirm_via05_mapped, smooth_slow_forward, bench_smooth_slow_forward_select_via05_mapped]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -457,6 +457,19 @@ claims:
     arms: [smooth_select/nav_smooth, nav_smooth_bins36]
     contrasts:
       - {better: nav_smooth_bins36, worse: smooth_select/nav_smooth, label: 36 lidar bins - 18}
+  # smooth_slow scaled both wheel speeds near obstacles and collided more (docs/training.md); the
+  # same limit on the forward speed alone, the turn kept.
+  smooth_slow_forward:
+    title: the smooth lever with only the forward speed slowed near obstacles
+    thesis: ours (smooth_slow also slowed the turn away from a wall; creep forward, turn at full rate)
+    world: two_rooms, 5 Hz
+    budget: 80000
+    seeds: [0, 1, 2]
+    milestones: 8
+    arms: [smooth_select/nav_smooth, smooth_slow/nav_smooth_slow, nav_smooth_slow_forward]
+    contrasts:
+      - {better: nav_smooth_slow_forward, worse: smooth_select/nav_smooth, label: forward speed slowed near obstacles - not}
+      - {better: nav_smooth_slow_forward, worse: smooth_slow/nav_smooth_slow, label: forward speed slowed - both wheels}
   restaurant_social_select:
     title: the restaurant among social-force people trained again with the networks of 8 milestones kept
     thesis: ours (restaurant_social's configuration, 7,000-step milestones; the selection is the lever)
@@ -1330,6 +1343,17 @@ claims:
       - *plain_vs_dwa
       - {better: sac_astar, worse: bench_smooth_select_via05_mapped/sac_astar,
          label: slowed near obstacles - not (each chosen by deployed score), metrics: [success_rate, collision_rate, spl]}
+  bench_smooth_slow_forward_select_via05_mapped:
+    template: two_rooms_bench_via05_mapped
+    title: the smooth policies with only the forward speed slowed near obstacles, chosen by their deployed score, on the bounded navigator whose grid grazing rays do not erase
+    policies: smooth_slow_forward/nav_smooth_slow_forward
+    select: {controller: sac_astar, scenario: long_range, episodes: 50, seed: 3000000}
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_smooth_select_via05_mapped/sac_astar,
+         label: forward speed slowed near obstacles - not (each chosen by deployed score), metrics: [success_rate, collision_rate, spl]}
+      - {better: sac_astar, worse: bench_smooth_slow_select_via05_mapped/sac_astar,
+         label: forward speed slowed - both wheels (each chosen by deployed score), metrics: [success_rate, collision_rate, spl]}
   bench_smooth_bins36_select_via05_mapped:
     template: two_rooms_bench_via05_mapped
     title: the smooth policies on 36 lidar bins, chosen by their deployed score, on the bounded navigator whose grid grazing rays do not erase

@@ -9,9 +9,15 @@ robot frame; the lidar sits at the centre), and both wheel speeds are multiplied
     s(c) = m + (1 - m) min(max(c / c_slow, 0), 1)
 
 with ``c_slow`` = ``slow_clearance`` and ``m`` = ``slow_min_scale``: 1 in the open, ``m`` at
-contact. Scaling both wheels keeps the command's curvature, so the robot drives the arc the policy
-chose, slower. The scan is the one the policy acted on (the observation's), so the limit is causal
-and the same in simulation and on the robot.
+contact. Scaling both wheels (``slow_mode=both``) keeps the command's curvature, so the robot drives
+the arc the policy chose, slower, and turns slower too. ``slow_mode=forward`` scales only the mean
+of the two wheel speeds and keeps their half-difference,
+
+    left' = s v + w,  right' = s v - w,  v = (left + right) / 2,  w = (left - right) / 2,
+
+so near a wall the robot creeps forward but still turns away at the rate the policy asked. The
+scan is the one the policy acted on (the observation's), so the limit is causal and the same in
+simulation and on the robot.
 """
 
 from __future__ import annotations
@@ -38,6 +44,7 @@ class SpeedLimit:
     def __init__(self, config: ActionConfig, robot: RobotConfig, angles: np.ndarray):
         self.clearance_slow = float(config.slow_clearance)
         self.min_scale = float(config.slow_min_scale)
+        self.forward_only = config.slow_mode == "forward"
         self.extent = chassis_extent(np.asarray(angles, np.float64), robot)
 
     @property
@@ -55,6 +62,13 @@ class SpeedLimit:
         return self.min_scale + (1.0 - self.min_scale) * min(self.clearance(ranges) / self.clearance_slow, 1.0)
 
     def __call__(self, wheels: np.ndarray, ranges: np.ndarray) -> np.ndarray:
-        """``wheels`` (left, right, rad/s) scaled by :meth:`scale` of ``ranges``."""
+        """``wheels`` (left, right, rad/s) with :meth:`scale` of ``ranges`` applied to both, or to
+        their mean only (``slow_mode=forward``)."""
         wheels = np.asarray(wheels, np.float64)
-        return wheels if not self.enabled else wheels * self.scale(ranges)
+        if not self.enabled:
+            return wheels
+        scale = self.scale(ranges)
+        if not self.forward_only:
+            return wheels * scale
+        forward, turn = 0.5 * (wheels[0] + wheels[1]), 0.5 * (wheels[0] - wheels[1])
+        return np.array([scale * forward + turn, scale * forward - turn])
