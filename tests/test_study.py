@@ -1045,7 +1045,7 @@ def test_a_confirmed_selection_scores_the_best_again_and_chooses_on_all_their_ep
         step = int((out.parent if confirming else out).name.removeprefix("step"))
         launched.append((step, confirming))
         success, collision = (more if confirming else first).get(step, (0.5, 0.3))
-        out.mkdir(parents=True)
+        out.mkdir(parents=True, exist_ok=True)
         _write_validation_summary(out, success, collision)
         return 0
 
@@ -1068,11 +1068,15 @@ def test_a_confirmed_selection_scores_the_best_again_and_chooses_on_all_their_ep
     assert "scored on 150 more validation episodes" in text
     assert "| 350,000 | 0.63 | **1.00 (0.00) -> 0.985 (0.015)** |" in text
     assert "| 500,000 | 0.70* | 1.00 (0.00) -> 0.955 (0.030) |" in text
-    # A crashed selection goes on where it stopped: nothing is scored twice.
+    # A crashed selection goes on where it stopped: nothing is scored twice, and the estimate
+    # prices only the confirmation left (one milestone's 150 episodes) and the test sets.
     (status.path / "selection.csv").unlink()
+    (status.path / "selection" / f"step{steps[3]}" / "confirm" / "summary.json").unlink()
+    status = ev.evaluation_status(tmp_path, study, claim, [0])[0]
+    assert ev.estimated_evaluation_seconds(claim, status, rates)[0] == 150 + 3 * 100
     launched.clear()
-    assert ev.select_checkpoint(claim, ev.evaluation_status(tmp_path, study, claim, [0])[0], 2, tmp_path / "l") == 0
-    assert launched == []
+    assert ev.select_checkpoint(claim, status, 2, tmp_path / "l") == 0
+    assert launched == [(steps[3], True)]
 
 
 def test_a_confirmation_is_validated(tmp_path):
