@@ -111,7 +111,8 @@ def estimated_evaluation_seconds(claim: Claim, status: EvaluationStatus, rates: 
         done = sum(s.scenario in _done_scenarios(status.path / "selection" / f"step{k}", [s.controller])
                    for k in status.candidates)
         todo = max(len(status.candidates), status.expected) - done
-        confirmed = sum(s.scenario in _done_scenarios(status.path / "selection" / f"step{k}" / "confirm", [s.controller])
+        selection = status.path / "selection"
+        confirmed = sum(s.scenario in _done_scenarios(selection / f"step{k}" / "confirm", [s.controller])
                         for k in status.candidates)
         confirm = 0 if (status.path / "selection.csv").exists() else \
             max(s.confirm_top - confirmed, 0) * s.confirm_episodes
