@@ -1,0 +1,10 @@
+- +arm=navigator/budget_500k/nav_smooth
+- seed=0
+- total_steps=500000
+- eval.every=50000
+- eval.episodes=100
+- eval.seed=1000000
+- eval.keep_weights=True
+- threads=2
+- logging.progress=False
+- resume=auto
