@@ -1104,3 +1104,27 @@ def test_a_claim_left_out_of_the_order_is_refused(tmp_path):
              r"order leaves out claims \['smooth_bins36'\]")
     _refused(conf, text, "order: [planner_in_loop, ", "order: [not_a_claim, planner_in_loop, ",
              r"order names unknown claims \['not_a_claim'\]")
+
+
+def test_a_one_policy_contrast_takes_its_interval_over_the_test_episodes(tmp_path):
+    """A claim with one seed has no interval across seeds: the difference is the paired t over
+    the episodes both controllers ran (success, collision, timeout, SPL per episode)."""
+    from scipy.special import stdtrit
+
+    from sacnav.study.report import episode_difference
+
+    outcomes = {"a": ["success"] * 8 + ["collision_static", "timeout"], "b": ["success"] * 10}
+    for name, rows in outcomes.items():
+        (tmp_path / name).mkdir()
+        lines = ["controller,scenario,episode,outcome,spl"] + [
+            f"sac_astar,long_range,{k},{o},{0.9 if o == 'success' else 0.0}" for k, o in enumerate(rows)]
+        (tmp_path / name / "episodes.csv").write_text("\n".join(lines) + "\n")
+    a, b = (tmp_path / "a", "sac_astar"), (tmp_path / "b", "sac_astar")
+    d = episode_difference(a, b, "long_range", "success_rate")
+    half = float(stdtrit(9, 0.975)) * np.std([0.0] * 8 + [-1.0, -1.0], ddof=1) / np.sqrt(10)
+    assert d.method == "paired t over episodes"
+    assert (d.value, d.low, d.high) == pytest.approx((-0.2, -0.2 - half, -0.2 + half))
+    assert episode_difference(a, b, "long_range", "collision_rate").value == pytest.approx(0.1)
+    assert episode_difference(a, b, "long_range", "spl").value == pytest.approx(-0.18)
+    with pytest.raises(StudyError, match="no per-episode values of discomfort_frequency"):
+        episode_difference(a, b, "long_range", "discomfort_frequency")

@@ -123,6 +123,38 @@ def mcnemar(a: dict[int, bool], b: dict[int, bool]) -> dict:
     return {"episodes": len(keys), "only_a": only_a, "only_b": only_b, "p_value": mcnemar_exact_p(only_a, only_b)}
 
 
+# Per-episode values of the metrics a one-policy contrast can interval over its test episodes.
+_EPISODE_METRICS = {
+    "success_rate": lambda r: float(r["outcome"] == "success"),
+    "collision_rate": lambda r: float(r["outcome"].startswith("collision")),
+    "collision_static_rate": lambda r: float(r["outcome"] == "collision_static"),
+    "timeout_rate": lambda r: float(r["outcome"] == "timeout"),
+    "spl": lambda r: float(r["spl"]),
+}
+
+
+def episode_difference(a: tuple[Path, str], b: tuple[Path, str], scenario: str, metric: str) -> Difference:
+    """``a - b`` for one policy on each side: the paired t interval over the test episodes both
+    ran (``(evaluation folder, controller)`` each), where a contrast has one seed and so no
+    interval across seeds. :class:`StudyError` for a metric without per-episode values."""
+    import csv
+
+    if metric not in _EPISODE_METRICS:
+        raise StudyError(f"one policy: no per-episode values of {metric} to take an interval over")
+
+    def values(path: Path, controller: str) -> dict[int, float]:
+        if not (path / "episodes.csv").exists():
+            return {}
+        with (path / "episodes.csv").open(newline="") as f:
+            return {int(r["episode"]): _EPISODE_METRICS[metric](r) for r in csv.DictReader(f)
+                    if r["controller"] == controller and r["scenario"] == scenario}
+
+    va, vb = values(*a), values(*b)
+    keys = sorted(set(va) & set(vb))
+    d = paired_difference([va[k] - vb[k] for k in keys])
+    return Difference(d.value, d.low, d.high, 1, 1, "paired t over episodes")
+
+
 def collect_evaluation(results: Path, study: Study, claim: Claim) -> ClaimResult:
     """Per seed and scenario: success of every controller; per contrast: McNemar per policy and
     the paired t interval across policies (references, which use no policy, pair with each)."""
@@ -171,9 +203,20 @@ def collect_evaluation(results: Path, study: Study, claim: Claim) -> ClaimResult
                 except StudyError as err:
                     out.rows.append(Row(claim.key, c, metric, None, "pending", str(err), scenario))
                     continue
-                d = paired_difference(diffs)
                 note = "; ".join(f"seed {s}: {m['only_a']}:{m['only_b']} discordant, p = {m['p_value']:.2g}"
                                  for s, m in sorted(pairs.items()))
+                if len(diffs) == 1:  # one policy: the interval is over its test episodes
+                    path = base / f"seed{claim.seeds[0]}"
+                    summary = out.evaluations[claim.seeds[0]]["summary"]
+                    try:
+                        side_a, side_b = ((path if (x, scenario) in summary else ref_dir, x) for x in (a, b))
+                        d = episode_difference(side_a, side_b, scenario, metric)
+                    except StudyError as err:
+                        out.rows.append(Row(claim.key, c, metric, None, "pending", str(err), scenario))
+                        continue
+                    note = "one policy, over its test episodes" + (f"; {note}" if note else "")
+                else:
+                    d = paired_difference(diffs)
                 judged = d if EVAL_METRICS[metric] > 0 else d.negated()
                 out.rows.append(Row(claim.key, c, metric, d, verdict(judged, c.direction), note, scenario))
     return out
@@ -212,7 +255,33 @@ def _policy_contrast(results: Path, study: Study, claim: Claim, out: ClaimResult
                                  if e["controller"] == controller and e["scenario"] == scenario), None)
         return {s: m[metric]["value"] for s, m in found.items() if m and m.get(metric, {}).get("n")}, seeds
 
+    # One policy on a side: its seed against the same seed of the other side, over the episodes
+    # (e.g. a longer run of a configuration against the shorter run it continues).
+    single = [study.claims[o].seeds for o in owners if len(study.claims[o].seeds) == 1]
     rows = []
+    if single:
+        seed = single[0][0]
+        for scenario in claim.scenarios:
+            for metric in c.metrics:
+                sides = [(results / study.name / side.split("/", 1)[0] / f"seed{seed}", side.split("/", 1)[1])
+                         for side in (c.better, c.worse)]
+                if seed not in study.claims[owners[1]].seeds or seed not in study.claims[owners[0]].seeds \
+                        or not all((p / "episodes.csv").exists() for p, _ in sides):
+                    rows.append(Row(claim.key, c, metric, None, "pending", f"seed {seed} of both sides needed",
+                                    scenario))
+                    continue
+                try:
+                    d = episode_difference(sides[0], sides[1], scenario, metric)
+                except StudyError as err:
+                    rows.append(Row(claim.key, c, metric, None, "pending", str(err), scenario))
+                    continue
+                note = f"seed {seed} of each, over the same test episodes"
+                if metric == "success_rate":
+                    m = mcnemar(episodes(c.better, seed, scenario), episodes(c.worse, seed, scenario))
+                    note += f"; {m['only_a']}:{m['only_b']} discordant, p = {m['p_value']:.2g}"
+                judged = d if EVAL_METRICS[metric] > 0 else d.negated()
+                rows.append(Row(claim.key, c, metric, d, verdict(judged, c.direction), note, scenario))
+        return rows
     for scenario in claim.scenarios:
         for metric in c.metrics:
             try:
