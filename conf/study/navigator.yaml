@@ -491,11 +491,10 @@ claims:
     world: two_rooms, 5 Hz
     budget: 500000
     milestones: 10
-    # One seed, one run alone with 2 torch threads: about 85 env steps/s on a 2-core Zen 3 (AMD
-    # EPYC family 25 model 1) before evaluations, so about 100 min plus 10 held-out evaluations.
-    # Start it early in a session: its snapshot (with the replay buffer) stays out of git, so a run
-    # cut off with the machine starts again from step 0. The first try (2026-12-22) was cut off at
-    # step 74,292; its train.csv matched smooth_select's seed 0 run row for row to there.
+    # One seed, one run alone with 2 torch threads: 7,118 s on a 2-core Zen 3 (AMD EPYC family 25
+    # model 1, 2026-12-22, tests beside it for about 50 min of it), 10 held-out evaluations included;
+    # the three benches about 14 min more. Start it early in a session: its snapshot (with the
+    # replay buffer) stays out of git, so a run cut off with the machine starts again from step 0.
     # The smooth lever, not the thesis's configuration: the issue asks the curve of the best
     # configuration, and nav_smooth's policies are the best plain sac_astar ones (docs/training.md).
     seeds: [0]
