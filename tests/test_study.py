@@ -1128,3 +1128,49 @@ def test_a_one_policy_contrast_takes_its_interval_over_the_test_episodes(tmp_pat
     assert episode_difference(a, b, "long_range", "spl").value == pytest.approx(-0.18)
     with pytest.raises(StudyError, match="no per-episode values of discomfort_frequency"):
         episode_difference(a, b, "long_range", "discomfort_frequency")
+
+
+def test_one_seed_benches_are_reported_with_intervals_over_their_episodes(tmp_path):
+    """budget_500k's benches have one seed: against dwa_astar (the references) and against
+    another claim's policies (seed 0 of each, or one run against seven) the report pairs the same
+    test episodes instead of failing for want of two seeds."""
+    study = load_study("navigator")
+    outcomes = {"bench_budget_500k_select_via05_mapped/seed0": ["success"] * 8 + ["collision_static", "timeout"],
+                "bench_budget_500k_held_out_via05_mapped/seed0": ["success"] * 6 + ["collision_static"] * 4,
+                "bench_smooth_select_via05_mapped/seed0": ["success"] * 9 + ["collision_static"]}
+    folders = {**{k: ("sac_astar", v) for k, v in outcomes.items()},
+               "bench_smooth_select_via05_mapped/references": ("dwa_astar", ["success"] * 10)}
+    for folder, (controller, rows) in folders.items():
+        out = tmp_path / "navigator" / folder
+        episodes = [{"controller": controller, "scenario": sc, "episode": k, "outcome": o,
+                     "spl": 0.9 if o == "success" else 0.0}
+                    for sc in ("long_range", "standard", "same_room") for k, o in enumerate(rows)]
+        _write_csv(out / "episodes.csv", episodes)
+        n = len(rows)
+        metrics = {"success_rate": rows.count("success") / n, "collision_rate": rows.count("collision_static") / n,
+                   "spl": 0.9 * rows.count("success") / n}
+        (out / "summary.json").write_text(json.dumps([
+            {"controller": controller, "world": "two_rooms", "scenario": sc,
+             "metrics": {k: {"value": v, "n": n} for k, v in metrics.items()}}
+            for sc in ("long_range", "standard", "same_room")]))
+    results = collect(tmp_path, study)
+
+    def row(claim, worse, metric):
+        return next(r for r in results[claim].rows
+                    if r.contrast.worse == worse and r.metric == metric and r.scenario == "long_range")
+
+    vs_dwa = row("bench_budget_500k_select_via05_mapped", "bench_budget_500k_select_via05_mapped/dwa_astar",
+                 "success_rate")
+    assert vs_dwa.diff.value == pytest.approx(-0.2) and vs_dwa.diff.method == "paired t over episodes"
+    assert vs_dwa.note.startswith("one policy, over its test episodes") and vs_dwa.verdict == "inconclusive"
+    collisions = row("bench_budget_500k_select_via05_mapped", "bench_budget_500k_select_via05_mapped/dwa_astar",
+                     "collision_rate")
+    assert collisions.diff.value == pytest.approx(0.1)
+    # One run against the seven of the 80,000-step claim: its seed 0, episode by episode.
+    longer = row("bench_budget_500k_select_via05_mapped", "bench_smooth_select_via05_mapped/sac_astar", "success_rate")
+    assert longer.diff.value == pytest.approx(-0.1) and "seed 0 of each" in longer.note
+    assert "0:1 discordant" in longer.note
+    held_out = row("bench_budget_500k_held_out_via05_mapped", "bench_budget_500k_select_via05_mapped/sac_astar",
+                   "success_rate")
+    assert held_out.diff.value == pytest.approx(-0.2) and "0:2 discordant" in held_out.note
+    assert held_out.verdict == "inconclusive"

@@ -108,10 +108,9 @@ def estimated_evaluation_seconds(claim: Claim, status: EvaluationStatus, rates: 
     s = claim.select
     if s is not None and (status.candidates or status.state == "blocked"):
         rate = rates.per_episode.get((s.controller, world, s.scenario))
-        done = sum(s.scenario in _done_scenarios(status.path / "selection" / f"step{k}", [s.controller])
-                   for k in status.candidates)
-        todo = max(len(status.candidates), status.expected) - done
         selection = status.path / "selection"
+        done = sum(s.scenario in _done_scenarios(selection / f"step{k}", [s.controller]) for k in status.candidates)
+        todo = max(len(status.candidates), status.expected) - done
         confirmed = sum(s.scenario in _done_scenarios(selection / f"step{k}" / "confirm", [s.controller])
                         for k in status.candidates)
         confirm = 0 if (status.path / "selection.csv").exists() else \

@@ -11,6 +11,7 @@ commit that wrote each of their folders (``--verify`` checks them against today'
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -101,16 +102,32 @@ def collect_training(results: Path, study: Study, claim: Claim) -> ClaimResult:
     return out
 
 
-def _episodes(path: Path) -> dict[tuple[str, str], dict[int, bool]]:
-    """Success per episode index, by (controller, scenario), from an evaluation's episodes.csv."""
+# Per-episode values of the metrics a one-policy contrast can interval over its test episodes.
+_EPISODE_METRICS = {
+    "success_rate": lambda r: float(r["outcome"] == "success"),
+    "collision_rate": lambda r: float(r["outcome"].startswith("collision")),
+    "collision_static_rate": lambda r: float(r["outcome"] == "collision_static"),
+    "timeout_rate": lambda r: float(r["outcome"] == "timeout"),
+    "spl": lambda r: float(r["spl"]),
+}
+
+
+def _episode_values(path: Path, value: Callable[[dict[str, str]], float]) -> dict[tuple[str, str], dict[int, float]]:
+    """``value`` of each row of an evaluation's episodes.csv, by (controller, scenario) and episode."""
     import csv
 
-    out: dict[tuple[str, str], dict[int, bool]] = {}
+    out: dict[tuple[str, str], dict[int, float]] = {}
     if (path / "episodes.csv").exists():
         with (path / "episodes.csv").open(newline="") as f:
             for r in csv.DictReader(f):
-                out.setdefault((r["controller"], r["scenario"]), {})[int(r["episode"])] = r["outcome"] == "success"
+                out.setdefault((r["controller"], r["scenario"]), {})[int(r["episode"])] = value(r)
     return out
+
+
+def _episodes(path: Path) -> dict[tuple[str, str], dict[int, bool]]:
+    """Success per episode index, by (controller, scenario), from an evaluation's episodes.csv."""
+    success = _episode_values(path, _EPISODE_METRICS["success_rate"])
+    return {k: {i: bool(v) for i, v in d.items()} for k, d in success.items()}
 
 
 def mcnemar(a: dict[int, bool], b: dict[int, bool]) -> dict:
@@ -123,34 +140,18 @@ def mcnemar(a: dict[int, bool], b: dict[int, bool]) -> dict:
     return {"episodes": len(keys), "only_a": only_a, "only_b": only_b, "p_value": mcnemar_exact_p(only_a, only_b)}
 
 
-# Per-episode values of the metrics a one-policy contrast can interval over its test episodes.
-_EPISODE_METRICS = {
-    "success_rate": lambda r: float(r["outcome"] == "success"),
-    "collision_rate": lambda r: float(r["outcome"].startswith("collision")),
-    "collision_static_rate": lambda r: float(r["outcome"] == "collision_static"),
-    "timeout_rate": lambda r: float(r["outcome"] == "timeout"),
-    "spl": lambda r: float(r["spl"]),
-}
-
-
 def episode_difference(a: tuple[Path, str], b: tuple[Path, str], scenario: str, metric: str) -> Difference:
     """``a - b`` for one policy on each side: the paired t interval over the test episodes both
     ran (``(evaluation folder, controller)`` each), where a contrast has one seed and so no
     interval across seeds. :class:`StudyError` for a metric without per-episode values."""
-    import csv
-
     if metric not in _EPISODE_METRICS:
         raise StudyError(f"one policy: no per-episode values of {metric} to take an interval over")
-
-    def values(path: Path, controller: str) -> dict[int, float]:
-        if not (path / "episodes.csv").exists():
-            return {}
-        with (path / "episodes.csv").open(newline="") as f:
-            return {int(r["episode"]): _EPISODE_METRICS[metric](r) for r in csv.DictReader(f)
-                    if r["controller"] == controller and r["scenario"] == scenario}
-
-    va, vb = values(*a), values(*b)
+    va, vb = (_episode_values(path, _EPISODE_METRICS[metric]).get((controller, scenario), {})
+              for path, controller in (a, b))
     keys = sorted(set(va) & set(vb))
+    if len(keys) < 2:
+        raise StudyError(f"{a[1]} in {a[0]} and {b[1]} in {b[0]}: {len(keys)} {scenario} episodes that both ran, "
+                         f"an interval over episodes needs 2 or more")
     d = paired_difference([va[k] - vb[k] for k in keys])
     return Difference(d.value, d.low, d.high, 1, 1, "paired t over episodes")
 
@@ -255,54 +256,46 @@ def _policy_contrast(results: Path, study: Study, claim: Claim, out: ClaimResult
                                  if e["controller"] == controller and e["scenario"] == scenario), None)
         return {s: m[metric]["value"] for s, m in found.items() if m and m.get(metric, {}).get("n")}, seeds
 
-    # One policy on a side: its seed against the same seed of the other side, over the episodes
-    # (e.g. a longer run of a configuration against the shorter run it continues).
-    single = [study.claims[o].seeds for o in owners if len(study.claims[o].seeds) == 1]
+    def one_seed(seed: int, scenario: str, metric: str) -> tuple[Difference, str]:
+        """A side with one policy: its seed against the same seed of the other side, over the
+        episodes (e.g. a longer run of a configuration against the shorter run it continues)."""
+        if not all(seed in study.claims[o].seeds for o in owners):
+            raise StudyError(f"one policy (seed {seed}) on a side: both sides need seed {seed} to pair over "
+                             f"episodes")
+        sides = [(results / study.name / owner / f"seed{seed}", controller)
+                 for owner, controller in (side.split("/", 1) for side in (c.better, c.worse))]
+        d = episode_difference(sides[0], sides[1], scenario, metric)
+        note = f"seed {seed} of each, over the same test episodes"
+        if metric == "success_rate":
+            m = mcnemar(episodes(c.better, seed, scenario), episodes(c.worse, seed, scenario))
+            note += f"; {m['only_a']}:{m['only_b']} discordant, p = {m['p_value']:.2g}"
+        return d, note
+
+    def over_seeds(scenario: str, metric: str) -> tuple[Difference, str]:
+        better = seeded_values(f"{c.better} ({scenario}, {metric})", *values(c.better, scenario, metric))
+        worse = seeded_values(f"{c.worse} ({scenario}, {metric})", *values(c.worse, scenario, metric))
+        if not paired:
+            return welch_difference(better, worse), f"{len(better)} against {len(worse)} policies"
+        seeds = study.claims[owners[0]].seeds
+        d = paired_difference([x - y for x, y in zip(better, worse, strict=True)])
+        # A claim that selects evaluates its own choice from each run, not the run's actor.npz.
+        selecting = any(study.claims[o].select is not None for o in owners)
+        note = f"paired over the same {len(better)} {'runs' if selecting else 'policies'}"
+        if metric == "success_rate":
+            tests = {s: mcnemar(episodes(c.better, s, scenario), episodes(c.worse, s, scenario)) for s in seeds}
+            note += "; " + "; ".join(f"seed {s}: {m['only_a']}:{m['only_b']} discordant, p = {m['p_value']:.2g}"
+                                     for s, m in sorted(tests.items()))
+        return d, note
+
+    single = next((study.claims[o].seeds[0] for o in owners if len(study.claims[o].seeds) == 1), None)
     rows = []
-    if single:
-        seed = single[0][0]
-        for scenario in claim.scenarios:
-            for metric in c.metrics:
-                sides = [(results / study.name / side.split("/", 1)[0] / f"seed{seed}", side.split("/", 1)[1])
-                         for side in (c.better, c.worse)]
-                if seed not in study.claims[owners[1]].seeds or seed not in study.claims[owners[0]].seeds \
-                        or not all((p / "episodes.csv").exists() for p, _ in sides):
-                    rows.append(Row(claim.key, c, metric, None, "pending", f"seed {seed} of both sides needed",
-                                    scenario))
-                    continue
-                try:
-                    d = episode_difference(sides[0], sides[1], scenario, metric)
-                except StudyError as err:
-                    rows.append(Row(claim.key, c, metric, None, "pending", str(err), scenario))
-                    continue
-                note = f"seed {seed} of each, over the same test episodes"
-                if metric == "success_rate":
-                    m = mcnemar(episodes(c.better, seed, scenario), episodes(c.worse, seed, scenario))
-                    note += f"; {m['only_a']}:{m['only_b']} discordant, p = {m['p_value']:.2g}"
-                judged = d if EVAL_METRICS[metric] > 0 else d.negated()
-                rows.append(Row(claim.key, c, metric, d, verdict(judged, c.direction), note, scenario))
-        return rows
     for scenario in claim.scenarios:
         for metric in c.metrics:
             try:
-                better = seeded_values(f"{c.better} ({scenario}, {metric})", *values(c.better, scenario, metric))
-                worse = seeded_values(f"{c.worse} ({scenario}, {metric})", *values(c.worse, scenario, metric))
+                d, note = over_seeds(scenario, metric) if single is None else one_seed(single, scenario, metric)
             except StudyError as err:
                 rows.append(Row(claim.key, c, metric, None, "pending", str(err), scenario))
                 continue
-            if paired:
-                seeds = study.claims[owners[0]].seeds
-                d = paired_difference([x - y for x, y in zip(better, worse, strict=True)])
-                # A claim that selects evaluates its own choice from each run, not the run's actor.npz.
-                selecting = any(study.claims[o].select is not None for o in owners)
-                note = f"paired over the same {len(better)} {'runs' if selecting else 'policies'}"
-                if metric == "success_rate":
-                    tests = {s: mcnemar(episodes(c.better, s, scenario), episodes(c.worse, s, scenario)) for s in seeds}
-                    note += "; " + "; ".join(f"seed {s}: {m['only_a']}:{m['only_b']} discordant, p = {m['p_value']:.2g}"
-                                             for s, m in sorted(tests.items()))
-            else:
-                d = welch_difference(better, worse)
-                note = f"{len(better)} against {len(worse)} policies"
             judged = d if EVAL_METRICS[metric] > 0 else d.negated()
             rows.append(Row(claim.key, c, metric, d, verdict(judged, c.direction), note, scenario))
     return rows
