@@ -10,8 +10,9 @@ report: docs/navigator.md   # written by every run of the study and by --report-
 title: "The learned navigator: each lever against the thesis policy"
 # Training levers run seeds 0-2 (each claim says so); the thesis's own policies exist for seeds
 # 0-4 (results/thesis), so their benchmark claims at the best deployment settings use all five.
-# Seeds 5-6 exist for the claims that name them (the weight average against the online actor).
-seeds: [0, 1, 2, 3, 4, 5, 6]
+# Seeds 5-6 exist for the claims that name them (the weight average against the online actor),
+# 7-8 for the smooth runs whose chosen policies make the third three-policy ensemble.
+seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8]
 default_seeds: [0, 1, 2, 3, 4]
 eval:
   episodes: 100
@@ -403,7 +404,7 @@ claims:
     thesis: ours (the same training as smooth, 10,000-step milestones; the selection is the lever)
     world: two_rooms, 5 Hz
     budget: 80000
-    seeds: [0, 1, 2, 3, 4, 5, 6]
+    seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8]  # 7-8: the third ensemble's members (bench_smooth_ensemble_via05_mapped)
     milestones: 8
     arms: [nav_smooth]
     contrasts: []  # the same runs as smooth's (no lever), compared by their benches
@@ -1322,7 +1323,7 @@ claims:
   bench_smooth_select_via05_mapped:
     template: two_rooms_bench_via05_mapped
     title: the smooth policies chosen by their deployed score, on the bounded navigator whose grid grazing rays do not erase
-    seeds: [0, 1, 2, 3, 4, 5, 6]
+    seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8]
     policies: smooth_select/nav_smooth
     select: {controller: sac_astar, scenario: long_range, episodes: 50, seed: 3000000}
     references: [dwa_astar, pure_pursuit_astar]
