@@ -12,6 +12,9 @@ Three implementations, picked by :func:`load_policy` from the file's suffix:
 - ``.onnx``: :class:`~sacnav.robot.exported.OnnxPolicy`, run with onnxruntime.
 
 So ``python -m sacnav.evaluate checkpoint=policy.npz`` evaluates the exact file the robot runs.
+
+Several files joined by ``+`` (``a.npz+b.npz+c.npz``) load as one
+:class:`~sacnav.policy_ensemble.PolicyEnsemble`, the median of the members' actions.
 """
 
 from __future__ import annotations
@@ -132,9 +135,25 @@ def sample_action(policy: Policy, obs: np.ndarray, rng: np.random.Generator) -> 
 
 
 def load_policy(path: str | Path) -> Policy:
-    """A policy from a training checkpoint (``.pt``) or an exported file (``.npz``, ``.onnx``);
-    :class:`CheckpointError` if the file is missing, corrupt, of an unknown kind, or holds no actor."""
-    path = Path(path)
+    """A policy from a training checkpoint (``.pt``) or an exported file (``.npz``, ``.onnx``), or
+    an ensemble of such files joined by ``+`` (:class:`~sacnav.policy_ensemble.PolicyEnsemble`);
+    :class:`CheckpointError` if a file is missing, corrupt, of an unknown kind, or holds no actor,
+    or if the members of an ensemble do not observe and drive alike."""
+    from sacnav.policy_ensemble import PolicyEnsemble, member_paths
+
+    try:
+        paths = member_paths(path)
+    except ValueError as err:
+        raise CheckpointError(str(err)) from err
+    if len(paths) > 1:
+        try:
+            return PolicyEnsemble([_load_one(p) for p in paths])
+        except ValueError as err:
+            raise CheckpointError(f"ensemble {path}: {err}") from err
+    return _load_one(paths[0])
+
+
+def _load_one(path: Path) -> Policy:
     if path.suffix in (".npz", ".onnx"):
         from sacnav.robot.exported import ExportError, load_exported
 

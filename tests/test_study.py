@@ -487,7 +487,7 @@ def test_a_claim_with_its_own_seeds_runs_and_judges_only_those(tmp_path, capsys)
     study = load_study("navigator")
     claim = study.claims["budget_500k"]
     assert claim.seeds == [0] and study.claims["smooth"].seeds == [0, 1, 2]
-    assert study.seeds == [0, 1, 2, 3, 4, 5, 6] and study.default_seeds == [0, 1, 2, 3, 4]
+    assert study.seeds == [0, 1, 2, 3, 4, 5, 6, 7, 8] and study.default_seeds == [0, 1, 2, 3, 4]
     assert study.claims["bench_thesis_via05"].seeds == [0, 1, 2, 3, 4]  # a claim naming none: the default
     assert study.claims["smooth_average"].seeds == [0, 1, 2, 3, 4, 5, 6]  # one naming more than the default
     assert study_main(["navigator", "--claims", "budget_500k", "--results", str(tmp_path), "--dry-run"]) == 0
@@ -506,15 +506,15 @@ def test_a_claim_with_its_own_seeds_runs_and_judges_only_those(tmp_path, capsys)
 
     conf, text = _navigator_conf(tmp_path)
     arms = "\n    arms: [nav_smooth]"
-    edited = text.replace("    seeds: [0]" + arms, "    seeds: [0, 7]" + arms)
+    edited = text.replace("    seeds: [0]" + arms, "    seeds: [0, 9]" + arms)
     assert edited != text
     (conf / "study" / "navigator.yaml").write_text(edited)
-    with pytest.raises(ConfigError, match=r"claims.budget_500k.seeds \[7\] are not among the study's seeds "
-                                          r"\[0, 1, 2, 3, 4, 5, 6\]"):
+    with pytest.raises(ConfigError, match=r"claims.budget_500k.seeds \[9\] are not among the study's seeds "
+                                          r"\[0, 1, 2, 3, 4, 5, 6, 7, 8\]"):
         load_study("navigator", conf=conf)
-    bad_default = text.replace("default_seeds: [0, 1, 2, 3, 4]", "default_seeds: [0, 9]")
+    bad_default = text.replace("default_seeds: [0, 1, 2, 3, 4]", "default_seeds: [0, 11]")
     (conf / "study" / "navigator.yaml").write_text(bad_default)
-    with pytest.raises(ConfigError, match=r"default_seeds \[0, 9\] must be a non-empty subset of the study's seeds"):
+    with pytest.raises(ConfigError, match=r"default_seeds \[0, 11\] must be a non-empty subset of the study's seeds"):
         load_study("navigator", conf=conf)
 
 

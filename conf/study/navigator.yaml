@@ -60,7 +60,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         bench_obs_scaled_via05_mapped, bench_curriculum_via05_mapped, bench_thesis_via05_mapped,
         bench_smooth_select_held_out_via05_mapped, smooth_average, bench_smooth_average_select_via05_mapped,
         bench_smooth_average_held_out_via05_mapped, smooth_bins36, bench_smooth_bins36_select_via05_mapped,
-        bench_smooth_bins36_confirm_via05_mapped, smooth_slow_forward, bench_smooth_slow_forward_select_via05_mapped]
+        bench_smooth_bins36_confirm_via05_mapped, smooth_slow_forward, bench_smooth_slow_forward_select_via05_mapped,
+        bench_smooth_ensemble_via05_mapped]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -1334,6 +1335,25 @@ claims:
          label: grid miss probability 0.45 - 0.4 (each chosen on its own navigator), metrics: [success_rate, collision_rate, spl]}
       - {better: sac_astar, worse: bench_smooth_select_held_out_via05_mapped/sac_astar,
          label: chosen by deployed score - by held-out score (same runs), metrics: [success_rate, collision_rate, spl]}
+  # Three smooth runs deployed as one policy: each step the median of their deterministic actions
+  # (sacnav.policy_ensemble), each member the checkpoint bench_smooth_select_via05_mapped chose by
+  # its deployed score on validation episodes. The groups follow the seed order, fixed before
+  # seeds 7-8 trained; disjoint, so the three ensembles are independent replicates. The median
+  # (not the mean) was chosen on 150 validation episodes (long range, seed 3,000,050 on, past the
+  # 50 the members were chosen on): seeds 0-2 1.00 either way, seeds 3-5 (with seed 4, the poor
+  # run) 0.98 by the median against 0.31 by the mean. One test set was seen before (long range,
+  # the mean of seeds 1-3: 1.00), which this claim does not report.
+  bench_smooth_ensemble_via05_mapped:
+    template: two_rooms_bench_via05_mapped
+    title: three smooth policies deployed as one (the median of their actions), each chosen by its deployed score, on the bounded navigator whose grid grazing rays do not erase
+    seeds: [0, 1, 2]
+    controllers: [sac, sac_astar]  # sac: the ensemble alone, for the same-room target
+    policies: smooth_select/nav_smooth
+    ensemble: {of: bench_smooth_select_via05_mapped, members: [[0, 1, 2], [3, 4, 5], [6, 7, 8]]}
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_smooth_select_via05_mapped/sac_astar,
+         label: ensemble of three - one policy (each chosen by deployed score), metrics: [success_rate, collision_rate, spl]}
   bench_smooth_slow_select_via05_mapped:
     template: two_rooms_bench_via05_mapped
     title: the smooth policies slowed near obstacles, chosen by their deployed score, on the bounded navigator whose grid grazing rays do not erase

@@ -269,6 +269,10 @@ def make_controller(name: str, env_config: EnvConfig, policy: Policy | None = No
             rescue = (ProgressMonitor(recovery, dt), fallback)
         chooser = None
         if selection is not None and selection.enabled:
+            if not can_sample(policy):  # before the critics are read: an ensemble's joined path is no file
+                raise ConfigError(f"selection.candidates={selection.candidates} draws from the actor's Gaussian, "
+                                  f"which {policy.path} does not hold (an ensemble of actors, or the ONNX "
+                                  "export, has none): pass one .npz or .pt file")
             source = selection.critic or policy.path
             if source is None:
                 raise ConfigError("selection.critic=PATH is needed: the policy was not loaded from a file")

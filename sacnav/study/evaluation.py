@@ -26,6 +26,7 @@ import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from sacnav.policy_ensemble import SEPARATOR, member_paths
 from sacnav.study.runs import launch, run_dir, write_weights
 from sacnav.study.spec import Claim, Selection, Study
 
@@ -162,7 +163,14 @@ def evaluation_status(results: Path, study: Study, claim: Claim, seeds: list[int
         run = run_dir(results, study, claim.policies, seed)
         path = base / f"seed{seed}"
         missing = [s for s in claim.scenarios if s not in _done_scenarios(path, claim.controllers)]
-        if claim.select is None:
+        if claim.ensemble is not None:
+            members = ensemble_members(results, study, claim, seed)
+            policy = Path(SEPARATOR.join(str(m) for m in members))
+            critic, expected = None, 0
+            candidates: dict[int, Path] = {}
+            ready = all(m.exists() for m in members)
+            needs = " and ".join(str(m) for m in members if not m.exists())
+        elif claim.select is None:
             policy = run / "actor.npz"
             critic = policy.parent / claim.critic if claim.critic else None
             ready = policy.exists() and (critic is None or critic.exists())
@@ -185,6 +193,22 @@ def evaluation_status(results: Path, study: Study, claim: Claim, seeds: list[int
         out.append(EvaluationStatus(f"{claim.key}/references", path, claim.references, None, missing,
                                     "missing" if missing else "complete"))
     return out
+
+
+def policy_file(results: Path, study: Study, claim: Claim, seed: int) -> Path:
+    """The policy a single-policy evaluation claim evaluates for ``seed``: its own chosen
+    ``actor.npz`` where it selects, else the run's."""
+    if claim.select is not None:
+        return results / study.name / claim.key / f"seed{seed}" / "actor.npz"
+    return run_dir(results, study, claim.policies, seed) / "actor.npz"
+
+
+def ensemble_members(results: Path, study: Study, claim: Claim, seed: int) -> list[Path]:
+    """The member files of an ensemble claim's ``seed`` (the index of its group)."""
+    e = claim.ensemble
+    assert e is not None
+    other = study.claims[e.of]
+    return [policy_file(results, study, other, m) for m in e.members[seed]]
 
 
 def selection_command(claim: Claim, network: Path, actor: Path, out: Path, workers: int) -> list[str]:
@@ -345,7 +369,7 @@ def evaluate_command(claim: Claim, status: EvaluationStatus, scenario: str, work
            *claim.overrides, *claim.controller_overrides, f"scenario={scenario}", f"out={out.resolve()}",
            "figures=false", f"workers={workers}"]
     if status.policy is not None:
-        cmd.append(f"checkpoint={status.policy.resolve()}")
+        cmd.append("checkpoint=" + SEPARATOR.join(str(p.resolve()) for p in member_paths(status.policy)))
     if status.critic is not None:
         cmd.append(f"selection.critic={status.critic.resolve()}")
     return cmd
@@ -355,7 +379,8 @@ def run_evaluations(results: Path, study: Study, claim: Claim, seeds: list[int],
     """Run every missing evaluation of ``claim``; 1 if one failed."""
     for status in evaluation_status(results, study, claim, seeds):
         if status.state == "blocked":
-            print(f"{claim.key}: skipped {status.label}: needs {status.needs} (run {claim.policies} first)",
+            first = claim.ensemble.of if claim.ensemble is not None else claim.policies
+            print(f"{claim.key}: skipped {status.label}: needs {status.needs} (run {first} first)",
                   file=sys.stderr)
             continue
         if status.candidates and select_checkpoint(claim, status, workers, log):

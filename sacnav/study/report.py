@@ -233,7 +233,9 @@ def _policy_contrast(results: Path, study: Study, claim: Claim, out: ClaimResult
     owners = [side.split("/", 1)[0] for side in (c.better, c.worse)]
     arms = {study.claims[o].policies for o in owners}
     seed_sets = {tuple(study.claims[o].seeds) for o in owners}
-    paired = len(arms) == 1 and len(seed_sets) == 1
+    # An ensemble's seed k is a group of runs, not run k: it pairs with nothing of the other side.
+    ensembles = any(study.claims[o].ensemble is not None for o in owners)
+    paired = len(arms) == 1 and len(seed_sets) == 1 and not ensembles
 
     def episodes(side: str, seed: int, scenario: str) -> dict:
         owner, controller = side.split("/", 1)
@@ -385,11 +387,19 @@ EVAL_NAMES = {"success_rate": "success", "collision_rate": "collisions", "collis
               "discomfort_frequency": "discomfort"}
 
 
+def _policy_label(c: Claim, seed: int) -> str:
+    """How the evaluation table names a claim's policy of ``seed``."""
+    if c.ensemble is None:
+        return f"{c.policies} seed {seed}"
+    members = ", ".join(str(m) for m in c.ensemble.members[seed])
+    return f"ensemble {seed}: {c.ensemble.of} seeds {members}"
+
+
 def _evaluation_table(result: ClaimResult) -> list[str]:
     """One row per policy, test set and controller (then the references, which need no policy),
     each metric with its 95 % interval over the episodes."""
     c = result.claim
-    entries = [(f"{c.policies} seed {seed}", scenario, k, e["summary"].get((k, scenario)))
+    entries = [(_policy_label(c, seed), scenario, k, e["summary"].get((k, scenario)))
                for seed, e in sorted(result.evaluations.items()) for scenario in c.scenarios for k in c.controllers]
     entries += [("reference", scenario, k, m) for (k, scenario), m in sorted(result.references.items(),
                                                                             key=lambda x: (x[0][1], x[0][0]))

@@ -79,6 +79,18 @@ class Selection:
     confirm_episodes: int = 0  # the confirmation's further validation episodes (>= 1 with confirm_top)
 
 
+@dataclass(frozen=True)
+class Ensemble:
+    """Each seed ``k`` of an evaluation claim deployed as one policy: the mean-action ensemble
+    (:class:`~sacnav.policy_ensemble.PolicyEnsemble`) of the policies that claim ``of`` evaluates
+    for the seeds ``members[k]`` (its chosen ``actor.npz`` where it selects, else each run's). The
+    groups are disjoint, so the ensembles are independent replicates (the interval across them
+    assumes it); the claim's seeds are the groups' indices 0, 1, ..."""
+
+    of: str
+    members: tuple[tuple[int, ...], ...]
+
+
 @dataclass
 class Claim:
     key: str
@@ -114,6 +126,8 @@ class Claim:
     # kind == "evaluate": choose each seed's checkpoint by its deployed score on validation episodes
     # (written to results/<study>/<claim>/seed<k>/: selection.csv, selection/, actor.npz).
     select: Selection | None = None
+    # kind == "evaluate": each seed an ensemble of another evaluation claim's policies.
+    ensemble: Ensemble | None = None
 
     @property
     def own_arms(self) -> list[str]:
@@ -213,6 +227,13 @@ def load_study(name: str, conf: Path = CONF) -> Study:
                 raise ConfigError(f"{path}: claims.{key} contrast metrics {bad}; expected some of {valid}")
             contrasts.append(Contrast(_arm_key(key, x["better"]), _arm_key(key, x["worse"]), x["label"], direction,
                                       metrics))
+        if c.get("ensemble") is not None:
+            e = c["ensemble"]
+            try:
+                c["ensemble"] = Ensemble(str(e["of"]), tuple(tuple(int(m) for m in g) for g in e["members"]))
+            except (KeyError, TypeError, ValueError) as err:
+                raise ConfigError(f"{path}: claims.{key}.ensemble must be {{of: <evaluation claim>, members: "
+                                  f"[[seeds], ...]}}, got {e!r} ({err})") from err
         arms = [_arm_key(key, a) for a in c.pop("arms", [])]
         starts = {_arm_key(key, a): _arm_key(key, b) for a, b in c.pop("starts_from", {}).items()}
         if c.get("select") is not None:
@@ -322,6 +343,8 @@ def _check(study: Study, conf: Path, path: Path) -> None:
                 raise ConfigError(f"{path}: claims.{c.key}.scenarios {c.scenarios}; expected some of {SCENARIOS}")
             if c.select is not None:
                 _check_selection(study, c, path)
+            if c.ensemble is not None:
+                _check_ensemble(study, c, path)
             continue
         if not names <= set(c.arms):
             raise ConfigError(f"{path}: claims.{c.key} contrasts name arms outside {c.arms}: "
@@ -375,6 +398,34 @@ def _check_selection(study: Study, c: Claim, path: Path) -> None:
         if s.seed <= last and first < s.seed + n:
             raise ConfigError(f"{where}: validation seeds {s.seed}..{s.seed + n - 1} overlap "
                               f"{name}' seeds ({first}..{last}); choose a seed outside them")
+
+
+def _check_ensemble(study: Study, c: Claim, path: Path) -> None:
+    """An ensemble claim's groups: disjoint, of two or more seeds that the claim ``of`` (an
+    evaluation claim of the same policies) evaluates; its own seeds are the groups' indices."""
+    e, where = c.ensemble, f"{path}: claims.{c.key}.ensemble"
+    assert e is not None
+    other = study.claims.get(e.of)
+    if other is None or other.kind != "evaluate" or other.ensemble is not None:
+        raise ConfigError(f"{where}.of {e.of!r} must be an evaluation claim of single policies")
+    if other.policies != c.policies:
+        raise ConfigError(f"{where}.of {e.of!r} evaluates {other.policies!r}, the claim's policies are "
+                          f"{c.policies!r}; name the same arm")
+    if c.select is not None or c.critic:
+        raise ConfigError(f"{where}: an ensemble takes the members {e.of!r} chose; select and critic do not apply")
+    if not e.members or any(len(g) < 2 for g in e.members):
+        raise ConfigError(f"{where}.members {[list(g) for g in e.members]}: each group needs 2 or more seeds")
+    flat = [m for g in e.members for m in g]
+    if len(set(flat)) != len(flat):
+        raise ConfigError(f"{where}.members {[list(g) for g in e.members]} share seeds; the groups must be "
+                          f"disjoint (independent ensembles)")
+    missing = sorted(set(flat) - set(other.seeds))
+    if missing:
+        raise ConfigError(f"{where}.members name seeds {missing} that {e.of!r} does not evaluate "
+                          f"(its seeds: {other.seeds})")
+    if c.seeds != list(range(len(e.members))):
+        raise ConfigError(f"{where}: the claim's seeds {c.seeds} must be the groups' indices "
+                          f"{list(range(len(e.members)))} (set seeds: to them)")
 
 
 def _check_policy_side(study: Study, c: Claim, other_key: str, controller: str, path: Path) -> None:
