@@ -3,6 +3,7 @@
     python -m sacnav.export checkpoint=outputs/train/<date>/<time>/checkpoints/best.pt format=onnx out=policy.onnx
     python -m sacnav.export checkpoint=.../best.pt format=npz out=policy.npz
     python -m sacnav.export checkpoint=policies/thesis_5hz_two_rooms.npz format=onnx out=policy.onnx
+    python -m sacnav.export checkpoint=a/actor.npz+b/actor.npz+c/actor.npz format=npz out=ensemble.npz
 
 The file holds the deterministic actor (``tanh(mean)`` rescaled to the action bounds, rad/s) and,
 as JSON metadata, the action bounds and the env config of the run (see
@@ -10,12 +11,15 @@ as JSON metadata, the action bounds and the env config of the run (see
 Relu, Slice, Tanh, Mul, Add; opset 17, IR version 8, so onnxruntime 1.12 or newer loads it). After
 writing, the file is loaded back (onnxruntime, or the numpy forward pass) and compared with torch
 on random observations; the export fails if they differ by more than ``tolerance`` (rad/s).
+Several policies joined by ``+`` (:class:`~sacnav.policy_ensemble.PolicyEnsemble`) export as one
+ensemble file, which acts as the median of its actors (:mod:`sacnav.robot.exported`).
 """
 
 from __future__ import annotations
 
 import hashlib
 from collections.abc import Sequence
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -25,13 +29,15 @@ from torch import nn
 
 from sacnav import __version__
 from sacnav.policy import Policy, TorchPolicy, load_policy
+from sacnav.policy_ensemble import PolicyEnsemble, member_paths
 from sacnav.robot.exported import (
     ONNX_METADATA_KEY,
     ExportedPolicy,
     ExportError,
+    NumpyEnsemble,
     NumpyPolicy,
-    OnnxPolicy,
     PolicyMetadata,
+    load_exported,
 )
 
 FORMATS = ("onnx", "npz")
@@ -43,7 +49,9 @@ usage: python -m sacnav.export checkpoint=PATH format=onnx|npz [out=FILE] [toler
 
 Writes the actor of a sacnav training checkpoint (checkpoints/best.pt or last.pt of a run) as ONNX
 or as a numpy .npz, with the action bounds and env config as metadata, then checks the file
-against torch. out defaults to the checkpoint's path with the format's suffix."""
+against torch. out defaults to the checkpoint's path with the format's suffix. Several policy files
+joined by + (a.npz+b.npz+c.npz) export as one ensemble file (the median of their actions); out= is
+then required."""
 
 
 class ExportMismatch(ExportError):
@@ -94,43 +102,113 @@ def policy_metadata(policy: Policy, checkpoint: Path) -> PolicyMetadata:
                           np.asarray(policy.action_high).tolist(), policy.env_config, dict(policy.env_raw), source)
 
 
-def export_npz(policy: Policy, out: str | Path, metadata: PolicyMetadata) -> Path:
-    trunk, head = actor_layers(policy)
-    return NumpyPolicy(trunk, head, metadata).save(out)
+def ensemble_members(policy: Policy) -> list[Policy] | None:
+    """The members of an ensemble (loaded from files joined by ``+`` or from an ensemble file),
+    ``None`` for one actor."""
+    return list(policy.members) if isinstance(policy, (PolicyEnsemble, NumpyEnsemble)) else None
+
+
+def ensemble_metadata(members: list[Policy], files: list[Path]) -> tuple[list[PolicyMetadata], PolicyMetadata]:
+    """Each member's metadata (from its file ``files[k]``) and the ensemble's: the first member's
+    sizes, bounds and env config, ``members`` = their number, each member's source kept."""
+    parts = [replace(policy_metadata(m, f), members=1) for m, f in zip(members, files, strict=True)]
+    hidden = {tuple(p.hidden) for p in parts}
+    if len(hidden) > 1:
+        raise ExportError(f"the ensemble's actors have different hidden sizes {sorted(hidden)}; one file holds "
+                          f"actors of one shape")
+    source = {"members": [p.source for p in parts], "sacnav_version": __version__}
+    return parts, replace(parts[0], members=len(parts), source=source)
+
+
+def export_npz(policy: Policy, out: str | Path, metadata: PolicyMetadata,
+               members: list[PolicyMetadata] | None = None) -> Path:
+    """One actor's ``.npz``, or an ensemble's (``members``: each member's metadata)."""
+    actors = ensemble_members(policy)
+    if actors is None:
+        trunk, head = actor_layers(policy)
+        return NumpyPolicy(trunk, head, metadata).save(out)
+    assert members is not None and len(members) == len(actors)
+    return NumpyEnsemble([NumpyPolicy(*actor_layers(a), m) for a, m in zip(actors, members, strict=True)],
+                         metadata).save(out)
+
+
+def _actor_graph(policy: Policy, prefix: str) -> tuple[list, list, str]:
+    """Initialisers and nodes computing one actor's ``tanh(mean)`` from ``obs``, their names
+    prefixed by ``prefix``, and the name of that output."""
+    from onnx import helper, numpy_helper
+
+    trunk, (head_w, head_b) = actor_layers(policy)
+    inits, nodes = [], []
+    x, p = "obs", prefix
+    for i, (w, b) in enumerate(trunk):
+        inits += [numpy_helper.from_array(w, f"{p}trunk.{i}.weight"), numpy_helper.from_array(b, f"{p}trunk.{i}.bias")]
+        nodes += [helper.make_node("Gemm", [x, f"{p}trunk.{i}.weight", f"{p}trunk.{i}.bias"],
+                                   [f"{p}trunk.{i}.linear"], transB=1),
+                  helper.make_node("Relu", [f"{p}trunk.{i}.linear"], [f"{p}trunk.{i}.relu"])]
+        x = f"{p}trunk.{i}.relu"
+    inits += [numpy_helper.from_array(head_w, f"{p}head.weight"), numpy_helper.from_array(head_b, f"{p}head.bias"),
+              numpy_helper.from_array(np.array([0], np.int64), f"{p}mean.start"),
+              numpy_helper.from_array(np.array([policy.act_dim], np.int64), f"{p}mean.end"),
+              numpy_helper.from_array(np.array([1], np.int64), f"{p}mean.axis")]
+    nodes += [helper.make_node("Gemm", [x, f"{p}head.weight", f"{p}head.bias"], [f"{p}head.out"], transB=1),
+              helper.make_node("Slice", [f"{p}head.out", f"{p}mean.start", f"{p}mean.end", f"{p}mean.axis"],
+                               [f"{p}mean"]),
+              helper.make_node("Tanh", [f"{p}mean"], [f"{p}action.normalised"])]
+    return inits, nodes, f"{p}action.normalised"
+
+
+def _median_graph(outputs: list[str]) -> tuple[list, list, str]:
+    """Nodes taking the coordinate-wise median of the (batch, act_dim) ``outputs``: stacked on a
+    new first axis, sorted along it (TopK), the middle one (odd count) or the mean of the middle
+    two (even) kept."""
+    from onnx import helper, numpy_helper
+
+    k = len(outputs)
+    lo, hi = (k - 1) // 2, k // 2 + 1
+    inits = [numpy_helper.from_array(np.array([0], np.int64), "members.axis"),
+             numpy_helper.from_array(np.array([k], np.int64), "members.k"),
+             numpy_helper.from_array(np.array([lo], np.int64), "members.lo"),
+             numpy_helper.from_array(np.array([hi], np.int64), "members.hi")]
+    nodes = [helper.make_node("Unsqueeze", [o, "members.axis"], [f"{o}.stacked"]) for o in outputs]
+    nodes += [helper.make_node("Concat", [f"{o}.stacked" for o in outputs], ["members.actions"], axis=0),
+              helper.make_node("TopK", ["members.actions", "members.k"], ["members.sorted", "members.order"],
+                               axis=0),
+              helper.make_node("Slice", ["members.sorted", "members.lo", "members.hi", "members.axis"],
+                               ["members.middle"]),
+              helper.make_node("ReduceMean", ["members.middle"], ["action.normalised"], axes=[0], keepdims=0)]
+    return inits, nodes, "action.normalised"
 
 
 def export_onnx(policy: Policy, out: str | Path, metadata: PolicyMetadata) -> Path:
     import onnx
     from onnx import TensorProto, helper, numpy_helper
 
-    trunk, (head_w, head_b) = actor_layers(policy)
     act_dim = policy.act_dim
-    inits, nodes = [], []
-    x = "obs"
-    for i, (w, b) in enumerate(trunk):
-        inits += [numpy_helper.from_array(w, f"trunk.{i}.weight"), numpy_helper.from_array(b, f"trunk.{i}.bias")]
-        nodes += [helper.make_node("Gemm", [x, f"trunk.{i}.weight", f"trunk.{i}.bias"], [f"trunk.{i}.linear"],
-                                   transB=1),
-                  helper.make_node("Relu", [f"trunk.{i}.linear"], [f"trunk.{i}.relu"])]
-        x = f"trunk.{i}.relu"
+    actors = ensemble_members(policy)
+    if actors is None:
+        inits, nodes, normalised = _actor_graph(policy, "")
+    else:
+        inits, nodes = [], []
+        outputs: list[str] = []
+        for k, actor in enumerate(actors):
+            i, n, o = _actor_graph(actor, f"member{k}.")
+            inits, nodes = inits + i, nodes + n
+            outputs.append(o)
+        i, n, normalised = _median_graph(outputs)
+        inits, nodes = inits + i, nodes + n
     scale = ((policy.action_high - policy.action_low) / 2).astype(np.float32)
     bias = ((policy.action_high + policy.action_low) / 2).astype(np.float32)
-    inits += [numpy_helper.from_array(head_w, "head.weight"), numpy_helper.from_array(head_b, "head.bias"),
-              numpy_helper.from_array(np.array([0], np.int64), "mean.start"),
-              numpy_helper.from_array(np.array([act_dim], np.int64), "mean.end"),
-              numpy_helper.from_array(np.array([1], np.int64), "mean.axis"),
-              numpy_helper.from_array(scale, "action.scale"), numpy_helper.from_array(bias, "action.bias")]
-    nodes += [helper.make_node("Gemm", [x, "head.weight", "head.bias"], ["head.out"], transB=1),
-              helper.make_node("Slice", ["head.out", "mean.start", "mean.end", "mean.axis"], ["mean"]),
-              helper.make_node("Tanh", ["mean"], ["action.normalised"]),
-              helper.make_node("Mul", ["action.normalised", "action.scale"], ["action.scaled"]),
+    inits += [numpy_helper.from_array(scale, "action.scale"), numpy_helper.from_array(bias, "action.bias")]
+    nodes += [helper.make_node("Mul", [normalised, "action.scale"], ["action.scaled"]),
               helper.make_node("Add", ["action.scaled", "action.bias"], ["action"])]
     graph = helper.make_graph(
         nodes, "sacnav_actor", [helper.make_tensor_value_info("obs", TensorProto.FLOAT, ["batch", policy.obs_dim])],
         [helper.make_tensor_value_info("action", TensorProto.FLOAT, ["batch", act_dim])], initializer=inits)
     model = helper.make_model(graph, opset_imports=[helper.make_opsetid("", OPSET)], producer_name="sacnav",
                               producer_version=__version__,
-                              doc_string="sacnav SAC actor: deterministic action tanh(mean) in env units (rad/s)")
+                              doc_string="sacnav SAC actor: deterministic action tanh(mean) in env units (rad/s)"
+                              if actors is None else f"sacnav ensemble of {len(actors)} SAC actors: the median of "
+                              "their tanh(mean) in env units (rad/s)")
     model.ir_version = IR_VERSION
     helper.set_model_props(model, {ONNX_METADATA_KEY: metadata.to_json()})
     onnx.checker.check_model(model, full_check=True)
@@ -162,14 +240,22 @@ def export(checkpoint: str | Path, fmt: str, out: str | Path | None = None,
     """Export and verify; returns the file and the largest torch-vs-export difference (rad/s)."""
     if fmt not in FORMATS:
         raise ExportError(f"unknown format {fmt!r}; valid choices: {', '.join(FORMATS)}")
-    checkpoint = Path(checkpoint)
+    files = member_paths(checkpoint)
     policy = load_policy(checkpoint)
-    out = Path(out) if out is not None else checkpoint.with_suffix(f".{fmt}")
+    if out is None and len(files) > 1:
+        raise ExportError(f"an ensemble of {len(files)} files ({checkpoint}) needs out=FILE")
+    out = Path(out) if out is not None else files[0].with_suffix(f".{fmt}")
     if out.suffix != f".{fmt}":
         raise ExportError(f"out={out} must end in .{fmt} for format={fmt} (the robot picks the reader by suffix)")
-    metadata = policy_metadata(policy, checkpoint)
-    path = export_onnx(policy, out, metadata) if fmt == "onnx" else export_npz(policy, out, metadata)
-    exported = OnnxPolicy(path) if fmt == "onnx" else NumpyPolicy.load(path)
+    actors = ensemble_members(policy)
+    members = None
+    if actors is None:
+        metadata = policy_metadata(policy, files[0])
+    else:
+        # Members read from one ensemble file each come from that file.
+        members, metadata = ensemble_metadata(actors, files if len(files) == len(actors) else files * len(actors))
+    path = export_onnx(policy, out, metadata) if fmt == "onnx" else export_npz(policy, out, metadata, members)
+    exported = load_exported(path)
     error = max_difference(policy, exported, sample_observations(policy, 256))
     if not error <= tolerance:
         raise ExportMismatch(f"{path} differs from the torch actor by {error:.3g} (more than {tolerance:g})")

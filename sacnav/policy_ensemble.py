@@ -57,6 +57,11 @@ def _config_differences(a: EnvConfig, b: EnvConfig) -> list[str]:
     return out
 
 
+def median_action(members: Sequence[Any], obs: np.ndarray) -> np.ndarray:
+    """The coordinate-wise median of the members' ``normalised(obs)``, in [-1, 1]^act_dim."""
+    return np.median([np.asarray(m.normalised(obs), np.float64) for m in members], axis=0)
+
+
 class PolicyEnsemble:
     """The median deterministic action of ``members`` (implements :class:`~sacnav.policy.Policy`).
 
@@ -111,7 +116,7 @@ class PolicyEnsemble:
     def normalised(self, obs: np.ndarray) -> np.ndarray:
         """The members' coordinate-wise median ``tanh(mean)`` in [-1, 1]^act_dim, for one
         observation or a batch."""
-        return np.median([np.asarray(m.normalised(obs), np.float64) for m in self.members], axis=0)
+        return median_action(self.members, obs)
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         """The median action in env units (wheel speeds, rad/s) for one observation or a batch."""

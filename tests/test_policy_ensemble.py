@@ -161,3 +161,45 @@ def test_an_ensemble_claim_is_validated(tmp_path):
     refused(old.replace("of: bench_smooth_select_via05_mapped", "of: bench_smooth_bins36_select_via05_mapped"),
             where + r".of 'bench_smooth_bins36_select_via05_mapped' evaluates 'smooth_bins36/nav_smooth_bins36'")
     refused(old.replace("members: [", "member: ["), where + r" must be \{of: <evaluation claim>")
+
+
+# ---------------------------------------------------------------------- one file for the robot
+def test_an_ensemble_exports_as_one_file_that_acts_as_its_median(actors, tmp_path):
+    """npz (numpy only) and ONNX (TopK median) both reproduce the ensemble; an npz export of it
+    exports again; one actor's reader refuses the ensemble file instead of reading one member."""
+    from sacnav.robot.exported import ExportError, NumpyEnsemble, NumpyPolicy, OnnxPolicy, load_exported
+
+    same, _ = actors
+    ensemble = load_policy("+".join(same))
+    obs = sample_observations(ensemble, 128, seed=8)
+    npz, error = export("+".join(same), "npz", tmp_path / "ensemble.npz")
+    assert error < 1e-5
+    packed = load_exported(npz)
+    assert isinstance(packed, NumpyEnsemble) and packed.metadata.members == 3
+    assert [m["checkpoint"] for m in packed.metadata.source["members"]] == same
+    np.testing.assert_allclose(packed(obs), ensemble(obs), atol=1e-5)
+    assert isinstance(load_policy(npz), NumpyEnsemble)  # evaluate, the demo and the robot read it the same way
+    onnx_path, error = export(npz, "onnx", tmp_path / "ensemble.onnx")
+    assert error < 1e-5
+    onnx_policy = OnnxPolicy(onnx_path)
+    assert onnx_policy.metadata.members == 3
+    np.testing.assert_allclose(onnx_policy(obs), ensemble(obs), atol=1e-5)
+    # An even count: the mean of the middle two (here, of both).
+    pair, _ = export(f"{same[0]}+{same[1]}", "onnx", tmp_path / "pair.onnx")
+    expected = (load_policy(same[0])(obs) + load_policy(same[1])(obs)) / 2
+    np.testing.assert_allclose(OnnxPolicy(pair)(obs), expected, atol=1e-5)
+    with pytest.raises(ExportError, match="holds an ensemble of 3 actors"):
+        NumpyPolicy.load(npz)
+    with pytest.raises(ExportError, match="needs out=FILE"):
+        export("+".join(same), "npz")
+
+
+def test_the_robot_dry_run_drives_an_ensemble_file(actors, tmp_path, capsys):
+    from sacnav.robot.runtime import main
+
+    same, _ = actors
+    npz, _ = export("+".join(same), "npz", tmp_path / "ensemble.npz")
+    code = main([f"policy={npz}", "dry_run=true", f"log_dir={tmp_path / 'logs'}", "max_steps=6"])
+    out = capsys.readouterr().out
+    assert code == 0, out
+    assert "step    5" in out

@@ -12,6 +12,11 @@ floats in it (e.g. ``task.goal_distance = (1.0, inf)``) are written as the strin
 The network: ``x = relu(W_i x + b_i)`` for each trunk layer, ``mean = (W_h x + b_h)[:act_dim]``,
 ``action = tanh(mean) * (high - low) / 2 + (high + low) / 2``: the deterministic action of
 :class:`sacnav.agents.networks.SquashedGaussianActor` in env units. Computed in float32.
+
+An ensemble (:class:`~sacnav.policy_ensemble.PolicyEnsemble`, ``metadata.members`` > 1) is one
+file too: the npz holds each member's weights and metadata under ``member_<k>_``
+(:class:`NumpyEnsemble`); the ONNX graph runs the members side by side and takes the median of
+their ``tanh(mean)`` before the rescaling.
 """
 
 from __future__ import annotations
@@ -58,6 +63,9 @@ class PolicyMetadata:
     env: EnvConfig | None
     env_raw: dict[str, Any] = field(default_factory=dict)
     source: dict[str, Any] = field(default_factory=dict)
+    # 1: one actor; k >= 2: an ensemble of k actors of these sizes, acting as the coordinate-wise
+    # median of their deterministic actions (sacnav.policy_ensemble).
+    members: int = 1
 
     def to_json(self) -> str:
         data = {"format": FORMAT, "version": VERSION, **{f.name: getattr(self, f.name)
@@ -78,7 +86,7 @@ class PolicyMetadata:
             env = env_config_from_dict(data["env"]) if data["env"] is not None else None
             return cls(int(data["obs_dim"]), int(data["act_dim"]), [int(h) for h in data["hidden"]],
                        [float(v) for v in data["action_low"]], [float(v) for v in data["action_high"]], env,
-                       dict(data.get("env_raw", {})), dict(data.get("source", {})))
+                       dict(data.get("env_raw", {})), dict(data.get("source", {})), int(data.get("members", 1)))
         except KeyError as err:
             raise ExportError(f"policy metadata is missing {err}") from err
 
@@ -179,34 +187,87 @@ class NumpyPolicy(ExportedPolicy):
         log_std = LOG_STD_MIN + 0.5 * (LOG_STD_MAX - LOG_STD_MIN) * (np.tanh(raw) + 1.0)
         return mean, np.exp(log_std)
 
-    def save(self, path: str | Path) -> Path:
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        arrays = {"metadata": np.array(self.metadata.to_json())}
+    def arrays(self, prefix: str = "") -> dict[str, np.ndarray]:
+        """The weights as the npz file names them (``prefix`` for an ensemble's member)."""
+        arrays = {}
         for i, (w, b) in enumerate(self.trunk):
-            arrays[f"trunk_{i}_weight"], arrays[f"trunk_{i}_bias"] = w, b
-        arrays["head_weight"], arrays["head_bias"] = self.head
-        with path.open("wb") as f:  # a file object: np.savez would append .npz to other suffixes
-            # numpy's stub: mypy fears that **arrays could fill savez's allow_pickle: bool
-            np.savez(f, **arrays)  # type: ignore[arg-type]
-        return path
+            arrays[f"{prefix}trunk_{i}_weight"], arrays[f"{prefix}trunk_{i}_bias"] = w, b
+        arrays[f"{prefix}head_weight"], arrays[f"{prefix}head_bias"] = self.head
+        return arrays
+
+    def save(self, path: str | Path) -> Path:
+        return _save_npz(path, {"metadata": np.array(self.metadata.to_json()), **self.arrays()})
 
     @classmethod
     def load(cls, path: str | Path) -> NumpyPolicy:
-        path = Path(path)
-        if not path.is_file():
-            raise ExportError(f"no exported policy at {path}")
-        try:
-            with np.load(path, allow_pickle=False) as f:
-                metadata = PolicyMetadata.from_json(str(f["metadata"]))
-                n = len(metadata.hidden)
-                trunk = [(f[f"trunk_{i}_weight"], f[f"trunk_{i}_bias"]) for i in range(n)]
-                head = (f["head_weight"], f["head_bias"])
-        except (KeyError, ValueError, OSError) as err:
-            if isinstance(err, ExportError):
-                raise
-            raise ExportError(f"{path} is not a sacnav npz policy: {err}") from err
-        return cls(trunk, head, metadata, path)
+        """One actor's ``.npz``; an ensemble's file is refused (:func:`load_exported` reads both)."""
+        policy = load_npz(path)
+        if not isinstance(policy, NumpyPolicy):
+            raise ExportError(f"{path} holds an ensemble of {policy.metadata.members} actors; load it with "
+                              f"load_exported or sacnav.policy.load_policy")
+        return policy
+
+
+class NumpyEnsemble(ExportedPolicy):
+    """Several actors in one ``.npz`` (``metadata.members`` of them, each saved with its own
+    metadata), acting as the coordinate-wise median of their deterministic actions, as
+    :class:`~sacnav.policy_ensemble.PolicyEnsemble` does; needs nothing but numpy."""
+
+    def __init__(self, members: list[NumpyPolicy], metadata: PolicyMetadata, path: Path | None = None):
+        super().__init__(metadata, path)
+        if metadata.members < 2 or len(members) != metadata.members:
+            raise ExportError(f"an ensemble file needs metadata.members >= 2 matching its {len(members)} actors, "
+                              f"got members={metadata.members}")
+        self.members = members
+
+    def normalised(self, obs: np.ndarray) -> np.ndarray:
+        """The members' coordinate-wise median ``tanh(mean)`` in [-1, 1]^act_dim."""
+        from sacnav.policy_ensemble import median_action
+
+        return median_action(self.members, self._check(obs))
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        return self.normalised(obs) * self._scale + self._bias
+
+    def save(self, path: str | Path) -> Path:
+        arrays = {"metadata": np.array(self.metadata.to_json())}
+        for k, m in enumerate(self.members):
+            arrays[f"member_{k}_metadata"] = np.array(m.metadata.to_json())
+            arrays |= m.arrays(f"member_{k}_")
+        return _save_npz(path, arrays)
+
+
+def _save_npz(path: str | Path, arrays: dict[str, np.ndarray]) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with path.open("wb") as f:  # a file object: np.savez would append .npz to other suffixes
+        # numpy's stub: mypy fears that **arrays could fill savez's allow_pickle: bool
+        np.savez(f, **arrays)  # type: ignore[arg-type]
+    return path
+
+
+def load_npz(path: str | Path) -> NumpyPolicy | NumpyEnsemble:
+    """An exporter's ``.npz``: one actor, or an ensemble of them (``metadata.members`` > 1)."""
+    path = Path(path)
+    if not path.is_file():
+        raise ExportError(f"no exported policy at {path}")
+
+    def actor(f: Any, metadata: PolicyMetadata, prefix: str) -> NumpyPolicy:
+        trunk = [(f[f"{prefix}trunk_{i}_weight"], f[f"{prefix}trunk_{i}_bias"]) for i in range(len(metadata.hidden))]
+        return NumpyPolicy(trunk, (f[f"{prefix}head_weight"], f[f"{prefix}head_bias"]), metadata, path)
+
+    try:
+        with np.load(path, allow_pickle=False) as f:
+            metadata = PolicyMetadata.from_json(str(f["metadata"]))
+            if metadata.members == 1:
+                return actor(f, metadata, "")
+            members = [actor(f, PolicyMetadata.from_json(str(f[f"member_{k}_metadata"])), f"member_{k}_")
+                       for k in range(metadata.members)]
+    except (KeyError, ValueError, OSError) as err:
+        if isinstance(err, ExportError):
+            raise
+        raise ExportError(f"{path} is not a sacnav npz policy: {err}") from err
+    return NumpyEnsemble(members, metadata, path)
 
 
 class OnnxPolicy(ExportedPolicy):
@@ -234,10 +295,11 @@ class OnnxPolicy(ExportedPolicy):
 
 
 def load_exported(path: str | Path) -> ExportedPolicy:
-    """An exported policy by file suffix: ``.npz`` (numpy) or ``.onnx`` (onnxruntime)."""
+    """An exported policy by file suffix: ``.npz`` (numpy; one actor or an ensemble) or ``.onnx``
+    (onnxruntime)."""
     path = Path(path)
     if path.suffix == ".npz":
-        return NumpyPolicy.load(path)
+        return load_npz(path)
     if path.suffix == ".onnx":
         return OnnxPolicy(path)
     raise ExportError(f"unknown policy file type {path.suffix!r} ({path}); expected .npz or .onnx from "
