@@ -48,6 +48,8 @@ def main() -> None:
                 shut_here.append(spec.index)
         print(f"{scenario} test set: the margin shuts the way in {len(shut_here)} of {args.episodes} "
               f"episodes {shut_here}", flush=True)
+    if args.train_resets < 1:
+        return
     count = 0
     door_range = None if args.door_width_range is None else [float(v) for v in args.door_width_range.split(",")]
     env = SkidSteerNavEnv(config=evaluation_env_config({"world": args.world, "map": {"door_width_range": door_range}}))

@@ -260,6 +260,14 @@ class WorldConfig:
     # 0.40-0.50 m is the tight passage, 0.05-0.15 m wider than the robot's circumscribed disc, that
     # the fixed 0.8 m door and uniform furniture make in under 1 % of layouts (docs/training.md).
     door_width_range: tuple[float, float] | None = None
+    # two_rooms: the share of layouts drawn among the tight ones, where the only way to the goal is
+    # open to the robot's circumscribed disc and shut to that disc plus tight_margin (the
+    # navigator's 5 cm): the passages the deployed policies fail at, which the fixed door and
+    # uniform furniture make in under 1 % of layouts. A training option (the held-out evaluation
+    # during training keeps 0); drawn by rejection, at most tight_max_draws layouts per reset.
+    tight_fraction: float = 0.0
+    tight_margin: float = 0.05  # m
+    tight_max_draws: int = 5000
     n_obstacles: int = 10  # two_rooms: re-placed each episode
     restaurant_size: tuple[float, float] = (10.0, 8.0)
     randomize_layout: bool = True  # restaurant: jitter tables and chairs each episode
@@ -384,6 +392,14 @@ class EnvConfig:
             if not 0 < lo <= hi < min(m.two_rooms_size):
                 raise ConfigError(f"map.door_width_range must be (min, max) m with 0 < min <= max < the room's "
                                   f"width {min(m.two_rooms_size)}, got {m.door_width_range!r}")
+        if not 0.0 <= m.tight_fraction <= 1.0:
+            raise ConfigError(f"map.tight_fraction must be in [0, 1] (0: off), got {m.tight_fraction!r}")
+        if m.tight_fraction and self.world != "two_rooms":
+            raise ConfigError(f"map.tight_fraction={m.tight_fraction!r} draws two_rooms layouts; world is "
+                              f"{self.world!r} (set it to 0)")
+        check_positive("map.tight_margin", m.tight_margin)
+        if m.tight_max_draws < 1:
+            raise ConfigError(f"map.tight_max_draws must be >= 1, got {m.tight_max_draws!r}")
         if m.n_obstacles < 0:
             raise ConfigError(f"map.n_obstacles must be >= 0, got {m.n_obstacles!r}")
         return self

@@ -326,6 +326,19 @@ def test_the_narrow_door_preset_is_nav_smooth_with_drawn_doors_and_evaluates_on_
     assert evaluation_env_config(narrow.env) == evaluation_env_config(smooth.env)
 
 
+def test_the_tight_preset_is_nav_smooth_with_tight_layouts_and_evaluates_on_plain_ones():
+    """nav_smooth_tight is nav_smooth with a quarter of its layouts drawn among the tight ones, and
+    nothing else; its held-out evaluation runs on the plain layouts every other arm is scored on."""
+    from dataclasses import replace
+
+    from sacnav.training.workspace import evaluation_env_config
+
+    tight, smooth = _preset("nav_smooth_tight"), _preset("nav_smooth")
+    assert tight.env.map.tight_fraction == 0.25 and smooth.env.map.tight_fraction == 0.0
+    assert replace(tight, env=replace(tight.env, map=smooth.env.map)) == smooth
+    assert evaluation_env_config(tight.env) == evaluation_env_config(smooth.env)
+
+
 def test_the_slowed_preset_is_nav_smooth_with_the_speed_limit_and_nothing_else():
     """nav_smooth_slow is nav_smooth with action.slow_clearance 0.3 m and slow_min_scale 0.25; the
     held-out evaluation env keeps the limit (it is part of the policy's actuation)."""

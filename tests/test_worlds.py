@@ -82,6 +82,33 @@ def test_bad_door_width_range_names_the_key(bad):
         EnvConfig(world="two_rooms", map=WorldConfig(door_width_range=bad)).validate()
 
 
+def test_tight_fraction_draws_layouts_whose_only_way_the_planners_margin_shuts():
+    """With map.tight_fraction=1 every two_rooms layout is tight: open to the robot's disc and shut
+    to the disc plus 5 cm, by the generator's grid and (nearly always) by the planner's A* on the
+    true map; ordinary layouts rarely are. The option takes its own draw from the random stream."""
+    from sacnav.navigation.scenarios import true_map_plan
+
+    gen, tight = layouts("two_rooms", 4, map=WorldConfig(tight_fraction=1.0))
+    r = EnvConfig().robot.circumscribed_radius
+    assert all(gen.is_tight(layout) for layout in tight)
+    assert all(true_map_plan(layout, r).found for layout in tight)
+    assert sum(not true_map_plan(layout, r + 0.05).found for layout in tight) >= 3
+    plain_gen, plain = layouts("two_rooms", 40)
+    assert sum(plain_gen.is_tight(layout) for layout in plain) <= 2
+    # tight_fraction=0 is the plain stream; a fraction of 0 < p draws its coin first.
+    _, never = layouts("two_rooms", 5, map=WorldConfig(tight_fraction=1e-9))
+    assert any(not np.array_equal(a.start, c.start) for a, c in zip(plain[:5], never, strict=True))
+
+
+@pytest.mark.parametrize(("key", "bad", "world"), [("tight_fraction", 1.5, "two_rooms"),
+                                                   ("tight_fraction", 0.2, "restaurant"),
+                                                   ("tight_margin", 0.0, "two_rooms"),
+                                                   ("tight_max_draws", 0, "two_rooms")])
+def test_bad_tight_options_name_the_key(key, bad, world):
+    with pytest.raises(ConfigError, match=rf"map\.{key}"):
+        EnvConfig(world=world, map=WorldConfig(**{key: bad})).validate()
+
+
 def test_goal_distance_range_is_respected():
     _, samples = layouts("restaurant", 10, task=TaskConfig(goal_distance=(5.0, 6.0)))
     for layout in samples:

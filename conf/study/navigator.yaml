@@ -61,7 +61,7 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         bench_smooth_select_held_out_via05_mapped, smooth_average, bench_smooth_average_select_via05_mapped,
         bench_smooth_average_held_out_via05_mapped, smooth_bins36, bench_smooth_bins36_select_via05_mapped,
         bench_smooth_bins36_confirm_via05_mapped, smooth_slow_forward, bench_smooth_slow_forward_select_via05_mapped,
-        bench_smooth_ensemble_via05_mapped]
+        bench_smooth_ensemble_via05_mapped, smooth_tight, bench_smooth_tight_select_via05_mapped]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -472,6 +472,19 @@ claims:
     contrasts:
       - {better: nav_smooth_slow_forward, worse: smooth_select/nav_smooth, label: forward speed slowed near obstacles - not}
       - {better: nav_smooth_slow_forward, worse: smooth_slow/nav_smooth_slow, label: forward speed slowed - both wheels}
+  # The passages the deployed smooth policies fail at, in every seed and in their ensembles: a
+  # gap between furniture and the door frame that the planner's margin shuts. The same training
+  # with a quarter of its layouts drawn among those, milestones kept for the deployed-score choice.
+  smooth_tight:
+    title: the smooth lever with a quarter of its training layouts drawn among the tight ones
+    thesis: ours (train on the passages it fails; the test sets' layouts unchanged)
+    world: two_rooms, 5 Hz
+    budget: 80000
+    seeds: [0, 1, 2]
+    milestones: 8
+    arms: [smooth_select/nav_smooth, nav_smooth_tight]
+    contrasts:
+      - {better: nav_smooth_tight, worse: smooth_select/nav_smooth, label: tight layouts oversampled - not}
   restaurant_social_select:
     title: the restaurant among social-force people trained again with the networks of 8 milestones kept
     thesis: ours (restaurant_social's configuration, 7,000-step milestones; the selection is the lever)
@@ -1374,6 +1387,15 @@ claims:
          label: forward speed slowed near obstacles - not (each chosen by deployed score), metrics: [success_rate, collision_rate, spl]}
       - {better: sac_astar, worse: bench_smooth_slow_select_via05_mapped/sac_astar,
          label: forward speed slowed - both wheels (each chosen by deployed score), metrics: [success_rate, collision_rate, spl]}
+  bench_smooth_tight_select_via05_mapped:
+    template: two_rooms_bench_via05_mapped
+    title: the smooth policies trained with tight layouts oversampled, chosen by their deployed score, on the bounded navigator whose grid grazing rays do not erase
+    policies: smooth_tight/nav_smooth_tight
+    select: {controller: sac_astar, scenario: long_range, episodes: 50, seed: 3000000}
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_smooth_select_via05_mapped/sac_astar,
+         label: tight layouts oversampled - not (each chosen by deployed score), metrics: [success_rate, collision_rate, spl]}
   bench_smooth_bins36_select_via05_mapped:
     template: two_rooms_bench_via05_mapped
     title: the smooth policies on 36 lidar bins, chosen by their deployed score, on the bounded navigator whose grid grazing rays do not erase

@@ -84,7 +84,28 @@ class WorldGenerator:
 
     # ------------------------------------------------------------------ sampling
     def sample(self, rng: np.random.Generator) -> Layout:
-        """A random layout, start and goal with the goal reachable from the start."""
+        """A random layout, start and goal with the goal reachable from the start; with
+        ``map.tight_fraction`` > 0, that share of them drawn among the tight ones (:meth:`is_tight`)."""
+        m = self.config.map
+        # Drawn only with the option, so that every other config keeps its random stream.
+        if m.tight_fraction and rng.random() < m.tight_fraction:
+            for _ in range(m.tight_max_draws):
+                layout = self._sample(rng)
+                if self.is_tight(layout):
+                    return layout
+            raise RuntimeError(f"no tight layout in map.tight_max_draws={m.tight_max_draws} draws "
+                               f"(map.tight_margin={m.tight_margin} m); raise the draws or lower the margin")
+        return self._sample(rng)
+
+    def is_tight(self, layout: Layout) -> bool:
+        """Whether the only way from start to goal is a tight passage: open to the robot's
+        circumscribed disc, shut to that disc plus ``map.tight_margin``, on a grid of half the
+        reachability cell (0.05 m)."""
+        res = _GRID / 2
+        wider = self._robot_r + self.config.map.tight_margin
+        return self.reachable(layout, res) and not self.reachable(layout, res, inflation=wider)
+
+    def _sample(self, rng: np.random.Generator) -> Layout:
         door_range = self.config.map.door_width_range if self.config.world == "two_rooms" else None
         # With drawn doors, reachability at half the cell size, so that a door 0.1 m wider than
         # the robot's disc is not shut by the grid.
@@ -236,10 +257,10 @@ class WorldGenerator:
         """
         return rasterize(layout.static_solids, layout.size, resolution, inflation)
 
-    def reachable(self, layout: Layout, resolution: float = _GRID) -> bool:
-        """Whether a disc of the robot's circumscribed radius can move from start to goal, on a
-        grid of ``resolution`` m."""
-        occ = self.occupancy(layout, self._robot_r, resolution)
+    def reachable(self, layout: Layout, resolution: float = _GRID, inflation: float | None = None) -> bool:
+        """Whether a disc of the robot's circumscribed radius (or of radius ``inflation``, m) can
+        move from start to goal, on a grid of ``resolution`` m."""
+        occ = self.occupancy(layout, self._robot_r if inflation is None else inflation, resolution)
         labels, _ = ndimage.label(~occ)
         (sj, si) = (layout.start[:2] / resolution).astype(int)
         (gj, gi) = (layout.goal / resolution).astype(int)

@@ -84,11 +84,13 @@ def evaluation_env_config(config: EnvConfig | GymEnvConfig,
     (``task.via_point_spacing`` 0), so that eval.csv measures the policy alone on the same goals
     whatever the training env hands it, and with the goals ``goal_distance`` (m, min and max;
     ``eval.goal_distance``) away where given, and with the fixed door (no
-    ``map.door_width_range``); a curriculum changes only the training env."""
+    ``map.door_width_range``) and the layouts as drawn (no ``map.tight_fraction``); a curriculum
+    changes only the training env."""
     if not isinstance(config, EnvConfig):
         return config
-    if config.map.door_width_range is not None:
-        config = dataclasses.replace(config, map=dataclasses.replace(config.map, door_width_range=None))
+    if config.map.door_width_range is not None or config.map.tight_fraction:
+        config = dataclasses.replace(config, map=dataclasses.replace(config.map, door_width_range=None,
+                                                                     tight_fraction=0.0))
     task = config.task
     if task.via_point_spacing:
         task = dataclasses.replace(task, via_point_spacing=0.0)
