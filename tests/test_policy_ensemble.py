@@ -95,6 +95,11 @@ def test_the_controllers_drive_an_ensemble_and_the_critic_selection_refuses_it(a
                                     "selection": {"candidates": 4, "critic": str(tmp_path / "critic.pt")}})
     with pytest.raises(ConfigError, match=r"draws from the actor's Gaussian.*an ensemble of actors"):
         evaluate(ec, {"world": "two_rooms"}, progress=False)
+    ec = from_dict(EvaluateConfig, {"controller": ["sac_astar"], "episodes": 1, "checkpoint": joined,
+                                    "out": str(tmp_path / "r"), "figures": False,
+                                    "recovery": {"patience": 5.0, "fallback": "sample"}})
+    with pytest.raises(ConfigError, match=r"recovery.fallback=sample draws .*an ensemble of actors"):
+        evaluate(ec, {"world": "two_rooms"}, progress=False)
 
 
 # ---------------------------------------------------------------------- the study's ensemble claims

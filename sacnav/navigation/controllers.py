@@ -118,7 +118,8 @@ class SACController(Controller):
             raise ConfigError("the recovery follows the A* path: it needs sac_astar or sac_astar_shield, not sac")
         if recovery is not None and recovery[1] is None and not can_sample(policy):
             raise ConfigError(f"recovery.fallback=sample draws from the actor's Gaussian, which {policy.path} does "
-                              "not hold (the ONNX export has the mean only): pass the .npz or .pt file")
+                              "not hold (an ensemble of actors, or the ONNX export, has none): pass one .npz or .pt "
+                              "file")
         self.sample_seed = sample_seed
         self._rng = np.random.default_rng(sample_seed)
         cfg = policy.env_config
