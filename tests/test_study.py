@@ -993,6 +993,65 @@ def test_a_selection_waits_for_every_milestone_network_then_scores_each(tmp_path
     assert "| 60,000 | 0.65 | **0.90 (0.02)** |" in text and "| 80,000 | 0.72* | 0.60 (0.30) |" in text
 
 
+def test_a_snapshot_ensemble_selection_exports_the_best_k_milestones_as_one_policy(tmp_path, monkeypatch):
+    """select.ensemble_top=3: the three best milestones by the selection's order are marked chosen
+    and exported together (each member, then the members joined by '+') into the claim's
+    actor.npz; ensemble_top is 0 or 2 to the milestones (or the confirmed ones), without critics."""
+    import dataclasses
+
+    import sacnav.study.evaluation as ev
+
+    study = load_study("navigator")
+    base = study.claims["bench_smooth_select_via05_bounded"]
+    assert base.select is not None
+    claim = dataclasses.replace(base, select=dataclasses.replace(base.select, ensemble_top=3))
+    trainer = study.claims["smooth_select"]
+    run = run_dir(tmp_path, study, "smooth_select/nav_smooth", 0)
+    _fake_run(run, trainer.budget, trainer.milestones, [0.1, 0.5, 0.6, 0.7, 0.7, 0.65, 0.6, 0.72])
+    steps = [int(r["step"]) for r in csv.DictReader((run / "eval.csv").open())]
+    (run / "checkpoints").mkdir()
+    for step in steps:
+        (run / "checkpoints" / f"eval_{step}.pt").write_bytes(b"")
+    scores = dict(zip(steps, [(0.2, 0.3), (0.8, 0.1), (0.86, 0.1), (0.9, 0.06), (0.7, 0.2), (0.9, 0.02),
+                              (0.88, 0.0), (0.6, 0.3)], strict=True))
+    exported = []
+
+    def fake_export(checkpoint, fmt, out):
+        exported.append((str(checkpoint), Path(out).name))
+        Path(out).write_bytes(b"npz")
+        return Path(out), 0.0
+
+    def fake_launch(cmd, log):
+        out = Path(next(c for c in cmd if c.startswith("out=")).split("=", 1)[1])
+        out.mkdir(parents=True)
+        _write_validation_summary(out, *scores[int(out.name.removeprefix("step"))])
+        return 0
+
+    monkeypatch.setattr("sacnav.export.export", fake_export)
+    monkeypatch.setattr(ev, "launch", fake_launch)
+    (status,) = ev.evaluation_status(tmp_path, study, claim, [0])
+    assert ev.select_checkpoint(claim, status, 1, tmp_path / "log") == 0
+    best = [steps[5], steps[3], steps[6]]  # 0.90 (0.02), 0.90 (0.06), 0.88 (0.00)
+    # Each milestone is exported once to be scored, then the three best again, then them together.
+    assert len(exported) == len(steps) + 4
+    assert [Path(c).name for c, _ in exported[-4:-1]] == [f"eval_{k}.pt" for k in best]
+    joined, out = exported[-1]
+    assert out == "actor.npz" and [Path(p).name for p in joined.split("+")] == [f"step{k}.npz" for k in best]
+    rows = ev.read_selection(status.path)
+    assert [r["chosen"] for r in rows] == [0, 0, 0, 1, 0, 1, 1, 0]
+
+    conf, text = _navigator_conf(tmp_path)
+    old = "    select: {controller: sac_astar, scenario: long_range, episodes: 50, seed: 3000000}\n    contrasts:\n" \
+          "      - *plain_vs_dwa\n      - {better: sac_astar, worse: bench_smooth_select_held_out_via05_bounded"
+    where = r"claims.bench_smooth_select_via05_bounded.select.ensemble_top"
+    _refused(conf, text, old, old.replace("seed: 3000000}", "seed: 3000000, ensemble_top: 9}"),
+             where + r" must be 0 \(the best alone\) or 2 to 8 \(the milestones kept\), got 9")
+    _refused(conf, text, old, old.replace("seed: 3000000}", "seed: 3000000, ensemble_top: 1}"), where)
+    _refused(conf, text, old, old.replace("seed: 3000000}", "seed: 3000000, confirm_top: 2, confirm_episodes: 10, "
+                                                             "ensemble_top: 3}"),
+             where + r" must be 0 \(the best alone\) or 2 to 2 \(the milestones confirmed\)")
+
+
 def test_choose_prefers_success_then_fewer_collisions_then_spl_then_the_later_step():
     from sacnav.study.evaluation import choose
 

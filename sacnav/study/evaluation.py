@@ -282,14 +282,20 @@ def _preference(r: dict, prefix: str = "") -> tuple:
     return r[prefix + "success_rate"], -r[prefix + "collision_rate"], r[prefix + "spl"], r["step"]
 
 
+def rank(rows: list[dict], prefix: str = "") -> list[dict]:
+    """``rows`` in the order :class:`Selection` prefers them (on the ``prefix``-ed scores):
+    highest success, fewer collisions, higher SPL, later step."""
+    return sorted(rows, key=lambda r: _preference(r, prefix), reverse=True)
+
+
 def choose(rows: list[dict]) -> dict:
-    """The row :class:`Selection` prefers: highest success, fewer collisions, higher SPL, later step."""
-    return max(rows, key=_preference)
+    """The row :class:`Selection` prefers (the first of :func:`rank`)."""
+    return rank(rows)[0]
 
 
 def confirm_candidates(rows: list[dict], top: int) -> list[dict]:
-    """The ``top`` rows :func:`choose` ranks first, best first."""
-    return sorted(rows, key=_preference, reverse=True)[:top]
+    """The ``top`` rows :func:`rank` puts first, best first."""
+    return rank(rows)[:top]
 
 
 def pooled(first: dict[str, float], n_first: int, second: dict[str, float], n_second: int) -> dict[str, float]:
@@ -328,13 +334,22 @@ def select_checkpoint(claim: Claim, status: EvaluationStatus, workers: int, log:
             first = {name: r[name] for name in METRICS}
             r |= {"confirmed": 1, **{f"pooled_{k}": v for k, v in pooled(first, s.episodes, m,
                                                                           s.confirm_episodes).items()}}
-        chosen = max((r for r in rows if r["confirmed"]), key=lambda r: _preference(r, "pooled_"))
+        ranked = rank([r for r in rows if r["confirmed"]], "pooled_")
     else:
-        chosen = choose(rows)
-    chosen["chosen"] = 1
+        ranked = rank(rows)
+    picked = ranked[:max(s.ensemble_top, 1)]
+    chosen = picked[0]
+    for r in picked:
+        r["chosen"] = 1
     network = status.candidates[int(chosen["step"])]
     status.path.mkdir(parents=True, exist_ok=True)
-    export(network, "npz", status.path / "actor.npz")
+    if len(picked) == 1:
+        export(network, "npz", status.path / "actor.npz")
+    else:  # the snapshot ensemble, in one file
+        with tempfile.TemporaryDirectory() as tmp:
+            members = [export(status.candidates[int(r["step"])], "npz", Path(tmp) / f"step{r['step']}.npz")[0]
+                       for r in picked]
+            export(SEPARATOR.join(str(m) for m in members), "npz", status.path / "actor.npz")
     if claim.critic:
         write_weights(network, status.path / claim.critic)
     # Written last: with actor.npz, it marks the choice made.
@@ -344,7 +359,9 @@ def select_checkpoint(claim: Claim, status: EvaluationStatus, workers: int, log:
         writer.writerows(rows)
     pooled_note = (f", {chosen['pooled_success_rate']:.3f} over {s.episodes + s.confirm_episodes}"
                    if s.confirm_top else "")
-    print(f"{claim.key}: {status.label} chose step {chosen['step']} (validation success "
+    steps = f"step {chosen['step']}" if len(picked) == 1 else \
+        f"steps {', '.join(str(r['step']) for r in picked)} (their median ensemble; the best first)"
+    print(f"{claim.key}: {status.label} chose {steps} (validation success "
           f"{chosen['success_rate']:.2f}{pooled_note}; held-out best step {best})", flush=True)
     return 0
 

@@ -428,6 +428,9 @@ def _selection_table(results: Path, study: Study, claim: Claim) -> list[str]:
             f"{s.scenario} (seed {s.seed:,} on; not the test sets), success (collisions), against its held-out "
             "policy-alone success; * the step best.pt holds (the held-out choice), **bold** the chosen one "
             "(highest validation success, then fewer collisions, higher SPL, later step).")
+    if s.ensemble_top:
+        head += (f" The best {s.ensemble_top} of each seed, all in bold, are deployed together: the median of "
+                 "their actions (a snapshot ensemble).")
     if s.confirm_top:
         head += (f" The best {s.confirm_top} of each seed were scored on {s.confirm_episodes} more validation "
                  f"episodes (the same sequence continued) and the choice among them made on all "

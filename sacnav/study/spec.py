@@ -63,7 +63,9 @@ class Selection:
     (``checkpoints/eval_<step>.pt``, kept by ``eval.keep_weights``): ``controller`` (one of the
     claim's) drives each on ``episodes`` validation episodes of ``scenario`` from ``seed`` on, under
     the claim's overrides; the highest success wins, then the fewer collisions, then the higher SPL,
-    then the later step. With ``confirm_top`` > 0 the best that many go on to ``confirm_episodes``
+    then the later step. With ``ensemble_top`` = k >= 2 the best k (confirmed ones, with a
+    confirmation) are deployed together, the median of their actions. With ``confirm_top`` > 0 the
+    best that many go on to ``confirm_episodes``
     more validation episodes (the same sequence continued: episodes ``episodes`` to ``episodes +
     confirm_episodes - 1``), and the choice among them is by the same order over all their
     validation episodes pooled (50 episodes hardly tell 0.96 from 1.00). Without ``select`` a
@@ -77,6 +79,9 @@ class Selection:
     seed: int = 3_000_000
     confirm_top: int = 0  # 0: no confirmation; else the best this many (>= 2) are scored again
     confirm_episodes: int = 0  # the confirmation's further validation episodes (>= 1 with confirm_top)
+    # 0: the best milestone alone; k >= 2: the best k by the same order deployed as one policy, the
+    # median of their actions (a snapshot ensemble, sacnav.policy_ensemble), in one actor.npz
+    ensemble_top: int = 0
 
 
 @dataclass(frozen=True)
@@ -380,6 +385,15 @@ def _check_selection(study: Study, c: Claim, path: Path) -> None:
     if s.confirm_top != 0 and not (s.confirm_top >= 2 and s.confirm_episodes >= 1):
         raise ConfigError(f"{where}: confirm_top must be 0 (no confirmation) or >= 2 with confirm_episodes >= 1, "
                           f"got confirm_top={s.confirm_top!r}, confirm_episodes={s.confirm_episodes!r}")
+    if s.ensemble_top != 0:
+        trainer = study.trainer(c.policies)
+        most = min(s.confirm_top or trainer.milestones, trainer.milestones) if trainer is not None else 0
+        if not 2 <= s.ensemble_top <= most:
+            raise ConfigError(f"{where}.ensemble_top must be 0 (the best alone) or 2 to {most} (the milestones "
+                              f"{'confirmed' if s.confirm_top else 'kept'}), got {s.ensemble_top!r}")
+        if c.critic:
+            raise ConfigError(f"{where}.ensemble_top={s.ensemble_top}: an ensemble has no critics of its own; "
+                              f"drop critic: {c.critic}")
     owner, _ = split_arm(c.policies, study.name)
     if owner != study.name:
         raise ConfigError(f"{where}: policies {c.policies!r} are trained by study {owner!r}; a selection reads "
