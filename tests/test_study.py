@@ -1052,6 +1052,45 @@ def test_a_snapshot_ensemble_selection_exports_the_best_k_milestones_as_one_poli
              where + r" must be 0 \(the best alone\) or 2 to 2 \(the milestones confirmed\)")
 
 
+def test_a_selection_copies_the_scores_another_claim_made_on_the_same_episodes(tmp_path, monkeypatch):
+    """A confirmation bench on the runs a plain selection bench chose from scores the same 50
+    validation episodes per milestone: same_validation says so (and not for another navigator), and
+    select_checkpoint copies those folders, without the other's confirmation, instead of
+    evaluating again."""
+    import sacnav.study.evaluation as ev
+
+    study = load_study("navigator")
+    c = study.claims
+    assert ev.same_validation(c["bench_budget_500k_confirm_via05_mapped"],
+                              c["bench_budget_500k_select_via05_mapped"]) == (True, False)
+    assert ev.same_validation(c["bench_smooth_select_via05_mapped"],
+                              c["bench_smooth_select_via05_bounded"]) == (False, False)  # miss probability
+    assert ev.same_validation(c["bench_smooth_select_via05_mapped"], c["smooth_select"]) == (False, False)
+    claim = c["bench_smooth_select_via05_bounded"]
+    trainer = c["smooth_select"]
+    run = run_dir(tmp_path, study, "smooth_select/nav_smooth", 0)
+    _fake_run(run, trainer.budget, trainer.milestones, [0.1, 0.5, 0.6, 0.7, 0.7, 0.65, 0.6, 0.72])
+    steps = [int(r["step"]) for r in csv.DictReader((run / "eval.csv").open())]
+    (run / "checkpoints").mkdir()
+    other = tmp_path / "navigator" / "other_bench"
+    for k, step in enumerate(steps):
+        (run / "checkpoints" / f"eval_{step}.pt").write_bytes(b"")
+        scored = other / "seed0" / "selection" / f"step{step}"
+        (scored / "confirm").mkdir(parents=True)
+        _write_validation_summary(scored, 0.5 + 0.05 * k, 0.1)
+    launched = []
+    monkeypatch.setattr("sacnav.export.export", lambda checkpoint, fmt, out: (Path(out), 0.0))
+    monkeypatch.setattr(ev, "launch", lambda cmd, log: launched.append(cmd) or 1)
+    (status,) = ev.evaluation_status(tmp_path, study, claim, [0])
+    assert ev.select_checkpoint(claim, status, 1, tmp_path / "log", shared=[other]) == 0
+    assert launched == []
+    rows = ev.read_selection(status.path)
+    assert [r["success_rate"] for r in rows] == pytest.approx([0.5 + 0.05 * k for k in range(8)])
+    assert rows[-1]["chosen"] == 1
+    assert (status.path / "selection" / f"step{steps[0]}" / "summary.json").exists()
+    assert not (status.path / "selection" / f"step{steps[0]}" / "confirm").exists()
+
+
 def test_choose_prefers_success_then_fewer_collisions_then_spl_then_the_later_step():
     from sacnav.study.evaluation import choose
 

@@ -20,9 +20,11 @@ from __future__ import annotations
 import csv
 import json
 import re
+import shutil
 import statistics
 import sys
 import tempfile
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -243,11 +245,18 @@ def _validation_metrics(out: Path, s: Selection) -> dict[str, float]:
 
 
 def _score(out: Path, s: Selection, network: Path, command, claim: Claim, workers: int, log: Path,
-           what: str) -> dict[str, float] | None:
+           what: str, scored: Sequence[Path] = ()) -> dict[str, float] | None:
     """The validation metrics in ``out``, evaluated first where they are not there yet (scored
-    milestones are kept: a crashed selection goes on where it stopped); None if that failed."""
+    milestones are kept: a crashed selection goes on where it stopped), or copied from the first
+    of ``scored`` (the same milestone scored on the same episodes by another claim) that has them;
+    None if the evaluation failed."""
     from sacnav.export import export
 
+    source = next((p for p in scored if s.scenario in _done_scenarios(p, [s.controller])), None)
+    if s.scenario not in _done_scenarios(out, [s.controller]) and source is not None:
+        print(f"{claim.key}: {what}: copied from {source}, scored on the same episodes", flush=True)
+        # A confirmation below it is another stage, shared only where its episodes are the same.
+        shutil.copytree(source, out, dirs_exist_ok=True, ignore=shutil.ignore_patterns("confirm"))
     if s.scenario not in _done_scenarios(out, [s.controller]):
         print(f"{claim.key}: scoring {what} (log: {log})", flush=True)
         with tempfile.TemporaryDirectory() as tmp:
@@ -303,19 +312,37 @@ def pooled(first: dict[str, float], n_first: int, second: dict[str, float], n_se
     return {name: (first[name] * n_first + second[name] * n_second) / (n_first + n_second) for name in METRICS}
 
 
-def select_checkpoint(claim: Claim, status: EvaluationStatus, workers: int, log: Path) -> int:
+def same_validation(a: Claim, b: Claim) -> tuple[bool, bool]:
+    """Whether two selecting claims score each milestone on the same validation episodes with the
+    same controller, navigator and runs (so one's scores serve the other), and whether their
+    confirmations do too."""
+    sa, sb = a.select, b.select
+    if sa is None or sb is None:
+        return False, False
+    episodes = [(x.controller, x.scenario, x.episodes, x.seed) for x in (sa, sb)]
+    first = (a.policies == b.policies and a.overrides == b.overrides
+             and a.controller_overrides == b.controller_overrides and episodes[0] == episodes[1])
+    return first, first and sa.confirm_episodes == sb.confirm_episodes > 0
+
+
+def select_checkpoint(claim: Claim, status: EvaluationStatus, workers: int, log: Path,
+                      shared: Sequence[Path] = (), shared_confirm: Sequence[Path] = ()) -> int:
     """Score every milestone network of the status's run on the validation episodes (those already
-    scored are kept), the best ``confirm_top`` again on the confirmation's episodes where the
-    selection asks it, write ``selection.csv`` and the chosen ``actor.npz``; 1 if an evaluation failed."""
+    scored are kept; those another claim scored on the same episodes, in the same seed's folder of
+    ``shared``, copied), the best ``confirm_top`` again on the confirmation's episodes where the
+    selection asks it (likewise from ``shared_confirm``), write ``selection.csv`` and the chosen
+    ``actor.npz``; 1 if an evaluation failed."""
     from sacnav.export import export
 
     s: Selection | None = claim.select
     assert s is not None and status.run is not None
     held_out, best = _held_out(status.run)
     rows: list[dict] = []
+    seed = status.path.name
     for step, network in status.candidates.items():
         m = _score(status.path / "selection" / f"step{step}", s, network, selection_command, claim, workers, log,
-                   f"{status.label} step {step} on {s.episodes} validation episodes of {s.scenario}")
+                   f"{status.label} step {step} on {s.episodes} validation episodes of {s.scenario}",
+                   [p / seed / "selection" / f"step{step}" for p in shared])
         if m is None:
             return 1
         rows.append({"step": step, "held_out_success_rate": held_out.get(step, float("nan")),
@@ -328,7 +355,8 @@ def select_checkpoint(claim: Claim, status: EvaluationStatus, workers: int, log:
         for r in confirm_candidates(rows, s.confirm_top):
             m = _score(status.path / "selection" / f"step{r['step']}" / "confirm", s, status.candidates[r["step"]],
                        confirm_command, claim, workers, log,
-                       f"{status.label} step {r['step']} on {s.confirm_episodes} more validation episodes")
+                       f"{status.label} step {r['step']} on {s.confirm_episodes} more validation episodes",
+                       [p / seed / "selection" / f"step{r['step']}" / "confirm" for p in shared_confirm])
             if m is None:
                 return 1
             first = {name: r[name] for name in METRICS}
@@ -400,8 +428,12 @@ def run_evaluations(results: Path, study: Study, claim: Claim, seeds: list[int],
             print(f"{claim.key}: skipped {status.label}: needs {status.needs} (run {first} first)",
                   file=sys.stderr)
             continue
-        if status.candidates and select_checkpoint(claim, status, workers, log):
-            return 1
+        if status.candidates:
+            others = [(o, same_validation(claim, o)) for o in study.claims.values() if o.key != claim.key]
+            shared = [results / study.name / o.key for o, (first, _) in others if first]
+            confirm = [results / study.name / o.key for o, (_, both) in others if both]
+            if select_checkpoint(claim, status, workers, log, shared, confirm):
+                return 1
         for scenario in status.missing:
             print(f"{claim.key}: evaluating {status.label} on {scenario} (log: {log})", flush=True)
             if launch(evaluate_command(claim, status, scenario, workers), log):
