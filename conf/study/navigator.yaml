@@ -61,7 +61,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         bench_smooth_select_held_out_via05_mapped, smooth_average, bench_smooth_average_select_via05_mapped,
         bench_smooth_average_held_out_via05_mapped, smooth_bins36, bench_smooth_bins36_select_via05_mapped,
         bench_smooth_bins36_confirm_via05_mapped, smooth_slow_forward, bench_smooth_slow_forward_select_via05_mapped,
-        bench_smooth_ensemble_via05_mapped, smooth_tight, bench_smooth_tight_select_via05_mapped]
+        bench_smooth_ensemble_via05_mapped, smooth_tight, bench_smooth_tight_select_via05_mapped,
+        bench_smooth_tight_snapshot_via05_mapped, bench_smooth_snapshot_via05_mapped]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -1396,6 +1397,29 @@ claims:
       - *plain_vs_dwa
       - {better: sac_astar, worse: bench_smooth_select_via05_mapped/sac_astar,
          label: tight layouts oversampled - not (each chosen by deployed score), metrics: [success_rate, collision_rate, spl]}
+  # The best three milestones of each run deployed together (select.ensemble_top: the median of
+  # their actions), on the validation scores the selection bench above made (copied, not re-run).
+  bench_smooth_tight_snapshot_via05_mapped:
+    template: two_rooms_bench_via05_mapped
+    title: the smooth policies trained with tight layouts oversampled, each run's best three milestones by deployed score as one policy (the median of their actions), on the bounded navigator whose grid grazing rays do not erase
+    policies: smooth_tight/nav_smooth_tight
+    select: {controller: sac_astar, scenario: long_range, episodes: 50, seed: 3000000, ensemble_top: 3}
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_smooth_tight_select_via05_mapped/sac_astar,
+         label: best three milestones as one - the best alone (same runs), metrics: [success_rate, collision_rate, spl]}
+  # A pilot of the same on the two smooth runs whose milestone networks were on disk when it was
+  # added (seeds 7-8, trained 2026-12-23), on bench_smooth_select_via05_mapped's validation scores.
+  bench_smooth_snapshot_via05_mapped:
+    template: two_rooms_bench_via05_mapped
+    title: the smooth policies, each run's best three milestones by deployed score as one policy (the median of their actions), on the bounded navigator whose grid grazing rays do not erase
+    seeds: [7, 8]
+    policies: smooth_select/nav_smooth
+    select: {controller: sac_astar, scenario: long_range, episodes: 50, seed: 3000000, ensemble_top: 3}
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_smooth_select_via05_mapped/sac_astar,
+         label: best three milestones as one - the best alone (same runs), metrics: [success_rate, collision_rate, spl]}
   bench_smooth_bins36_select_via05_mapped:
     template: two_rooms_bench_via05_mapped
     title: the smooth policies on 36 lidar bins, chosen by their deployed score, on the bounded navigator whose grid grazing rays do not erase
