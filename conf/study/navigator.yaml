@@ -1492,7 +1492,7 @@ claims:
   bench_smooth_select_held_out_via05_mapped:
     template: two_rooms_bench_via05_mapped
     title: the smooth policies trained again, each seed's best held-out checkpoint (best.pt, 8 milestones), on the bounded navigator whose grid grazing rays do not erase
-    seeds: [0, 1, 2, 3, 4, 5, 6]
+    seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8]
     policies: smooth_select/nav_smooth
     contrasts:
       - *plain_vs_dwa
