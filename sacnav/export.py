@@ -11,7 +11,7 @@ as JSON metadata, the action bounds and the env config of the run (see
 Relu, Slice, Tanh, Mul, Add; opset 17, IR version 8, so onnxruntime 1.12 or newer loads it). After
 writing, the file is loaded back (onnxruntime, or the numpy forward pass) and compared with torch
 on random observations; the export fails if they differ by more than ``tolerance`` (rad/s).
-Several policies joined by ``+`` (:class:`~sacnav.policy_ensemble.PolicyEnsemble`) export as one
+Several policies joined by ``+`` (:class:`~sacnav.policy.PolicyEnsemble`) export as one
 ensemble file, which acts as the median of its actors (:mod:`sacnav.robot.exported`).
 """
 
@@ -28,8 +28,7 @@ import torch
 from torch import nn
 
 from sacnav import __version__
-from sacnav.policy import Policy, TorchPolicy, load_policy
-from sacnav.policy_ensemble import PolicyEnsemble, member_paths
+from sacnav.policy import Policy, PolicyEnsemble, TorchPolicy, load_policy, member_paths
 from sacnav.robot.exported import (
     ONNX_METADATA_KEY,
     ExportedPolicy,

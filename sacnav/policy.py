@@ -13,13 +13,21 @@ Three implementations, picked by :func:`load_policy` from the file's suffix:
 
 So ``python -m sacnav.evaluate checkpoint=policy.npz`` evaluates the exact file the robot runs.
 
-Several files joined by ``+`` (``a.npz+b.npz+c.npz``) load as one
-:class:`~sacnav.policy_ensemble.PolicyEnsemble`, the median of the members' actions.
+Several files joined by ``+`` (``a.npz+b.npz+c.npz``) load as one :class:`PolicyEnsemble`:
+independently trained policies of one configuration (the same observation, lidar, robot and action
+settings, so one observation builder feeds them all), acting as the coordinate-wise median of
+their ``tanh(mean)`` in the normalised box, rescaled to the env's bounds. With three members one
+policy that errs on a state is outvoted there by the two that agree, however far off it is; a
+mean would move by a third of its error, and a member that steers the other way stalls it
+(docs/training.md, "Three policies as one"). With two the median is the mean. It has no single
+Gaussian, so the sampled recovery and the critic selection refuse it; ``sacnav.export`` writes it
+as one file for the robot (:mod:`sacnav.robot.exported`).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass, is_dataclass
 from pathlib import Path
 from typing import Any, Protocol, runtime_checkable
 
@@ -113,6 +121,97 @@ class TorchPolicy:
         return mean.numpy()[0].astype(np.float64), log_std.exp().numpy()[0].astype(np.float64)
 
 
+SEPARATOR = "+"
+
+
+def member_paths(spec: str | Path) -> list[Path]:
+    """The member files named by ``spec`` (``"a.npz+b.npz"``); one path for a single policy."""
+    parts = str(spec).split(SEPARATOR)
+    if any(not p for p in parts):
+        raise ValueError(f"policy {str(spec)!r} has an empty member: join the files with a single "
+                         f"{SEPARATOR!r} (a.npz{SEPARATOR}b.npz)")
+    return [Path(p) for p in parts]
+
+
+def _config_differences(a: EnvConfig, b: EnvConfig) -> list[str]:
+    """Where two training configs differ in what the deployed policy sees and drives (observation,
+    lidar, robot, action, rates); the reward and the world may differ."""
+    out = []
+    for key in ("observation", "lidar", "robot", "action", "control_hz", "physics_hz"):
+        x, y = getattr(a, key), getattr(b, key)
+        if x == y:
+            continue
+        if is_dataclass(x) and is_dataclass(y):
+            xd, yd = asdict(x), asdict(y)  # type: ignore[arg-type]
+            out += [f"{key}.{k}: {xd[k]!r} vs {yd[k]!r}" for k in xd if xd[k] != yd[k]]
+        else:
+            out.append(f"{key}: {x!r} vs {y!r}")
+    return out
+
+
+class PolicyEnsemble:
+    """The median deterministic action of ``members`` (implements :class:`~sacnav.policy.Policy`).
+
+    Attributes:
+        members: the policies, each with the same ``obs_dim``, ``act_dim``, action bounds and
+            training env config (observation, lidar, robot, action, rates).
+        obs_dim, act_dim: input and output sizes, the members'.
+        action_low, action_high: the env's action bounds (rad/s), the members'.
+    """
+
+    def __init__(self, members: Sequence[Any]):
+        members = list(members)
+        if len(members) < 2:
+            raise ValueError(f"an ensemble needs at least 2 members, got {len(members)}")
+        first = members[0]
+        for k, m in enumerate(members[1:], start=1):
+            if (m.obs_dim, m.act_dim) != (first.obs_dim, first.act_dim):
+                raise ValueError(f"member {k} ({m.path}) takes {m.obs_dim} inputs and gives {m.act_dim} actions, "
+                                 f"member 0 ({first.path}) {first.obs_dim} and {first.act_dim}")
+            if not (np.allclose(m.action_low, first.action_low) and np.allclose(m.action_high, first.action_high)):
+                raise ValueError(f"member {k} ({m.path}) has action bounds [{m.action_low}, {m.action_high}], "
+                                 f"member 0 [{first.action_low}, {first.action_high}]")
+            if (m.env_config is None) != (first.env_config is None):
+                raise ValueError(f"member {k} ({m.path}) and member 0 were trained on different kinds of env")
+            if m.env_config is not None:
+                diff = _config_differences(first.env_config, m.env_config)
+                if diff:
+                    raise ValueError(f"member {k} ({m.path}) was trained with another observation or robot than "
+                                     f"member 0 ({first.path}): " + "; ".join(diff))
+        self.members = members
+        self.obs_dim, self.act_dim = first.obs_dim, first.act_dim
+        self.action_low = np.asarray(first.action_low, np.float64)
+        self.action_high = np.asarray(first.action_high, np.float64)
+        self._scale = (self.action_high - self.action_low) / 2
+        self._bias = (self.action_high + self.action_low) / 2
+
+    @property
+    def path(self) -> Path | None:
+        """The members' files joined by ``+`` (the form :func:`~sacnav.policy.load_policy` reads)."""
+        paths = [m.path for m in self.members]
+        return None if any(p is None for p in paths) else Path(SEPARATOR.join(str(p) for p in paths))
+
+    @property
+    def env_config(self) -> EnvConfig | None:
+        """The first member's training config (the members' agree where the observation is concerned)."""
+        return self.members[0].env_config
+
+    @property
+    def env_raw(self) -> dict[str, Any]:
+        return self.members[0].env_raw
+
+    def normalised(self, obs: np.ndarray) -> np.ndarray:
+        """The members' coordinate-wise median ``tanh(mean)`` in [-1, 1]^act_dim, for one
+        observation or a batch."""
+        from sacnav.robot.exported import median_action
+
+        return median_action(self.members, obs)
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        """The median action in env units (wheel speeds, rad/s) for one observation or a batch."""
+        return self.normalised(obs) * self._scale + self._bias
+
+
 POLICY_SUFFIXES = (".pt", ".npz", ".onnx")
 
 
@@ -136,11 +235,9 @@ def sample_action(policy: Policy, obs: np.ndarray, rng: np.random.Generator) -> 
 
 def load_policy(path: str | Path) -> Policy:
     """A policy from a training checkpoint (``.pt``) or an exported file (``.npz``, ``.onnx``), or
-    an ensemble of such files joined by ``+`` (:class:`~sacnav.policy_ensemble.PolicyEnsemble`);
+    an ensemble of such files joined by ``+`` (:class:`PolicyEnsemble`);
     :class:`CheckpointError` if a file is missing, corrupt, of an unknown kind, or holds no actor,
     or if the members of an ensemble do not observe and drive alike."""
-    from sacnav.policy_ensemble import PolicyEnsemble, member_paths
-
     try:
         paths = member_paths(path)
     except ValueError as err:

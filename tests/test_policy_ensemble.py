@@ -10,8 +10,7 @@ from sacnav.agents.sac import SACConfig
 from sacnav.config import ConfigError, env_config_from_dict, from_dict
 from sacnav.export import export, sample_observations
 from sacnav.navigation.evaluation import EvaluateConfig, evaluate
-from sacnav.policy import Policy, load_policy
-from sacnav.policy_ensemble import PolicyEnsemble, member_paths
+from sacnav.policy import Policy, PolicyEnsemble, load_policy, member_paths
 from sacnav.training import LoggingConfig, RunConfig, TrainConfig, Workspace
 from sacnav.training.checkpoint import CheckpointError
 

@@ -1350,7 +1350,7 @@ claims:
       - {better: sac_astar, worse: bench_smooth_select_held_out_via05_mapped/sac_astar,
          label: chosen by deployed score - by held-out score (same runs), metrics: [success_rate, collision_rate, spl]}
   # Three smooth runs deployed as one policy: each step the median of their deterministic actions
-  # (sacnav.policy_ensemble), each member the checkpoint bench_smooth_select_via05_mapped chose by
+  # (sacnav.policy.PolicyEnsemble), each member the checkpoint bench_smooth_select_via05_mapped chose by
   # its deployed score on validation episodes. The groups follow the seed order, fixed before
   # seeds 7-8 trained; disjoint, so the three ensembles are independent replicates. The median
   # (not the mean) was chosen on 150 validation episodes (long range, seed 3,000,050 on, past the

@@ -13,7 +13,7 @@ The network: ``x = relu(W_i x + b_i)`` for each trunk layer, ``mean = (W_h x + b
 ``action = tanh(mean) * (high - low) / 2 + (high + low) / 2``: the deterministic action of
 :class:`sacnav.agents.networks.SquashedGaussianActor` in env units. Computed in float32.
 
-An ensemble (:class:`~sacnav.policy_ensemble.PolicyEnsemble`, ``metadata.members`` > 1) is one
+An ensemble (:class:`~sacnav.policy.PolicyEnsemble`, ``metadata.members`` > 1) is one
 file too: the npz holds each member's weights and metadata under ``member_<k>_``
 (:class:`NumpyEnsemble`); the ONNX graph runs the members side by side and takes the median of
 their ``tanh(mean)`` before the rescaling.
@@ -25,6 +25,7 @@ import dataclasses
 import itertools
 import json
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -64,7 +65,7 @@ class PolicyMetadata:
     env_raw: dict[str, Any] = field(default_factory=dict)
     source: dict[str, Any] = field(default_factory=dict)
     # 1: one actor; k >= 2: an ensemble of k actors of these sizes, acting as the coordinate-wise
-    # median of their deterministic actions (sacnav.policy_ensemble).
+    # median of their deterministic actions (sacnav.policy.PolicyEnsemble).
     members: int = 1
 
     def to_json(self) -> str:
@@ -109,6 +110,11 @@ def _decode_non_finite(value: Any) -> Any:
     if isinstance(value, list):
         return [_decode_non_finite(v) for v in value]
     return value
+
+
+def median_action(members: Sequence[Any], obs: np.ndarray) -> np.ndarray:
+    """The coordinate-wise median of the members' ``normalised(obs)``, in [-1, 1]^act_dim."""
+    return np.median([np.asarray(m.normalised(obs), np.float64) for m in members], axis=0)
 
 
 class ExportedPolicy:
@@ -211,7 +217,7 @@ class NumpyPolicy(ExportedPolicy):
 class NumpyEnsemble(ExportedPolicy):
     """Several actors in one ``.npz`` (``metadata.members`` of them, each saved with its own
     metadata), acting as the coordinate-wise median of their deterministic actions, as
-    :class:`~sacnav.policy_ensemble.PolicyEnsemble` does; needs nothing but numpy."""
+    :class:`~sacnav.policy.PolicyEnsemble` does; needs nothing but numpy."""
 
     def __init__(self, members: list[NumpyPolicy], metadata: PolicyMetadata, path: Path | None = None):
         super().__init__(metadata, path)
@@ -222,8 +228,6 @@ class NumpyEnsemble(ExportedPolicy):
 
     def normalised(self, obs: np.ndarray) -> np.ndarray:
         """The members' coordinate-wise median ``tanh(mean)`` in [-1, 1]^act_dim."""
-        from sacnav.policy_ensemble import median_action
-
         return median_action(self.members, self._check(obs))
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:

@@ -28,7 +28,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from sacnav.policy_ensemble import SEPARATOR, member_paths
 from sacnav.study.runs import launch, run_dir, write_weights
 from sacnav.study.spec import Claim, Selection, Study
 
@@ -166,6 +165,8 @@ def evaluation_status(results: Path, study: Study, claim: Claim, seeds: list[int
         path = base / f"seed{seed}"
         missing = [s for s in claim.scenarios if s not in _done_scenarios(path, claim.controllers)]
         if claim.ensemble is not None:
+            from sacnav.policy import SEPARATOR  # here: the study's CLI does not load torch
+
             members = ensemble_members(results, study, claim, seed)
             policy = Path(SEPARATOR.join(str(m) for m in members))
             critic, expected = None, 0
@@ -333,6 +334,7 @@ def select_checkpoint(claim: Claim, status: EvaluationStatus, workers: int, log:
     selection asks it (likewise from ``shared_confirm``), write ``selection.csv`` and the chosen
     ``actor.npz``; 1 if an evaluation failed."""
     from sacnav.export import export
+    from sacnav.policy import SEPARATOR
 
     s: Selection | None = claim.select
     assert s is not None and status.run is not None
@@ -414,6 +416,8 @@ def evaluate_command(claim: Claim, status: EvaluationStatus, scenario: str, work
            *claim.overrides, *claim.controller_overrides, f"scenario={scenario}", f"out={out.resolve()}",
            "figures=false", f"workers={workers}"]
     if status.policy is not None:
+        from sacnav.policy import SEPARATOR, member_paths
+
         cmd.append("checkpoint=" + SEPARATOR.join(str(p.resolve()) for p in member_paths(status.policy)))
     if status.critic is not None:
         cmd.append(f"selection.critic={status.critic.resolve()}")

@@ -80,14 +80,14 @@ class Selection:
     confirm_top: int = 0  # 0: no confirmation; else the best this many (>= 2) are scored again
     confirm_episodes: int = 0  # the confirmation's further validation episodes (>= 1 with confirm_top)
     # 0: the best milestone alone; k >= 2: the best k by the same order deployed as one policy, the
-    # median of their actions (a snapshot ensemble, sacnav.policy_ensemble), in one actor.npz
+    # median of their actions (a snapshot ensemble, sacnav.policy.PolicyEnsemble), in one actor.npz
     ensemble_top: int = 0
 
 
 @dataclass(frozen=True)
 class Ensemble:
     """Each seed ``k`` of an evaluation claim deployed as one policy: the mean-action ensemble
-    (:class:`~sacnav.policy_ensemble.PolicyEnsemble`) of the policies that claim ``of`` evaluates
+    (:class:`~sacnav.policy.PolicyEnsemble`) of the policies that claim ``of`` evaluates
     for the seeds ``members[k]`` (its chosen ``actor.npz`` where it selects, else each run's). The
     groups are disjoint, so the ensembles are independent replicates (the interval across them
     assumes it); the claim's seeds are the groups' indices 0, 1, ..."""
