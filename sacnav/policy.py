@@ -36,6 +36,7 @@ import torch
 
 from sacnav.agents.networks import SquashedGaussianActor
 from sacnav.config import EnvConfig, env_config_from_dict
+from sacnav.robot.exported import median_action  # numpy only: the robot side shares it
 from sacnav.training.checkpoint import CheckpointError, load_checkpoint
 
 
@@ -203,8 +204,6 @@ class PolicyEnsemble:
     def normalised(self, obs: np.ndarray) -> np.ndarray:
         """The members' coordinate-wise median ``tanh(mean)`` in [-1, 1]^act_dim, for one
         observation or a batch."""
-        from sacnav.robot.exported import median_action
-
         return median_action(self.members, obs)
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:

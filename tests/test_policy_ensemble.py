@@ -2,6 +2,8 @@
 by '+', refused where the members do not observe and drive alike, driven by the SAC controllers,
 and declared by a study's evaluation claim (ensemble: of, members)."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 import torch
@@ -71,7 +73,8 @@ def test_members_that_observe_otherwise_or_bad_joins_are_refused(actors, tmp_pat
         load_policy(f"{same[0]}+{tmp_path / 'missing.npz'}")
     with pytest.raises(ValueError, match="at least 2 members"):
         PolicyEnsemble([load_policy(same[0])])
-    assert member_paths("a.npz") == [member_paths("a.npz")[0]] and len(member_paths("a.npz+b.pt")) == 2
+    assert member_paths("a.npz") == [Path("a.npz")]
+    assert member_paths("r/a.npz+b.pt") == [Path("r/a.npz"), Path("b.pt")]
 
 
 def test_members_trained_at_another_rate_are_refused_naming_the_key(tmp_path_factory, actors):
@@ -165,6 +168,15 @@ def test_an_ensemble_claim_is_validated(tmp_path):
     refused(old.replace("of: bench_smooth_select_via05_mapped", "of: bench_smooth_bins36_select_via05_mapped"),
             where + r".of 'bench_smooth_bins36_select_via05_mapped' evaluates 'smooth_bins36/nav_smooth_bins36'")
     refused(old.replace("members: [", "member: ["), where + r" must be \{of: <evaluation claim>")
+    # An ensemble contrasted with a one-seed claim's policies would pair ensemble 0 with run 0.
+    side = "      - {better: sac_astar, worse: bench_smooth_select_via05_mapped/sac_astar,\n         label: ensemble"
+    assert text.count(side) == 1
+    (conf / "study" / "navigator.yaml").write_text(
+        text.replace(side, side.replace("bench_smooth_select_via05_mapped", "bench_budget_500k_select_via05_mapped")))
+    with pytest.raises(ConfigError, match=r"claims.bench_smooth_ensemble_via05_mapped contrast names "
+                                          r"bench_budget_500k_select_via05_mapped/sac_astar: an ensemble claim and "
+                                          r"a claim of one seed do not pair"):
+        load_study("navigator", conf=conf)
 
 
 # ---------------------------------------------------------------------- one file for the robot

@@ -1355,8 +1355,9 @@ claims:
   # seeds 7-8 trained; disjoint, so the three ensembles are independent replicates. The median
   # (not the mean) was chosen on 150 validation episodes (long range, seed 3,000,050 on, past the
   # 50 the members were chosen on): seeds 0-2 1.00 either way, seeds 3-5 (with seed 4, the poor
-  # run) 0.98 by the median against 0.31 by the mean. One test set was seen before (long range,
-  # the mean of seeds 1-3: 1.00), which this claim does not report.
+  # run) 0.98 by the median against 0.31 by the mean (benchmarks/ensemble_aggregation.py). One
+  # test set was seen before (long range, the mean of seeds 1-3: 1.00), which this claim does not
+  # report.
   bench_smooth_ensemble_via05_mapped:
     template: two_rooms_bench_via05_mapped
     title: three smooth policies deployed as one (the median of their actions), each chosen by its deployed score, on the bounded navigator whose grid grazing rays do not erase

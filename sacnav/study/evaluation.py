@@ -174,12 +174,12 @@ def evaluation_status(results: Path, study: Study, claim: Claim, seeds: list[int
             ready = all(m.exists() for m in members)
             needs = " and ".join(str(m) for m in members if not m.exists())
         elif claim.select is None:
-            policy = run / "actor.npz"
+            policy = policy_file(results, study, claim, seed)
             critic = policy.parent / claim.critic if claim.critic else None
             ready = policy.exists() and (critic is None or critic.exists())
             needs, candidates, expected = f"{policy}" + (f" and {critic}" if critic else ""), {}, 0
         else:
-            policy = path / "actor.npz"
+            policy = policy_file(results, study, claim, seed)
             critic = path / claim.critic if claim.critic else None
             chosen = (path / "selection.csv").exists() and policy.exists() and (critic is None or critic.exists())
             candidates = {} if chosen else milestone_networks(run)

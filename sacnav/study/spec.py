@@ -86,7 +86,7 @@ class Selection:
 
 @dataclass(frozen=True)
 class Ensemble:
-    """Each seed ``k`` of an evaluation claim deployed as one policy: the mean-action ensemble
+    """Each seed ``k`` of an evaluation claim deployed as one policy: the median-action ensemble
     (:class:`~sacnav.policy.PolicyEnsemble`) of the policies that claim ``of`` evaluates
     for the seeds ``members[k]`` (its chosen ``actor.npz`` where it selects, else each run's). The
     groups are disjoint, so the ensembles are independent replicates (the interval across them
@@ -458,6 +458,12 @@ def _check_policy_side(study: Study, c: Claim, other_key: str, controller: str, 
         raise ConfigError(f"{path}: claims.{c.key} contrast names {other_key}/{controller}, whose claim ran other "
                           f"episodes (scenarios {other.scenarios}, overrides {other.overrides}; here "
                           f"{c.scenarios}, {c.overrides})")
+    if (c.ensemble is not None or other.ensemble is not None) and min(len(c.seeds), len(other.seeds)) == 1:
+        # A one-seed side pairs with the same seed of the other (report.one_seed); an ensemble's seed k
+        # is a group of runs, so the pair would mean nothing.
+        raise ConfigError(f"{path}: claims.{c.key} contrast names {other_key}/{controller}: an ensemble claim and a "
+                          f"claim of one seed do not pair; give the one-seed side more seeds, or contrast the "
+                          f"ensemble with its references only")
 
 
 def _episode_overrides(overrides: list[str]) -> list[str]:
