@@ -34,7 +34,7 @@ def main() -> None:
 
     import torch
 
-    from sacnav.policy import load_policy
+    from sacnav.policy import load_policy, member_paths
     from sacnav.robot.exported import load_exported
 
     torch.set_num_threads(1)
@@ -42,9 +42,12 @@ def main() -> None:
     for fmt in ("onnx", "npz"):
         subprocess.run([sys.executable, "-m", "sacnav.export", f"checkpoint={args.checkpoint}", f"format={fmt}",
                         f"out={tmp / ('policy.' + fmt)}"], cwd=ROOT, check=True)
-    runtimes = {"torch": load_policy(args.checkpoint), "onnxruntime": load_exported(tmp / "policy.onnx"),
+    # load_policy reads a checkpoint with torch, but an exported .npz (or an ensemble of them) with numpy.
+    own = "load_policy (numpy)" if all(p.suffix == ".npz" for p in member_paths(args.checkpoint)) \
+        else "load_policy (torch)"
+    runtimes = {own: load_policy(args.checkpoint), "onnxruntime": load_exported(tmp / "policy.onnx"),
                 "numpy": load_exported(tmp / "policy.npz")}
-    obs = np.random.default_rng(0).normal(size=(args.calls, runtimes["torch"].obs_dim)).astype(np.float32)
+    obs = np.random.default_rng(0).normal(size=(args.calls, runtimes[own].obs_dim)).astype(np.float32)
     times: dict[str, list[float]] = {name: [] for name in runtimes}
     for policy in runtimes.values():  # warm-up
         for o in obs[:50]:

@@ -1082,6 +1082,14 @@ def test_a_selection_copies_the_scores_another_claim_made_on_the_same_episodes(t
     monkeypatch.setattr("sacnav.export.export", lambda checkpoint, fmt, out: (Path(out), 0.0))
     monkeypatch.setattr(ev, "launch", lambda cmd, log: launched.append(cmd) or 1)
     (status,) = ev.evaluation_status(tmp_path, study, claim, [0])
+    # The estimate prices what will be copied at nothing: only the three test sets are left.
+    rates = ev.RecordedRates({("sac_astar", "two_rooms", sc): 1.0 for sc in claim.scenarios}, {})
+    assert ev.estimated_evaluation_seconds(claim, status, rates)[0] == 8 * 50 + 3 * 100
+    assert ev.estimated_evaluation_seconds(claim, status, rates, shared=[other])[0] == 3 * 100
+    # Two claims that will share scores neither has made yet: the second prices none of them.
+    priced: set = set()
+    assert ev.estimated_evaluation_seconds(claim, status, rates, priced=priced)[0] == 8 * 50 + 3 * 100
+    assert ev.estimated_evaluation_seconds(claim, status, rates, priced=priced)[0] == 3 * 100
     assert ev.select_checkpoint(claim, status, 1, tmp_path / "log", shared=[other]) == 0
     assert launched == []
     rows = ev.read_selection(status.path)

@@ -47,20 +47,22 @@ def _hours(seconds: float) -> str:
 
 def plan(results: Path, study: Study, claims: list[str], seeds: list[int], jobs: int) -> list[str]:
     """Lines describing what would run and how long it would take."""
-    from sacnav.study.evaluation import estimated_evaluation_seconds, evaluation_status, recorded_rates
+    from sacnav.study.evaluation import estimated_evaluation_seconds, evaluation_status, recorded_rates, sharing_claims
     from sacnav.study.runs import estimated_run_seconds, makespan
 
     lines, total, wall = [], 0.0, 0.0
     unestimated: set[str] = set()
     rates = recorded_rates(results, study)
+    priced: set = set()  # validation scores one claim will make and another copy, priced once
     for key in claims:
         claim = study.claims[key]
         if claim.kind == "evaluate":
             evals = [s for s in evaluation_status(results, study, claim, _claim_seeds(claim, seeds))
                      if s.state != "complete"]
             seconds, unknown = 0.0, set[str]()
+            shared, shared_confirm = sharing_claims(results, study, claim) if claim.select else ([], [])
             for s in evals:
-                t, missing_rates = estimated_evaluation_seconds(claim, s, rates)
+                t, missing_rates = estimated_evaluation_seconds(claim, s, rates, shared, shared_confirm, priced)
                 seconds, unknown = seconds + t, unknown | set(missing_rates)
             total, wall = total + seconds, wall + seconds / jobs  # one evaluation at a time, jobs workers
             unestimated |= unknown

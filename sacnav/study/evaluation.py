@@ -98,10 +98,16 @@ def _override(claim: Claim, key: str) -> str | None:
     return values[-1] if values else None
 
 
-def estimated_evaluation_seconds(claim: Claim, status: EvaluationStatus, rates: RecordedRates
-                                 ) -> tuple[float, list[str]]:
+def estimated_evaluation_seconds(claim: Claim, status: EvaluationStatus, rates: RecordedRates,
+                                 shared: Sequence[Path] = (), shared_confirm: Sequence[Path] = (),
+                                 priced: set | None = None) -> tuple[float, list[str]]:
     """Wall time (s, one process) the missing scenarios of ``status`` need, at the recorded rates,
-    and the (controller, world, scenario) of each that has no recorded rate (not counted)."""
+    and the (controller, world, scenario) of each that has no recorded rate (not counted).
+
+    A milestone already scored by a claim in ``shared`` (``shared_confirm`` for a confirmation),
+    on the same validation episodes, is copied, not priced; ``priced`` (shared between the calls
+    of one estimate) holds the milestones priced already, so two claims that will share scores,
+    neither yet made, count them once."""
     from sacnav.navigation.evaluation import EvaluateConfig
 
     world = _override(claim, "env") or ""
@@ -110,13 +116,31 @@ def estimated_evaluation_seconds(claim: Claim, status: EvaluationStatus, rates: 
     s = claim.select
     if s is not None and (status.candidates or status.state == "blocked"):
         rate = rates.per_episode.get((s.controller, world, s.scenario))
-        selection = status.path / "selection"
-        done = sum(s.scenario in _done_scenarios(selection / f"step{k}", [s.controller]) for k in status.candidates)
-        todo = max(len(status.candidates), status.expected) - done
-        confirmed = sum(s.scenario in _done_scenarios(selection / f"step{k}" / "confirm", [s.controller])
-                        for k in status.candidates)
-        confirm = 0 if (status.path / "selection.csv").exists() else \
-            max(s.confirm_top - confirmed, 0) * s.confirm_episodes
+        seed = status.path.name
+
+        def scored(step: int | str, *below: str, where: Sequence[Path]) -> bool:
+            """Whether the milestone's scores are there, in this claim's folder or another's."""
+            return any(s.scenario in _done_scenarios(f.joinpath("selection", f"step{step}", *below), [s.controller])
+                       for f in [status.path, *(p / seed for p in where)])
+
+        def fresh(*key: object) -> bool:
+            """Whether this unit is not yet priced by an earlier claim of the same estimate."""
+            if priced is None:
+                return True
+            whole = (validation_key(claim), seed, *key)
+            if whole in priced:
+                return False
+            priced.add(whole)
+            return True
+
+        # Milestones the run has not reached yet have no steps: slots stand for them.
+        steps: list[int | str] = [*status.candidates,
+                                  *(f"slot{k}" for k in range(len(status.candidates), status.expected))]
+        todo = sum(not scored(k, where=shared) and fresh(k) for k in steps)
+        confirm = 0
+        if s.confirm_top and not (status.path / "selection.csv").exists():
+            confirmed = sum(scored(k, "confirm", where=shared_confirm) for k in steps)
+            confirm = sum(fresh("confirm", k) for k in range(max(s.confirm_top - confirmed, 0))) * s.confirm_episodes
         if rate is None:
             unknown.append(f"{s.controller} on {world} {s.scenario}")
         else:
@@ -313,6 +337,15 @@ def pooled(first: dict[str, float], n_first: int, second: dict[str, float], n_se
     return {name: (first[name] * n_first + second[name] * n_second) / (n_first + n_second) for name in METRICS}
 
 
+def validation_key(claim: Claim) -> tuple:
+    """What a selecting claim's validation scores depend on: its runs, navigator and deployment
+    options, and the selection's controller and episodes."""
+    s = claim.select
+    assert s is not None
+    return (claim.policies, tuple(claim.overrides), tuple(claim.controller_overrides),
+            s.controller, s.scenario, s.episodes, s.seed)
+
+
 def same_validation(a: Claim, b: Claim) -> tuple[bool, bool]:
     """Whether two selecting claims score each milestone on the same validation episodes with the
     same controller, navigator and runs (so one's scores serve the other), and whether their
@@ -320,10 +353,16 @@ def same_validation(a: Claim, b: Claim) -> tuple[bool, bool]:
     sa, sb = a.select, b.select
     if sa is None or sb is None:
         return False, False
-    episodes = [(x.controller, x.scenario, x.episodes, x.seed) for x in (sa, sb)]
-    first = (a.policies == b.policies and a.overrides == b.overrides
-             and a.controller_overrides == b.controller_overrides and episodes[0] == episodes[1])
+    first = validation_key(a) == validation_key(b)
     return first, first and sa.confirm_episodes == sb.confirm_episodes > 0
+
+
+def sharing_claims(results: Path, study: Study, claim: Claim) -> tuple[list[Path], list[Path]]:
+    """The folders of the other claims whose validation scores ``claim`` may copy, and those whose
+    confirmation scores it may copy too (:func:`same_validation`)."""
+    others = [(o, same_validation(claim, o)) for o in study.claims.values() if o.key != claim.key]
+    return ([results / study.name / o.key for o, (first, _) in others if first],
+            [results / study.name / o.key for o, (_, both) in others if both])
 
 
 def select_checkpoint(claim: Claim, status: EvaluationStatus, workers: int, log: Path,
@@ -433,9 +472,7 @@ def run_evaluations(results: Path, study: Study, claim: Claim, seeds: list[int],
                   file=sys.stderr)
             continue
         if status.candidates:
-            others = [(o, same_validation(claim, o)) for o in study.claims.values() if o.key != claim.key]
-            shared = [results / study.name / o.key for o, (first, _) in others if first]
-            confirm = [results / study.name / o.key for o, (_, both) in others if both]
+            shared, confirm = sharing_claims(results, study, claim)
             if select_checkpoint(claim, status, workers, log, shared, confirm):
                 return 1
         for scenario in status.missing:
