@@ -62,7 +62,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         bench_smooth_average_held_out_via05_mapped, smooth_bins36, bench_smooth_bins36_select_via05_mapped,
         bench_smooth_bins36_confirm_via05_mapped, smooth_slow_forward, bench_smooth_slow_forward_select_via05_mapped,
         bench_smooth_ensemble_via05_mapped, smooth_tight, bench_smooth_tight_select_via05_mapped,
-        bench_smooth_tight_snapshot_via05_mapped, bench_smooth_snapshot_via05_mapped]
+        bench_smooth_tight_snapshot_via05_mapped, bench_smooth_snapshot_via05_mapped,
+        bench_smooth_tight_ensemble_via05_mapped]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -1409,6 +1410,18 @@ claims:
       - *plain_vs_dwa
       - {better: sac_astar, worse: bench_smooth_tight_select_via05_mapped/sac_astar,
          label: best three milestones as one - the best alone (same runs), metrics: [success_rate, collision_rate, spl]}
+  # The three tight-trained runs' chosen policies deployed as one (their median action), as
+  # bench_smooth_ensemble_via05_mapped did for the smooth runs; added before any tight run ended.
+  # One group of three: one replicate, so no interval across ensembles (9 runs would give three).
+  bench_smooth_tight_ensemble_via05_mapped:
+    template: two_rooms_bench_via05_mapped
+    title: three tight-trained smooth policies deployed as one (the median of their actions), each chosen by its deployed score, on the bounded navigator whose grid grazing rays do not erase
+    seeds: [0]
+    controllers: [sac, sac_astar]  # sac: the ensemble alone, for the same-room target
+    policies: smooth_tight/nav_smooth_tight
+    ensemble: {of: bench_smooth_tight_select_via05_mapped, members: [[0, 1, 2]]}
+    contrasts:
+      - *plain_vs_dwa
   # A pilot of the same on the two smooth runs whose milestone networks were on disk when it was
   # added (seeds 7-8, trained 2026-12-23), on bench_smooth_select_via05_mapped's validation scores.
   bench_smooth_snapshot_via05_mapped:
