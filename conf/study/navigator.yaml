@@ -482,7 +482,7 @@ claims:
     thesis: ours (train on the passages it fails; the test sets' layouts unchanged)
     world: two_rooms, 5 Hz
     budget: 80000
-    seeds: [0, 1, 2]
+    seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8]  # 3-8 added before any run ended (a faster machine): three ensembles
     milestones: 8
     arms: [smooth_select/nav_smooth, nav_smooth_tight]
     contrasts:
@@ -1393,6 +1393,7 @@ claims:
   bench_smooth_tight_select_via05_mapped:
     template: two_rooms_bench_via05_mapped
     title: the smooth policies trained with tight layouts oversampled, chosen by their deployed score, on the bounded navigator whose grid grazing rays do not erase
+    seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8]
     policies: smooth_tight/nav_smooth_tight
     select: {controller: sac_astar, scenario: long_range, episodes: 50, seed: 3000000}
     contrasts:
@@ -1404,6 +1405,7 @@ claims:
   bench_smooth_tight_snapshot_via05_mapped:
     template: two_rooms_bench_via05_mapped
     title: the smooth policies trained with tight layouts oversampled, each run's best three milestones by deployed score as one policy (the median of their actions), on the bounded navigator whose grid grazing rays do not erase
+    seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8]
     policies: smooth_tight/nav_smooth_tight
     select: {controller: sac_astar, scenario: long_range, episodes: 50, seed: 3000000, ensemble_top: 3}
     contrasts:
@@ -1412,16 +1414,19 @@ claims:
          label: best three milestones as one - the best alone (same runs), metrics: [success_rate, collision_rate, spl]}
   # The three tight-trained runs' chosen policies deployed as one (their median action), as
   # bench_smooth_ensemble_via05_mapped did for the smooth runs; added before any tight run ended.
-  # One group of three: one replicate, so no interval across ensembles (9 runs would give three).
+  # Three groups of three (seeds 3-8 added, with their groups, before any tight run ended), as
+  # the smooth ensembles: an interval across ensembles.
   bench_smooth_tight_ensemble_via05_mapped:
     template: two_rooms_bench_via05_mapped
     title: three tight-trained smooth policies deployed as one (the median of their actions), each chosen by its deployed score, on the bounded navigator whose grid grazing rays do not erase
-    seeds: [0]
+    seeds: [0, 1, 2]
     controllers: [sac, sac_astar]  # sac: the ensemble alone, for the same-room target
     policies: smooth_tight/nav_smooth_tight
-    ensemble: {of: bench_smooth_tight_select_via05_mapped, members: [[0, 1, 2]]}
+    ensemble: {of: bench_smooth_tight_select_via05_mapped, members: [[0, 1, 2], [3, 4, 5], [6, 7, 8]]}
     contrasts:
       - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_smooth_ensemble_via05_mapped/sac_astar,
+         label: tight layouts oversampled - not (ensembles of three), metrics: [success_rate, collision_rate, spl]}
   # A pilot of the same on the two smooth runs whose milestone networks were on disk when it was
   # added (seeds 7-8, trained 2026-12-23), on bench_smooth_select_via05_mapped's validation scores.
   bench_smooth_snapshot_via05_mapped:
