@@ -1412,10 +1412,9 @@ claims:
       - *plain_vs_dwa
       - {better: sac_astar, worse: bench_smooth_tight_select_via05_mapped/sac_astar,
          label: best three milestones as one - the best alone (same runs), metrics: [success_rate, collision_rate, spl]}
-  # The three tight-trained runs' chosen policies deployed as one (their median action), as
-  # bench_smooth_ensemble_via05_mapped did for the smooth runs; added before any tight run ended.
-  # Three groups of three (seeds 3-8 added, with their groups, before any tight run ended), as
-  # the smooth ensembles: an interval across ensembles.
+  # Each group of three tight-trained runs' chosen policies deployed as one (their median action),
+  # as bench_smooth_ensemble_via05_mapped did for the smooth runs: an interval across the three
+  # ensembles. Added, and seeds 3-8 with it, before any tight run ended.
   bench_smooth_tight_ensemble_via05_mapped:
     template: two_rooms_bench_via05_mapped
     title: three tight-trained smooth policies deployed as one (the median of their actions), each chosen by its deployed score, on the bounded navigator whose grid grazing rays do not erase
