@@ -63,7 +63,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         bench_smooth_bins36_confirm_via05_mapped, smooth_slow_forward, bench_smooth_slow_forward_select_via05_mapped,
         bench_smooth_ensemble_via05_mapped, smooth_tight, bench_smooth_tight_select_via05_mapped,
         bench_smooth_tight_snapshot_via05_mapped, bench_smooth_snapshot_via05_mapped,
-        bench_smooth_tight_ensemble_via05_mapped]
+        bench_smooth_tight_ensemble_via05_mapped, smooth_finetune_tight, bench_smooth_start_via05_mapped,
+        bench_smooth_finetune_low_lr_select_via05_mapped, bench_smooth_finetune_tight_select_via05_mapped]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -487,6 +488,21 @@ claims:
     arms: [smooth_select/nav_smooth, nav_smooth_tight]
     contrasts:
       - {better: nav_smooth_tight, worse: smooth_select/nav_smooth, label: tight layouts oversampled - not}
+  # smooth_tight from scratch cost the rest of the task; the same tight quarter as a late stage
+  # of the smooth runs (their best.pt, which for seed 0 is also its deployed choice), at a third
+  # of the learning rate, against the same low-rate steps on plain layouts, 8 milestones kept for
+  # the deployed-score choice. Rate, fraction and steps fixed before any run.
+  smooth_finetune_tight:
+    title: the smooth policies fine-tuned 24,000 steps at a third of the learning rate with a quarter of tight layouts, against plain layouts
+    thesis: ours (a policy that drives the rest of the task learns the tight passages as a late stage)
+    world: two_rooms, 5 Hz
+    budget: 24000
+    seeds: [0, 1, 2]
+    milestones: 8
+    arms: [nav_smooth_finetune_low_lr, nav_smooth_finetune_tight]
+    starts_from: {nav_smooth_finetune_low_lr: smooth/nav_smooth, nav_smooth_finetune_tight: smooth/nav_smooth}
+    contrasts:
+      - {better: nav_smooth_finetune_tight, worse: nav_smooth_finetune_low_lr, label: tight layouts - plain (low-rate fine-tune)}
   restaurant_social_select:
     title: the restaurant among social-force people trained again with the networks of 8 milestones kept
     thesis: ours (restaurant_social's configuration, 7,000-step milestones; the selection is the lever)
@@ -1426,6 +1442,37 @@ claims:
       - *plain_vs_dwa
       - {better: sac_astar, worse: bench_smooth_ensemble_via05_mapped/sac_astar,
          label: tight layouts oversampled - not (ensembles of three), metrics: [success_rate, collision_rate, spl]}
+  # The low-rate fine-tunes, each run's milestone chosen by its deployed score as the smooth runs'
+  # were, and the checkpoints they started from (the smooth runs' best.pt) on the same navigator.
+  bench_smooth_start_via05_mapped:
+    template: two_rooms_bench_via05_mapped
+    title: the smooth runs' best held-out checkpoints (best.pt, 4 milestones; where the fine-tunes start), on the bounded navigator whose grid grazing rays do not erase
+    seeds: [0, 1, 2]
+    policies: smooth/nav_smooth
+    contrasts:
+      - *plain_vs_dwa
+  bench_smooth_finetune_low_lr_select_via05_mapped:
+    template: two_rooms_bench_via05_mapped
+    title: the smooth policies fine-tuned at a third of the learning rate on plain layouts, chosen by their deployed score, on the bounded navigator whose grid grazing rays do not erase
+    seeds: [0, 1, 2]
+    policies: smooth_finetune_tight/nav_smooth_finetune_low_lr
+    select: {controller: sac_astar, scenario: long_range, episodes: 50, seed: 3000000}
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_smooth_start_via05_mapped/sac_astar,
+         label: low-rate fine-tune - its start (same runs), metrics: [success_rate, collision_rate, spl]}
+  bench_smooth_finetune_tight_select_via05_mapped:
+    template: two_rooms_bench_via05_mapped
+    title: the smooth policies fine-tuned at a third of the learning rate with tight layouts, chosen by their deployed score, on the bounded navigator whose grid grazing rays do not erase
+    seeds: [0, 1, 2]
+    policies: smooth_finetune_tight/nav_smooth_finetune_tight
+    select: {controller: sac_astar, scenario: long_range, episodes: 50, seed: 3000000}
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_smooth_finetune_low_lr_select_via05_mapped/sac_astar,
+         label: tight layouts - plain (low-rate fine-tunes, each chosen by deployed score), metrics: [success_rate, collision_rate, spl]}
+      - {better: sac_astar, worse: bench_smooth_start_via05_mapped/sac_astar,
+         label: tight fine-tune - its start (same runs), metrics: [success_rate, collision_rate, spl]}
   # A pilot of the same on the two smooth runs whose milestone networks were on disk when it was
   # added (seeds 7-8, trained 2026-12-23), on bench_smooth_select_via05_mapped's validation scores.
   bench_smooth_snapshot_via05_mapped:
