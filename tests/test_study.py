@@ -716,6 +716,75 @@ def test_a_contrast_of_two_options_on_the_same_policies_pairs_their_seeds(tmp_pa
     assert row.note.startswith("paired over the same 3 policies; seed 0: 2:0 discordant, p = 0.5; ")
 
 
+def _write_success(tmp_path, key: str, values: dict[int, float], scenarios) -> None:
+    """summary.json and episodes.csv of ``key``'s seeds: sac_astar succeeding on the first
+    ``round(100 * v)`` of 100 episodes."""
+    for seed, v in values.items():
+        path = tmp_path / "navigator" / key / f"seed{seed}"
+        path.mkdir(parents=True)
+        path.joinpath("summary.json").write_text(json.dumps(
+            [_summary("sac_astar", s, "d" * 40, success_rate=v, collision_rate=0.0, spl=0.9) for s in scenarios]))
+        with open(path / "episodes.csv", "w", newline="") as f:
+            rows = csv.DictWriter(f, ["controller", "scenario", "episode", "outcome", "spl"])
+            rows.writeheader()
+            rows.writerows({"controller": "sac_astar", "scenario": s, "episode": k,
+                            "outcome": "success" if k < round(100 * v) else "timeout",
+                            "spl": 0.9 if k < round(100 * v) else 0.0}
+                           for s in scenarios for k in range(100))
+
+
+def test_runs_from_the_same_seeds_weights_are_the_same_runs():
+    """A fine-tune shares seed k's run with the arm it starts from, and with every other fine-tune
+    of that arm; levers trained from scratch share nothing."""
+    study = load_study("navigator")
+    assert study.lineage("smooth_finetune/nav_smooth_finetune") == ["smooth_finetune/nav_smooth_finetune",
+                                                                    "smooth/nav_smooth"]
+    assert study.same_runs("smooth_finetune/nav_smooth_finetune", "smooth/nav_smooth")
+    assert study.same_runs("smooth_finetune_tight/nav_smooth_finetune_tight",
+                           "smooth_finetune_tight/nav_smooth_finetune_low_lr")
+    assert study.same_runs("restaurant_social/nav_restaurant_social", "thesis:claim3/action_freq_5hz")
+    assert not study.same_runs("smooth/nav_smooth", "thesis:claim3/action_freq_5hz")
+    assert not study.same_runs("smooth_tight/nav_smooth_tight", "smooth_select/nav_smooth")
+
+
+def test_a_fine_tune_against_its_start_pairs_by_seed(tmp_path):
+    """The fine-tuned smooth policies against the smooth policies they started from: seed k's
+    fine-tune starts from seed k's weights, so the seeds pair (a good start makes both good)."""
+    study = load_study("navigator")
+    claim = study.claims["bench_smooth_finetune_via05_bounded"]
+    contrast = next(c for c in claim.contrasts if c.worse == "bench_smooth_via05_bounded/sac_astar")
+    tuned, start = {0: 0.70, 1: 0.92, 2: 0.95}, {0: 0.96, 1: 0.92, 2: 0.97}
+    _write_success(tmp_path, claim.key, tuned, claim.scenarios)
+    _write_success(tmp_path, "bench_smooth_via05_bounded", start, claim.scenarios)
+    row = next(r for r in collect(tmp_path, study)[claim.key].rows
+               if r.contrast == contrast and r.scenario == "long_range" and r.metric == "success_rate")
+    expected = paired_difference([tuned[s] - start[s] for s in range(3)])
+    assert row.diff.method == "paired t"
+    assert (row.diff.value, row.diff.low, row.diff.high) == pytest.approx((expected.value, expected.low, expected.high))
+    assert row.note.startswith("paired over 3 seeds, each side's run of a seed from the same weights; "
+                               "seed 0: 0:26 discordant")
+
+
+def test_a_bench_of_fewer_seeds_of_the_same_runs_pairs_over_those_seeds(tmp_path):
+    """The smooth policies chosen on one navigator (seeds 0-8) against the same runs chosen on
+    another (seeds 0-2): paired over the three seeds both have, not Welch over 9 against 3."""
+    study = load_study("navigator")
+    claim = study.claims["bench_smooth_select_via05_mapped"]
+    contrast = next(c for c in claim.contrasts if c.worse == "bench_smooth_select_via05_bounded/sac_astar")
+    assert set(study.claims["bench_smooth_select_via05_bounded"].seeds) < set(claim.seeds)
+    mapped = {s: 0.90 + 0.01 * s for s in claim.seeds}
+    bounded_seeds = study.claims["bench_smooth_select_via05_bounded"].seeds
+    bounded = {s: mapped[s] - (0.02 if s % 2 else 0.04) for s in bounded_seeds}
+    _write_success(tmp_path, claim.key, mapped, claim.scenarios)
+    _write_success(tmp_path, "bench_smooth_select_via05_bounded", bounded, claim.scenarios)
+    row = next(r for r in collect(tmp_path, study)[claim.key].rows
+               if r.contrast == contrast and r.scenario == "long_range" and r.metric == "success_rate")
+    expected = paired_difference([mapped[s] - bounded[s] for s in sorted(bounded)])
+    assert row.diff.method == "paired t" and row.diff.n_better == 3
+    assert (row.diff.value, row.diff.low, row.diff.high) == pytest.approx((expected.value, expected.low, expected.high))
+    assert row.note.startswith("paired over the same 3 runs; seed 0: 4:0 discordant")
+
+
 def test_a_contrast_with_another_claims_policies_must_share_its_episodes(tmp_path):
     """Another claim's controller is only comparable on the same episodes: a claim with other
     overrides, or a controller it does not run, is refused by name."""

@@ -227,15 +227,22 @@ def _policy_contrast(results: Path, study: Study, claim: Claim, out: ClaimResult
     """Rows of a contrast between two claims' policies on the same episodes (e.g. two levers
     under the same controller): Welch over the policies, each side's seeds its own claim's. Where
     both claims evaluate the same policies (one deployment option against another, e.g. the
-    critics choosing against the mean always), or checkpoints chosen from the same runs, the seeds
-    pair: Student's t on the per-seed differences, with McNemar per seed on the success of the
-    same episodes."""
+    critics choosing against the mean always), checkpoints chosen from the same runs, or runs
+    that start from the same seed's weights (a fine-tune against its start), the seeds pair:
+    Student's t on the per-seed differences, with McNemar per seed on the success of the same
+    episodes."""
     owners = [side.split("/", 1)[0] for side in (c.better, c.worse)]
-    arms = {study.claims[o].policies for o in owners}
-    seed_sets = {tuple(study.claims[o].seeds) for o in owners}
+    arms = [study.claims[o].policies for o in owners]
+    seed_sets = [set(study.claims[o].seeds) for o in owners]
     # An ensemble's seed k is a group of runs, not run k: it pairs with nothing of the other side.
     ensembles = any(study.claims[o].ensemble is not None for o in owners)
-    paired = len(arms) == 1 and len(seed_sets) == 1 and not ensembles
+    # Pairs over the seeds of the smaller side where the other holds them all (e.g. a bench of
+    # five runs against one of nine of the same arm), from 3 seeds: with 2, equal differences
+    # (a policy failing once more on each seed) give a t interval of no width.
+    nested = seed_sets[0] <= seed_sets[1] or seed_sets[1] <= seed_sets[0]
+    shared_seeds = min(seed_sets, key=len) if nested else set()
+    paired = (study.same_runs(*arms) and not ensembles
+              and (seed_sets[0] == seed_sets[1] or len(shared_seeds) >= 3))
 
     def episodes(side: str, seed: int, scenario: str) -> dict:
         owner, controller = side.split("/", 1)
@@ -274,15 +281,20 @@ def _policy_contrast(results: Path, study: Study, claim: Claim, out: ClaimResult
         return d, note
 
     def over_seeds(scenario: str, metric: str) -> tuple[Difference, str]:
-        better = seeded_values(f"{c.better} ({scenario}, {metric})", *values(c.better, scenario, metric))
-        worse = seeded_values(f"{c.worse} ({scenario}, {metric})", *values(c.worse, scenario, metric))
         if not paired:
+            better = seeded_values(f"{c.better} ({scenario}, {metric})", *values(c.better, scenario, metric))
+            worse = seeded_values(f"{c.worse} ({scenario}, {metric})", *values(c.worse, scenario, metric))
             return welch_difference(better, worse), f"{len(better)} against {len(worse)} policies"
-        seeds = study.claims[owners[0]].seeds
+        seeds = sorted(shared_seeds)
+        better, worse = (seeded_values(f"{side} ({scenario}, {metric})", values(side, scenario, metric)[0], seeds)
+                         for side in (c.better, c.worse))
         d = paired_difference([x - y for x, y in zip(better, worse, strict=True)])
         # A claim that selects evaluates its own choice from each run, not the run's actor.npz.
         selecting = any(study.claims[o].select is not None for o in owners)
-        note = f"paired over the same {len(better)} {'runs' if selecting else 'policies'}"
+        if arms[0] != arms[1]:
+            note = f"paired over {len(better)} seeds, each side's run of a seed from the same weights"
+        else:
+            note = f"paired over the same {len(better)} {'runs' if selecting else 'policies'}"
         if metric == "success_rate":
             tests = {s: mcnemar(episodes(c.better, s, scenario), episodes(c.worse, s, scenario)) for s in seeds}
             note += "; " + "; ".join(f"seed {s}: {m['only_a']}:{m['only_b']} discordant, p = {m['p_value']:.2g}"
@@ -578,8 +590,9 @@ def render(results: Path, study: Study, figures: Path, report: Path) -> str:
              f"{study.eval_seed + study.eval_episodes - 1}) at each milestone. Differences are between arm means "
              "with Welch's 95 % interval over seeds (evaluation claims: Student's t on the differences paired by "
              "policy; Welch's over the policies where a contrast names another claim's, e.g. a lever's policies "
-             "against the thesis's on the same episodes, and paired again where both claims evaluate the same "
-             "policies, e.g. one deployment option against another); the verdict is read from the interval: "
+             "against the thesis's on the same episodes, and paired again over the seeds both have where both "
+             "claims evaluate the same runs, e.g. one deployment option against another, or runs from the same "
+             "seed's weights, e.g. a fine-tune against its start); the verdict is read from the interval: "
              "**holds** if it "
              "excludes 0 in the thesis's direction, **contradicted** if it excludes 0 the other way, "
              "**inconclusive** otherwise.", "",

@@ -171,6 +171,23 @@ class Study:
         claim = self.claims.get(arm.split("/", 1)[0]) if ":" not in arm else None
         return claim if claim is not None and claim.kind == "train" else None
 
+    def lineage(self, arm: str) -> list[str]:
+        """``arm`` and the arms its runs start from (``starts_from``, each seed from the same seed's
+        weights), nearest first."""
+        chain = [arm]
+        while (trainer := self.trainer(chain[-1])) is not None and chain[-1] in trainer.starts_from:
+            start = trainer.starts_from[chain[-1]]
+            if start in chain:  # a cycle: no run can start it
+                raise ConfigError(f"arm {arm!r} starts from itself: {' <- '.join([*chain, start])}")
+            chain.append(start)
+        return chain
+
+    def same_runs(self, a: str, b: str) -> bool:
+        """Whether seed k of arm ``a`` and seed k of arm ``b`` share a run: the same arm, one
+        fine-tuned from the other, or both from the same weights. Their policies then pair by
+        seed (a good start makes both sides good), where independent arms compare by Welch."""
+        return bool(set(self.lineage(a)) & set(self.lineage(b)))
+
     def arm_config(self, arm: str) -> str:
         """The ``+arm=`` value of an arm key."""
         return f"{self.name}/{arm}"
