@@ -22,7 +22,7 @@ def main() -> None:
     parser.add_argument("--standard", default="83,99", help="episode indices of the standard set")
     args = parser.parse_args()
 
-    from sacnav.study.report import _episodes
+    from sacnav.study.report import episode_success
 
     listed = {"long_range": [int(i) for i in args.long_range.split(",") if i],
               "standard": [int(i) for i in args.standard.split(",") if i]}
@@ -33,7 +33,7 @@ def main() -> None:
             raise SystemExit(f"no seed folders under {args.results / 'navigator' / claim}")
         total = 0
         for folder in folders:
-            success = _episodes(folder)
+            success = episode_success(folder)
             failed = []
             for scenario, indices in listed.items():
                 ran = success.get((args.controller, scenario))

@@ -124,7 +124,7 @@ def _episode_values(path: Path, value: Callable[[dict[str, str]], float]) -> dic
     return out
 
 
-def _episodes(path: Path) -> dict[tuple[str, str], dict[int, bool]]:
+def episode_success(path: Path) -> dict[tuple[str, str], dict[int, bool]]:
     """Success per episode index, by (controller, scenario), from an evaluation's episodes.csv."""
     success = _episode_values(path, _EPISODE_METRICS["success_rate"])
     return {k: {i: bool(v) for i, v in d.items()} for k, d in success.items()}
@@ -171,7 +171,7 @@ def collect_evaluation(results: Path, study: Study, claim: Claim) -> ClaimResult
         return {(e["controller"], e["scenario"]): e["metrics"] for e in json.loads((path / "summary.json").read_text())}
 
     ref_dir = results / study.name / (claim.references_from or claim.key) / "references"
-    refs, ref_eps = summaries(ref_dir), _episodes(ref_dir)
+    refs, ref_eps = summaries(ref_dir), episode_success(ref_dir)
     out.references = refs
     for seed in claim.seeds:
         path = base / f"seed{seed}"
@@ -180,7 +180,7 @@ def collect_evaluation(results: Path, study: Study, claim: Claim) -> ClaimResult
         if missing:
             out.pending.append(f"{claim.key}/seed{seed} ({', '.join(missing)} missing)")
         if summary:
-            out.evaluations[seed] = {"summary": summary, "episodes": _episodes(path)}
+            out.evaluations[seed] = {"summary": summary, "episodes": episode_success(path)}
     for c in claim.contrasts:
         if any(side.split("/", 1)[0] != claim.key for side in (c.better, c.worse)):
             out.rows += _policy_contrast(results, study, claim, out, c)
@@ -248,7 +248,7 @@ def _policy_contrast(results: Path, study: Study, claim: Claim, out: ClaimResult
         owner, controller = side.split("/", 1)
         if owner == claim.key:
             return out.evaluations.get(seed, {}).get("episodes", {}).get((controller, scenario), {})
-        return _episodes(results / study.name / owner / f"seed{seed}").get((controller, scenario), {})
+        return episode_success(results / study.name / owner / f"seed{seed}").get((controller, scenario), {})
 
     def values(side: str, scenario: str, metric: str) -> tuple[dict[int, float], list[int]]:
         owner, controller = side.split("/", 1)
