@@ -18,3 +18,33 @@ def add_test_set_arguments(parser: argparse.ArgumentParser, via_spacing: float =
     parser.add_argument("--via-spacing", type=float, default=via_spacing, help="m, navigator.via_spacing")
     default = " (default: NavigatorConfig's)" if reach_radius is None else ""
     parser.add_argument("--reach-radius", type=float, default=reach_radius, help="m, navigator.reach_radius" + default)
+
+
+def add_navigator_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--navigator KEY=VALUE ...``: NavigatorConfig fields beyond spacing and reach, as the
+    study benches set them (e.g. ``bounds=[0,0,12,6] relaxed_margin=0.0 miss_probability=0.45``
+    for the mapped navigator of ``two_rooms_bench_via05_mapped``)."""
+    parser.add_argument("--navigator", nargs="*", default=[], metavar="KEY=VALUE",
+                        help="NavigatorConfig fields (YAML values), e.g. bounds=[0,0,12,6] miss_probability=0.45")
+
+
+def navigator_overrides(items: list[str]) -> dict:
+    """The ``--navigator`` items as NavigatorConfig keyword arguments; a clear error for an item
+    without ``=`` or a key NavigatorConfig does not have."""
+    import dataclasses
+
+    import yaml
+
+    from sacnav.navigation.navigator import NavigatorConfig
+
+    fields = {f.name for f in dataclasses.fields(NavigatorConfig)}
+    out = {}
+    for item in items:
+        key, sep, text = item.partition("=")
+        if not sep:
+            raise SystemExit(f"--navigator {item!r}: expected KEY=VALUE")
+        if key not in fields:
+            raise SystemExit(f"--navigator {key!r} is not a NavigatorConfig field ({', '.join(sorted(fields))})")
+        value = yaml.safe_load(text)
+        out[key] = tuple(value) if isinstance(value, list) else value
+    return out

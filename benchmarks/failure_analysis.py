@@ -23,7 +23,7 @@ from collections import Counter
 from pathlib import Path
 
 import numpy as np
-from episode_args import add_test_set_arguments
+from episode_args import add_navigator_arguments, add_test_set_arguments, navigator_overrides
 
 from sacnav.sim.geometry import Shapes
 from sacnav.sim.layouts import Layout
@@ -89,6 +89,7 @@ def main() -> None:
     parser.add_argument("--checkpoint", required=True, help="a training checkpoint or weights.pt")
     parser.add_argument("--controller", default="sac_astar")
     add_test_set_arguments(parser, via_spacing=4.0, reach_radius=None)  # the thesis navigator
+    add_navigator_arguments(parser)
     parser.add_argument("--lookahead", type=float, default=0.0, help="m, navigator.lookahead (0: via-points; > 0: "
                         "carrot following, a 'switch' is then a replan after progress)")
     parser.add_argument("--switch-window", type=float, default=2.0, help="s after a via-point switch")
@@ -111,7 +112,8 @@ def main() -> None:
     env = SkidSteerNavEnv(config=env_config)
     robot = env_config.robot
     extra = {} if args.reach_radius is None else {"reach_radius": args.reach_radius}
-    navigator = NavigatorConfig(via_spacing=args.via_spacing, lookahead=args.lookahead, **extra)
+    navigator = NavigatorConfig(via_spacing=args.via_spacing, lookahead=args.lookahead, **extra,
+                                **navigator_overrides(args.navigator))
     controller = make_controller(args.controller, env_config, policy, navigator)
     specs = make_test_set(env, args.scenario, args.episodes, args.seed)
     rows, outcomes = [], Counter()
