@@ -11,8 +11,9 @@ title: "The learned navigator: each lever against the thesis policy"
 # Training levers run seeds 0-2 (each claim says so); the thesis's own policies exist for seeds
 # 0-4 (results/thesis), so their benchmark claims at the best deployment settings use all five.
 # Seeds 5-6 exist for the claims that name them (the weight average against the online actor),
-# 7-8 for the smooth runs whose chosen policies make the third three-policy ensemble.
-seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8]
+# 7-8 for the smooth runs whose chosen policies make the third three-policy ensemble, 9-14 for
+# the fourth and fifth (and more groups of three for benchmarks/best_of_runs.py).
+seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14]
 default_seeds: [0, 1, 2, 3, 4]
 eval:
   episodes: 100
@@ -408,7 +409,7 @@ claims:
     thesis: ours (the same training as smooth, 10,000-step milestones; the selection is the lever)
     world: two_rooms, 5 Hz
     budget: 80000
-    seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8]  # 7-8: the third ensemble's members (bench_smooth_ensemble_via05_mapped)
+    seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14]  # 7-8: the third ensemble's members; 9-14 the fourth and fifth (bench_smooth_ensemble_via05_mapped, benchmarks/best_of_runs.py)
     milestones: 8
     arms: [nav_smooth]
     contrasts: []  # the same runs as smooth's (no lever), compared by their benches
@@ -1355,7 +1356,7 @@ claims:
   bench_smooth_select_via05_mapped:
     template: two_rooms_bench_via05_mapped
     title: the smooth policies chosen by their deployed score, on the bounded navigator whose grid grazing rays do not erase
-    seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8]
+    seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14]
     policies: smooth_select/nav_smooth
     select: {controller: sac_astar, scenario: long_range, episodes: 50, seed: 3000000}
     references: [dwa_astar, pure_pursuit_astar]
@@ -1378,10 +1379,10 @@ claims:
   bench_smooth_ensemble_via05_mapped:
     template: two_rooms_bench_via05_mapped
     title: three smooth policies deployed as one (the median of their actions), each chosen by its deployed score, on the bounded navigator whose grid grazing rays do not erase
-    seeds: [0, 1, 2]
+    seeds: [0, 1, 2, 3, 4]  # 3-4: seeds 9-14, added before any of them trained
     controllers: [sac, sac_astar]  # sac: the ensemble alone, for the same-room target
     policies: smooth_select/nav_smooth
-    ensemble: {of: bench_smooth_select_via05_mapped, members: [[0, 1, 2], [3, 4, 5], [6, 7, 8]]}
+    ensemble: {of: bench_smooth_select_via05_mapped, members: [[0, 1, 2], [3, 4, 5], [6, 7, 8], [9, 10, 11], [12, 13, 14]]}
     contrasts:
       - *plain_vs_dwa
       - {better: sac_astar, worse: bench_smooth_select_via05_mapped/sac_astar,
