@@ -91,8 +91,15 @@ def actor_layers(policy: Policy) -> tuple[list[tuple[np.ndarray, np.ndarray]], t
     return [arrays(m) for m in linears], arrays(policy.actor.head)
 
 
-def policy_metadata(policy: Policy, checkpoint: Path) -> PolicyMetadata:
-    digest = hashlib.sha256(checkpoint.read_bytes()).hexdigest()
+def file_digest(path: Path) -> str:
+    """SHA-256 of a file's bytes, hex."""
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def policy_metadata(policy: Policy, checkpoint: Path, digest: str | None = None) -> PolicyMetadata:
+    """The metadata an exported file carries for ``policy`` read from ``checkpoint`` (``digest``:
+    that file's SHA-256 where the caller has it)."""
+    digest = digest or file_digest(checkpoint)
     hidden = [w.shape[0] for w, _ in actor_layers(policy)[0]]
     source: dict[str, Any] = {"checkpoint": str(checkpoint), "sha256": digest, "sacnav_version": __version__}
     if isinstance(policy, NumpyPolicy) and policy.metadata.source:
@@ -110,7 +117,9 @@ def ensemble_members(policy: Policy) -> list[Policy] | None:
 def ensemble_metadata(members: list[Policy], files: list[Path]) -> tuple[list[PolicyMetadata], PolicyMetadata]:
     """Each member's metadata (from its file ``files[k]``) and the ensemble's: the first member's
     sizes, bounds and env config, ``members`` = their number, each member's source kept."""
-    parts = [replace(policy_metadata(m, f), members=1) for m, f in zip(members, files, strict=True)]
+    # One ensemble file stands for all its members: read and hash it once.
+    digests = {f: file_digest(f) for f in set(files)}
+    parts = [replace(policy_metadata(m, f, digests[f]), members=1) for m, f in zip(members, files, strict=True)]
     hidden = {tuple(p.hidden) for p in parts}
     if len(hidden) > 1:
         raise ExportError(f"the ensemble's actors have different hidden sizes {sorted(hidden)}; one file holds "

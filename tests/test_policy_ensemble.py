@@ -10,7 +10,7 @@ import torch
 
 from sacnav.agents.sac import SACConfig
 from sacnav.config import ConfigError, env_config_from_dict, from_dict
-from sacnav.export import export, sample_observations
+from sacnav.export import export, file_digest, sample_observations
 from sacnav.navigation.evaluation import EvaluateConfig, evaluate
 from sacnav.policy import Policy, PolicyEnsemble, load_policy, member_paths
 from sacnav.training import LoggingConfig, RunConfig, TrainConfig, Workspace
@@ -193,12 +193,18 @@ def test_an_ensemble_exports_as_one_file_that_acts_as_its_median(actors, tmp_pat
     packed = load_exported(npz)
     assert isinstance(packed, NumpyEnsemble) and packed.metadata.members == 3
     assert [m["checkpoint"] for m in packed.metadata.source["members"]] == same
+    assert [m["sha256"] for m in packed.metadata.source["members"]] == [file_digest(Path(p)) for p in same]
     np.testing.assert_allclose(packed(obs), ensemble(obs), atol=1e-5)
     assert isinstance(load_policy(npz), NumpyEnsemble)  # evaluate, the demo and the robot read it the same way
     onnx_path, error = export(npz, "onnx", tmp_path / "ensemble.onnx")
     assert error < 1e-5
     onnx_policy = OnnxPolicy(onnx_path)
     assert onnx_policy.metadata.members == 3
+    # Exported from the ensemble file, every member's source is that file (hashed once), the
+    # lineage back to each member's own file kept.
+    members = onnx_policy.metadata.source["members"]
+    assert {m["sha256"] for m in members} == {file_digest(npz)}
+    assert [m["exported_from"]["sha256"] for m in members] == [file_digest(Path(p)) for p in same]
     np.testing.assert_allclose(onnx_policy(obs), ensemble(obs), atol=1e-5)
     # An even count: the mean of the middle two (here, of both).
     pair, _ = export(f"{same[0]}+{same[1]}", "onnx", tmp_path / "pair.onnx")
