@@ -125,7 +125,8 @@ def test_an_ensemble_claim_evaluates_the_joined_choices_of_its_groups(tmp_path):
     study = load_study("navigator")
     claim = study.claims["bench_smooth_ensemble_via05_mapped"]
     assert claim.ensemble is not None and claim.ensemble.of == "bench_smooth_select_via05_mapped"
-    assert claim.ensemble.members == ((0, 1, 2), (3, 4, 5), (6, 7, 8)) and claim.seeds == [0, 1, 2]
+    assert claim.ensemble.members == ((0, 1, 2), (3, 4, 5), (6, 7, 8), (9, 10, 11), (12, 13, 14))
+    assert claim.seeds == [0, 1, 2, 3, 4]
     results = tmp_path / "results"
     chosen = results / "navigator" / "bench_smooth_select_via05_mapped"
     for seed in (3, 4):
@@ -148,7 +149,8 @@ def test_an_ensemble_claim_is_validated(tmp_path):
     from sacnav.study.spec import load_study
 
     conf, text = _navigator_conf(tmp_path)
-    old = ("    ensemble: {of: bench_smooth_select_via05_mapped, members: [[0, 1, 2], [3, 4, 5], [6, 7, 8]]}\n")
+    old = ("    ensemble: {of: bench_smooth_select_via05_mapped, members: [[0, 1, 2], [3, 4, 5], [6, 7, 8], [9, 10, 11], "
+           "[12, 13, 14]]}\n")
     where = r"claims.bench_smooth_ensemble_via05_mapped.ensemble"
 
     def refused(new: str, match: str) -> None:
@@ -161,8 +163,8 @@ def test_an_ensemble_claim_is_validated(tmp_path):
     load_study("navigator", conf=conf)
     refused(old.replace("[6, 7, 8]", "[5, 7, 8]"), where + r".members .* share seeds; the groups must be disjoint")
     refused(old.replace("[6, 7, 8]", "[6]"), where + r".members .*: each group needs 2 or more seeds")
-    refused(old.replace(", [6, 7, 8]", ""), where + r": the claim's seeds \[0, 1, 2\] must be the groups' indices "
-            r"\[0, 1\]")
+    refused(old.replace(", [12, 13, 14]", ""), where + r": the claim's seeds \[0, 1, 2, 3, 4\] must be the groups' "
+            r"indices \[0, 1, 2, 3\]")
     refused(old.replace("of: bench_smooth_select_via05_mapped", "of: smooth_select"),
             where + r".of 'smooth_select' must be an evaluation claim of single policies")
     refused(old.replace("of: bench_smooth_select_via05_mapped", "of: bench_smooth_bins36_select_via05_mapped"),

@@ -487,7 +487,7 @@ def test_a_claim_with_its_own_seeds_runs_and_judges_only_those(tmp_path, capsys)
     study = load_study("navigator")
     claim = study.claims["budget_500k"]
     assert claim.seeds == [0] and study.claims["smooth"].seeds == [0, 1, 2]
-    assert study.seeds == [0, 1, 2, 3, 4, 5, 6, 7, 8] and study.default_seeds == [0, 1, 2, 3, 4]
+    assert study.seeds == list(range(15)) and study.default_seeds == [0, 1, 2, 3, 4]
     assert study.claims["bench_thesis_via05"].seeds == [0, 1, 2, 3, 4]  # a claim naming none: the default
     assert study.claims["smooth_average"].seeds == [0, 1, 2, 3, 4, 5, 6]  # one naming more than the default
     assert study_main(["navigator", "--claims", "budget_500k", "--results", str(tmp_path), "--dry-run"]) == 0

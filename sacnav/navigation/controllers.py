@@ -36,11 +36,11 @@ from sacnav.config import ConfigError, EnvConfig, RobotConfig
 from sacnav.envs.observation import ObservationBuilder
 from sacnav.navigation.navigator import NavigatorConfig, ViaPointNavigator
 from sacnav.navigation.recovery import ProgressMonitor, RecoveryConfig
-from sacnav.navigation.selection import CriticSelection, SelectionConfig, load_critic
+from sacnav.navigation.selection import CriticSelection, SelectionConfig, load_critic, require_gaussian
 from sacnav.navigation.shield import SafetyShield, ShieldConfig
 from sacnav.navigation.state import NavState, ScanGeometry
 from sacnav.planning import DWAConfig, DWAController, PurePursuit, PurePursuitConfig, scan_to_points
-from sacnav.policy import Policy, can_sample, sample_action
+from sacnav.policy import Policy, sample_action
 from sacnav.sim.kinematics import action_to_wheels, command_to_wheels
 from sacnav.sim.speed_limit import SpeedLimit
 
@@ -116,10 +116,8 @@ class SACController(Controller):
             raise ConfigError("the safety shield is built for sac_astar (a policy with A* via-points)")
         if recovery is not None and navigator is None:
             raise ConfigError("the recovery follows the A* path: it needs sac_astar or sac_astar_shield, not sac")
-        if recovery is not None and recovery[1] is None and not can_sample(policy):
-            raise ConfigError(f"recovery.fallback=sample draws from the actor's Gaussian, which {policy.path} does "
-                              "not hold (an ensemble of actors, or the ONNX export, has none): pass one .npz or .pt "
-                              "file")
+        if recovery is not None and recovery[1] is None:
+            require_gaussian(policy, "recovery.fallback=sample")
         self.sample_seed = sample_seed
         self._rng = np.random.default_rng(sample_seed)
         cfg = policy.env_config
@@ -270,10 +268,8 @@ def make_controller(name: str, env_config: EnvConfig, policy: Policy | None = No
             rescue = (ProgressMonitor(recovery, dt), fallback)
         chooser = None
         if selection is not None and selection.enabled:
-            if not can_sample(policy):  # before the critics are read: an ensemble's joined path is no file
-                raise ConfigError(f"selection.candidates={selection.candidates} draws from the actor's Gaussian, "
-                                  f"which {policy.path} does not hold (an ensemble of actors, or the ONNX "
-                                  "export, has none): pass one .npz or .pt file")
+            # Before the critics are read: an ensemble's joined path is no file.
+            require_gaussian(policy, f"selection.candidates={selection.candidates}")
             source = selection.critic or policy.path
             if source is None:
                 raise ConfigError("selection.critic=PATH is needed: the policy was not loaded from a file")

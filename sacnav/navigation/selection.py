@@ -80,6 +80,14 @@ def load_critic(path: str | Path) -> EnsembleCritic:
     return critic.eval().requires_grad_(False)
 
 
+def require_gaussian(policy: Policy, key: str) -> None:
+    """:class:`ConfigError` naming ``key`` where ``policy`` has no Gaussian to draw from: an
+    ensemble of actors, or the ONNX export, computes the mean action only."""
+    if not can_sample(policy):
+        raise ConfigError(f"{key} draws from the actor's Gaussian, which {policy.path} does not hold (an ensemble "
+                          "of actors, or the ONNX export, has none): pass one .npz or .pt file")
+
+
 class CriticSelection:
     """Picks, each step, the best of the policy's mean action and ``candidates`` draws from its
     Gaussian by ``min_e Q_e(s, a)`` (see the module docstring)."""
@@ -88,9 +96,7 @@ class CriticSelection:
         self.config = config.validate()
         if not config.enabled:
             raise ConfigError("selection.candidates must be > 0 for a critic selection")
-        if not can_sample(policy):
-            raise ConfigError(f"selection draws from the actor's Gaussian, which {policy.path} does not hold (the "
-                              "ONNX export has the mean only): pass the .npz or .pt file")
+        require_gaussian(policy, f"selection.candidates={config.candidates}")
         if critic.in_features != policy.obs_dim + policy.act_dim:
             raise CheckpointError(f"the critics take {critic.in_features} inputs, the policy's observation and action "
                                   f"have {policy.obs_dim} + {policy.act_dim}")
