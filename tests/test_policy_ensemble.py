@@ -149,8 +149,8 @@ def test_an_ensemble_claim_is_validated(tmp_path):
     from sacnav.study.spec import load_study
 
     conf, text = _navigator_conf(tmp_path)
-    old = ("    ensemble: {of: bench_smooth_select_via05_mapped, members: [[0, 1, 2], [3, 4, 5], [6, 7, 8], [9, 10, 11], "
-           "[12, 13, 14]]}\n")
+    old = ("    ensemble: {of: bench_smooth_select_via05_mapped, members: [[0, 1, 2], [3, 4, 5], [6, 7, 8], "
+           "[9, 10, 11], [12, 13, 14]]}\n")
     where = r"claims.bench_smooth_ensemble_via05_mapped.ensemble"
 
     def refused(new: str, match: str) -> None:

@@ -506,15 +506,15 @@ def test_a_claim_with_its_own_seeds_runs_and_judges_only_those(tmp_path, capsys)
 
     conf, text = _navigator_conf(tmp_path)
     arms = "\n    arms: [nav_smooth]"
-    edited = text.replace("    seeds: [0]" + arms, "    seeds: [0, 9]" + arms)
+    edited = text.replace("    seeds: [0]" + arms, "    seeds: [0, 19]" + arms)
     assert edited != text
     (conf / "study" / "navigator.yaml").write_text(edited)
-    with pytest.raises(ConfigError, match=r"claims.budget_500k.seeds \[9\] are not among the study's seeds "
-                                          r"\[0, 1, 2, 3, 4, 5, 6, 7, 8\]"):
+    with pytest.raises(ConfigError, match=r"claims.budget_500k.seeds \[19\] are not among the study's seeds "
+                                          r"\[0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14\]"):
         load_study("navigator", conf=conf)
-    bad_default = text.replace("default_seeds: [0, 1, 2, 3, 4]", "default_seeds: [0, 11]")
+    bad_default = text.replace("default_seeds: [0, 1, 2, 3, 4]", "default_seeds: [0, 21]")
     (conf / "study" / "navigator.yaml").write_text(bad_default)
-    with pytest.raises(ConfigError, match=r"default_seeds \[0, 11\] must be a non-empty subset of the study's seeds"):
+    with pytest.raises(ConfigError, match=r"default_seeds \[0, 21\] must be a non-empty subset of the study's seeds"):
         load_study("navigator", conf=conf)
 
 
