@@ -747,6 +747,23 @@ def test_runs_from_the_same_seeds_weights_are_the_same_runs():
     assert not study.same_runs("smooth_tight/nav_smooth_tight", "smooth_select/nav_smooth")
 
 
+def test_two_fine_tunes_of_one_start_pair_their_held_out_scores_by_seed(tmp_path):
+    """The narrow-door and fixed-door fine-tunes of seed k both start from seed k's smooth weights:
+    their held-out scores pair by seed (Student's t on the differences), not Welch."""
+    study = load_study("navigator")
+    claim = study.claims["smooth_finetune"]
+    narrow, fixed = "smooth_finetune/nav_smooth_finetune_narrow_door", "smooth_finetune/nav_smooth_finetune"
+    finals = {narrow: [0.61, 0.64, 0.69], fixed: [0.53, 0.58, 0.72]}
+    for arm, values in finals.items():
+        for seed, v in enumerate(values):
+            _fake_run(run_dir(tmp_path, study, arm, seed), claim.budget, claim.milestones, [0.3, 0.4, 0.5, v])
+    row = next(r for r in collect(tmp_path, study)[claim.key].rows if r.metric == "final")
+    expected = paired_difference([a - b for a, b in zip(finals[narrow], finals[fixed], strict=True)])
+    assert row.diff.method == "paired t" != welch_difference(finals[narrow], finals[fixed]).method
+    assert (row.diff.value, row.diff.low, row.diff.high) == pytest.approx((expected.value, expected.low, expected.high))
+    assert row.note == "paired over 3 seeds, each arm's run of a seed from the same weights"
+
+
 def test_a_fine_tune_against_its_start_pairs_by_seed(tmp_path):
     """The fine-tuned smooth policies against the smooth policies they started from: seed k's
     fine-tune starts from seed k's weights, so the seeds pair (a good start makes both good)."""

@@ -96,9 +96,15 @@ def collect_training(results: Path, study: Study, claim: Claim) -> ClaimResult:
             except StudyError as err:
                 out.rows.append(Row(claim.key, c, metric, None, "pending", str(err)))
                 continue
-            d = welch_difference(better, worse)
+            # Arms whose runs of a seed start from the same weights (two fine-tunes of one policy)
+            # pair by seed; independent arms compare by Welch.
+            if study.same_runs(c.better, c.worse):
+                d = paired_difference([b - w for b, w in zip(better, worse, strict=True)])
+                note = f"paired over {len(better)} seeds, each arm's run of a seed from the same weights"
+            else:
+                d, note = welch_difference(better, worse), ""
             # Lower is better: shown as measured, judged negated.
-            out.rows.append(Row(claim.key, c, metric, d, verdict(d if sign > 0 else d.negated(), c.direction)))
+            out.rows.append(Row(claim.key, c, metric, d, verdict(d if sign > 0 else d.negated(), c.direction), note))
     return out
 
 
@@ -588,7 +594,8 @@ def render(results: Path, study: Study, figures: Path, report: Path) -> str:
              "evaluated with the deterministic policy on the same "
              f"{study.eval_episodes} held-out episodes (reset seeds {study.eval_seed} to "
              f"{study.eval_seed + study.eval_episodes - 1}) at each milestone. Differences are between arm means "
-             "with Welch's 95 % interval over seeds (evaluation claims: Student's t on the differences paired by "
+             "with Welch's 95 % interval over seeds (Student's t on the per-seed differences where both arms' runs of "
+             "a seed start from the same weights, e.g. two fine-tunes of one policy; evaluation claims: Student's t on the differences paired by "
              "policy; Welch's over the policies where a contrast names another claim's, e.g. a lever's policies "
              "against the thesis's on the same episodes, and paired again over the seeds both have where both "
              "claims evaluate the same runs, e.g. one deployment option against another, or runs from the same "
