@@ -1,0 +1,10 @@
+- +arm=navigator/smooth_select/nav_smooth
+- seed=14
+- total_steps=80000
+- eval.every=10000
+- eval.episodes=100
+- eval.seed=1000000
+- eval.keep_weights=True
+- threads=1
+- logging.progress=False
+- resume=auto
