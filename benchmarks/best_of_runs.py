@@ -32,7 +32,7 @@ def chosen_validation(folder: Path) -> tuple[float, float]:
     return float(rows[0]["success_rate"]), float(rows[0]["spl"])
 
 
-def test_metrics(folder: Path, controller: str) -> dict[str, dict[str, float]]:
+def summary_metrics(folder: Path, controller: str) -> dict[str, dict[str, float]]:
     """Scenario -> {metric: value} of ``controller`` in an evaluation folder's summary.json."""
     rows = json.loads((folder / "summary.json").read_text())
     return {r["scenario"]: {k: v["value"] for k, v in r["metrics"].items()}
@@ -64,7 +64,7 @@ def main() -> None:
         raise SystemExit(f"--groups names seed(s) {missing} that {args.claim} does not run (its seeds: {claim.seeds})")
     base = args.results / study.name / args.claim
     ref_dir = args.results / study.name / (claim.references_from or claim.key) / "references"
-    ref, ref_eps = test_metrics(ref_dir, args.reference), episode_success(ref_dir)
+    ref, ref_eps = summary_metrics(ref_dir, args.reference), episode_success(ref_dir)
 
     diffs: dict[str, list[float]] = {s: [] for s in claim.scenarios}
     print(f"{args.claim}: the best run of each group by validation success ({args.controller}), "
@@ -73,7 +73,7 @@ def main() -> None:
         scores = {s: chosen_validation(base / f"seed{s}") for s in group}
         kept = max(group, key=lambda s: (*scores[s], -s))
         folder = base / f"seed{kept}"
-        metrics, eps = test_metrics(folder, args.controller), episode_success(folder)
+        metrics, eps = summary_metrics(folder, args.controller), episode_success(folder)
         line = [f"group {','.join(map(str, group))}: seed {kept} (validation "
                 + ", ".join(f"{s} {scores[s][0]:.2f}" for s in group) + ")"]
         for scenario in claim.scenarios:

@@ -29,22 +29,15 @@ def add_navigator_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def navigator_overrides(items: list[str]) -> dict:
-    """The ``--navigator`` items as NavigatorConfig keyword arguments; a clear error for an item
-    without ``=`` or a key NavigatorConfig does not have."""
-    import dataclasses
-
+    """The ``--navigator`` items as a mapping of YAML values, for ``sacnav.config.from_dict``
+    (which names an unknown key and checks each value's type); a clear error for an item
+    without ``=``."""
     import yaml
 
-    from sacnav.navigation.navigator import NavigatorConfig
-
-    fields = {f.name for f in dataclasses.fields(NavigatorConfig)}
     out = {}
     for item in items:
         key, sep, text = item.partition("=")
         if not sep:
             raise SystemExit(f"--navigator {item!r}: expected KEY=VALUE")
-        if key not in fields:
-            raise SystemExit(f"--navigator {key!r} is not a NavigatorConfig field ({', '.join(sorted(fields))})")
-        value = yaml.safe_load(text)
-        out[key] = tuple(value) if isinstance(value, list) else value
+        out[key] = yaml.safe_load(text)
     return out

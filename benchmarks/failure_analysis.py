@@ -99,6 +99,7 @@ def main() -> None:
     parser.add_argument("--out", type=Path, default=Path("benchmarks/results/failures"))
     args = parser.parse_args()
 
+    from sacnav.config import from_dict
     from sacnav.envs.nav_env import SkidSteerNavEnv
     from sacnav.navigation.controllers import make_controller
     from sacnav.navigation.evaluation import evaluation_env_config, run_episode
@@ -112,8 +113,8 @@ def main() -> None:
     env = SkidSteerNavEnv(config=env_config)
     robot = env_config.robot
     extra = {} if args.reach_radius is None else {"reach_radius": args.reach_radius}
-    navigator = NavigatorConfig(via_spacing=args.via_spacing, lookahead=args.lookahead, **extra,
-                                **navigator_overrides(args.navigator))
+    navigator = from_dict(NavigatorConfig, {"via_spacing": args.via_spacing, "lookahead": args.lookahead, **extra,
+                                            **navigator_overrides(args.navigator)}, prefix="navigator.")
     controller = make_controller(args.controller, env_config, policy, navigator)
     specs = make_test_set(env, args.scenario, args.episodes, args.seed)
     rows, outcomes = [], Counter()

@@ -687,35 +687,6 @@ def test_a_contrast_between_two_claims_policies_is_welch_over_their_seeds(tmp_pa
     assert "bench_thesis_hybrid_via05/sac_astar_shield (long_range, spl): seed(s) 4 missing" in rows[2].note
 
 
-def test_a_contrast_of_two_options_on_the_same_policies_pairs_their_seeds(tmp_path):
-    """The smooth policies with their critics choosing against the same policies with the mean
-    always: the same policies on the same episodes, so the differences pair by seed (Student's t),
-    and each seed's success gets McNemar on its episodes."""
-    study = load_study("navigator")
-    claim = study.claims["bench_smooth_via05_critic"]
-    contrast = next(c for c in claim.contrasts if c.worse == "bench_smooth_via05/sac_astar")
-    success = {"bench_smooth_via05_critic": [0.95, 0.97, 0.97], "bench_smooth_via05": [0.93, 0.95, 0.96]}
-    for key, values in success.items():
-        for seed, v in enumerate(values):
-            path = tmp_path / "navigator" / key / f"seed{seed}"
-            path.mkdir(parents=True)
-            path.joinpath("summary.json").write_text(json.dumps(
-                [_summary("sac_astar", s, "d" * 40, success_rate=v, collision_rate=0.0, spl=0.9)
-                 for s in claim.scenarios]))
-            with open(path / "episodes.csv", "w", newline="") as f:
-                rows = csv.DictWriter(f, ["controller", "scenario", "episode", "outcome"])
-                rows.writeheader()
-                rows.writerows({"controller": "sac_astar", "scenario": "long_range", "episode": k,
-                                "outcome": "success" if k < round(100 * v) else "timeout"} for k in range(100))
-    row = next(r for r in collect(tmp_path, study)[claim.key].rows
-               if r.contrast == contrast and r.scenario == "long_range" and r.metric == "success_rate")
-    expected = paired_difference([0.02, 0.02, 0.01])
-    assert row.diff.method == "paired t" and row.diff.value == pytest.approx(expected.value)
-    assert (row.diff.low, row.diff.high) == pytest.approx((expected.low, expected.high))
-    assert row.verdict == "holds"
-    assert row.note.startswith("paired over the same 3 policies; seed 0: 2:0 discordant, p = 0.5; ")
-
-
 def _write_success(tmp_path, key: str, values: dict[int, float], scenarios) -> None:
     """summary.json and episodes.csv of ``key``'s seeds: sac_astar succeeding on the first
     ``round(100 * v)`` of 100 episodes."""
@@ -731,6 +702,25 @@ def _write_success(tmp_path, key: str, values: dict[int, float], scenarios) -> N
                             "outcome": "success" if k < round(100 * v) else "timeout",
                             "spl": 0.9 if k < round(100 * v) else 0.0}
                            for s in scenarios for k in range(100))
+
+
+def test_a_contrast_of_two_options_on_the_same_policies_pairs_their_seeds(tmp_path):
+    """The smooth policies with their critics choosing against the same policies with the mean
+    always: the same policies on the same episodes, so the differences pair by seed (Student's t),
+    and each seed's success gets McNemar on its episodes."""
+    study = load_study("navigator")
+    claim = study.claims["bench_smooth_via05_critic"]
+    contrast = next(c for c in claim.contrasts if c.worse == "bench_smooth_via05/sac_astar")
+    success = {"bench_smooth_via05_critic": [0.95, 0.97, 0.97], "bench_smooth_via05": [0.93, 0.95, 0.96]}
+    for key, values in success.items():
+        _write_success(tmp_path, key, dict(enumerate(values)), claim.scenarios)
+    row = next(r for r in collect(tmp_path, study)[claim.key].rows
+               if r.contrast == contrast and r.scenario == "long_range" and r.metric == "success_rate")
+    expected = paired_difference([0.02, 0.02, 0.01])
+    assert row.diff.method == "paired t" and row.diff.value == pytest.approx(expected.value)
+    assert (row.diff.low, row.diff.high) == pytest.approx((expected.low, expected.high))
+    assert row.verdict == "holds"
+    assert row.note.startswith("paired over the same 3 policies; seed 0: 2:0 discordant, p = 0.5; ")
 
 
 def test_runs_from_the_same_seeds_weights_are_the_same_runs():
