@@ -65,7 +65,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         bench_smooth_ensemble_via05_mapped, smooth_tight, bench_smooth_tight_select_via05_mapped,
         bench_smooth_tight_snapshot_via05_mapped, bench_smooth_snapshot_via05_mapped,
         bench_smooth_tight_ensemble_via05_mapped, smooth_finetune_tight, bench_smooth_start_via05_mapped,
-        bench_smooth_finetune_low_lr_select_via05_mapped, bench_smooth_finetune_tight_select_via05_mapped]
+        bench_smooth_finetune_low_lr_select_via05_mapped, bench_smooth_finetune_tight_select_via05_mapped,
+        smooth_finetune_clearance, bench_smooth_finetune_clearance_select_via05_mapped]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -504,6 +505,20 @@ claims:
     starts_from: {nav_smooth_finetune_low_lr: smooth/nav_smooth, nav_smooth_finetune_tight: smooth/nav_smooth}
     contrasts:
       - {better: nav_smooth_finetune_tight, worse: nav_smooth_finetune_low_lr, label: tight layouts - plain (low-rate fine-tune)}
+  # The good runs' last failures are contacts at corners and the door frame; a late stage at the
+  # low rate (which by smooth_finetune_tight costs nothing) with the clearance penalty tripled.
+  # Its control is smooth_finetune_tight's nav_smooth_finetune_low_lr (same starts, rate, steps),
+  # compared through the benches. Weight fixed before any run.
+  smooth_finetune_clearance:
+    title: the smooth policies fine-tuned 24,000 steps at a third of the learning rate with the collision penalty (eq. 4.10) three times as heavy
+    thesis: ours (a heavier clearance penalty as a late stage keeps good policies off corners and door frames)
+    world: two_rooms, 5 Hz
+    budget: 24000
+    seeds: [0, 1, 2]
+    milestones: 8
+    arms: [nav_smooth_finetune_clearance]
+    starts_from: {nav_smooth_finetune_clearance: smooth/nav_smooth}
+    contrasts: []  # against the low-rate control and the start by its bench (same starts, paired by seed)
   restaurant_social_select:
     title: the restaurant among social-force people trained again with the networks of 8 milestones kept
     thesis: ours (restaurant_social's configuration, 7,000-step milestones; the selection is the lever)
@@ -1474,6 +1489,18 @@ claims:
          label: tight layouts - plain (low-rate fine-tunes, each chosen by deployed score), metrics: [success_rate, collision_rate, spl]}
       - {better: sac_astar, worse: bench_smooth_start_via05_mapped/sac_astar,
          label: tight fine-tune - its start (same runs), metrics: [success_rate, collision_rate, spl]}
+  bench_smooth_finetune_clearance_select_via05_mapped:
+    template: two_rooms_bench_via05_mapped
+    title: the smooth policies fine-tuned at a third of the learning rate with the collision penalty tripled, chosen by their deployed score, on the bounded navigator whose grid grazing rays do not erase
+    seeds: [0, 1, 2]
+    policies: smooth_finetune_clearance/nav_smooth_finetune_clearance
+    select: {controller: sac_astar, scenario: long_range, episodes: 50, seed: 3000000}
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_smooth_finetune_low_lr_select_via05_mapped/sac_astar,
+         label: clearance penalty tripled - not (low-rate fine-tunes, each chosen by deployed score), metrics: [success_rate, collision_rate, spl]}
+      - {better: sac_astar, worse: bench_smooth_start_via05_mapped/sac_astar,
+         label: clearance fine-tune - its start (same runs), metrics: [success_rate, collision_rate, spl]}
   # A pilot of the same on the two smooth runs whose milestone networks were on disk when it was
   # added (seeds 7-8, trained 2026-12-23), on bench_smooth_select_via05_mapped's validation scores.
   bench_smooth_snapshot_via05_mapped:
