@@ -9,6 +9,9 @@ the test sets; the groups are disjoint, so each is one replicate of the procedur
 
     python benchmarks/best_of_runs.py bench_smooth_select_via05_mapped --groups 0,1,2 3,4,5 6,7,8
 
+A claim that deploys another's choices under another controller (``chosen_by:``) keeps the same
+runs, ranked by the selecting claim's validation scores (``--controller sac_astar_shield``).
+
 Per group: the run kept, its test success and collisions per set, McNemar against the reference on
 the same episodes; across groups: the mean difference with a Student-t 95 % interval.
 """
@@ -53,9 +56,10 @@ def main() -> None:
     from sacnav.study.stats import paired_difference
 
     study = load_study("navigator")
-    if args.claim not in study.claims or study.claims[args.claim].select is None:
-        raise SystemExit(f"{args.claim!r} is not a selection bench of the navigator study (a claim with select:)")
-    claim = study.claims[args.claim]
+    claim = study.claims.get(args.claim)
+    if claim is None or (claim.select is None and not claim.chosen_by):
+        raise SystemExit(f"{args.claim!r} is not a selection bench of the navigator study (a claim with select: "
+                         f"or chosen_by:)")
     groups = [[int(s) for s in g.split(",")] for g in args.groups]
     flat = [s for g in groups for s in g]
     if len(set(flat)) != len(flat):
@@ -63,6 +67,8 @@ def main() -> None:
     if missing := sorted(set(flat) - set(claim.seeds)):
         raise SystemExit(f"--groups names seed(s) {missing} that {args.claim} does not run (its seeds: {claim.seeds})")
     base = args.results / study.name / args.claim
+    # A claim deploying another's choices is ranked by that claim's validation scores.
+    ranking = args.results / study.name / (claim.chosen_by or claim.key)
     ref_dir = args.results / study.name / (claim.references_from or claim.key) / "references"
     ref, ref_eps = summary_metrics(ref_dir, args.reference), episode_success(ref_dir)
 
@@ -70,7 +76,7 @@ def main() -> None:
     print(f"{args.claim}: the best run of each group by validation success ({args.controller}), "
           f"against {args.reference}")
     for group in groups:
-        scores = {s: chosen_validation(base / f"seed{s}") for s in group}
+        scores = {s: chosen_validation(ranking / f"seed{s}") for s in group}
         kept = max(group, key=lambda s: (*scores[s], -s))
         folder = base / f"seed{kept}"
         metrics, eps = summary_metrics(folder, args.controller), episode_success(folder)

@@ -1356,3 +1356,52 @@ def test_one_seed_benches_are_reported_with_intervals_over_their_episodes(tmp_pa
                    "success_rate")
     assert held_out.diff.value == pytest.approx(-0.2) and "0:2 discordant" in held_out.note
     assert held_out.verdict == "inconclusive"
+
+
+def test_more_validation_scores_only_episodes_the_selection_did_not_see():
+    import sys
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    from more_validation import validation_command
+
+    study = load_study("navigator")
+    claim = study.claims["bench_smooth_finetune_tight_select_via05_mapped"]
+    cmd = validation_command(claim, Path("actor.npz"), Path("out"), first=claim.select.episodes, episodes=4, workers=1)
+    args = dict(a.split("=", 1) for a in cmd[3:])
+    assert args["seed"] == str(claim.select.seed) and args["scenario"] == claim.select.scenario
+    # The sequence continued past the 50 episodes that chose the checkpoint, none repeated.
+    assert args["episodes"] == "54" and args["only"] == "[50,51,52,53]"
+    # The claim's deployment settings kept, its test-set episode count not.
+    assert args["navigator.via_spacing"] == "0.5" and args["navigator.bounds"] == "[0,0,12,6]"
+    assert sum(a.startswith("episodes=") for a in cmd) == 1
+    # A claim without a selection is scored on the default selection's sequence.
+    start = validation_command(study.claims["bench_smooth_start_via05_mapped"], Path("a.npz"), Path("o"), 50, 4, 1)
+    assert "seed=3000000" in start and "controller=[sac_astar]" in start
+    # A classic reference drives the same episodes without a checkpoint.
+    ref = validation_command(claim, None, Path("o"), 50, 4, 1, controller="dwa_astar")
+    assert "controller=[dwa_astar]" in ref and not any(a.startswith("checkpoint=") for a in ref)
+    assert [a for a in ref if a.startswith("only=")] == ["only=[50,51,52,53]"]
+
+
+def test_a_claim_deploys_the_checkpoints_another_chose(tmp_path):
+    """chosen_by: the seeds' policies are the actor.npz the selecting claim wrote, not the runs'
+    held-out best; a claim that names a non-selecting claim, other runs or seeds it never chose is
+    refused, naming the key."""
+    from sacnav.study.evaluation import policy_file
+
+    study = load_study("navigator")
+    claim = study.claims["bench_smooth_select_hybrid_via05_mapped"]
+    assert claim.chosen_by == "bench_smooth_select_via05_mapped" and claim.select is None
+    assert policy_file(tmp_path, study, claim, 13) == \
+        tmp_path / "navigator" / "bench_smooth_select_via05_mapped" / "seed13" / "actor.npz"
+    conf, text = _navigator_conf(tmp_path)
+    old = "chosen_by: bench_smooth_select_via05_mapped"
+    where = r"claims.bench_smooth_select_hybrid_via05_mapped.chosen_by"
+    _refused(conf, text, old, "chosen_by: bench_smooth_start_via05_mapped",
+             where + r" 'bench_smooth_start_via05_mapped' must be an evaluation claim with select:")
+    _refused(conf, text, old, "chosen_by: bench_smooth_tight_select_via05_mapped",
+             where + r" 'bench_smooth_tight_select_via05_mapped' chooses among 'smooth_tight/nav_smooth_tight'")
+    # The snapshot bench selects among the same runs, for seeds 7 and 8 only.
+    _refused(conf, text, old, "chosen_by: bench_smooth_snapshot_via05_mapped",
+             where + r": seeds \[0, 1, 2, 3, 4, 5, 6, 9, 10, 11, 12, 13, 14\] are not chosen by "
+             r"'bench_smooth_snapshot_via05_mapped'")

@@ -66,7 +66,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         bench_smooth_tight_snapshot_via05_mapped, bench_smooth_snapshot_via05_mapped,
         bench_smooth_tight_ensemble_via05_mapped, smooth_finetune_tight, bench_smooth_start_via05_mapped,
         bench_smooth_finetune_low_lr_select_via05_mapped, bench_smooth_finetune_tight_select_via05_mapped,
-        smooth_finetune_clearance, bench_smooth_finetune_clearance_select_via05_mapped]
+        smooth_finetune_clearance, bench_smooth_finetune_clearance_select_via05_mapped,
+        bench_smooth_select_hybrid_via05_mapped]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -1501,6 +1502,26 @@ claims:
          label: clearance penalty tripled - not (low-rate fine-tunes, each chosen by deployed score), metrics: [success_rate, collision_rate, spl]}
       - {better: sac_astar, worse: bench_smooth_start_via05_mapped/sac_astar,
          label: clearance fine-tune - its start (same runs), metrics: [success_rate, collision_rate, spl]}
+  # The fifteen smooth runs' chosen checkpoints (bench_smooth_select_via05_mapped's choice by plain
+  # sac_astar on validation, not chosen again) behind the safety filter with the DWA recovery, the
+  # settings of conf/deploy/hybrid_static.yaml (no people, no prediction), on the navigator where
+  # dwa_astar reaches every goal: what the learned policies' rare collisions leave when the
+  # filter takes them away. Settings as shipped, fixed before any run.
+  bench_smooth_select_hybrid_via05_mapped:
+    template: two_rooms_bench_via05_mapped
+    thesis: "the hybrid (filter over 1 s, DWA recovery) at or above dwa_astar (the target, by a hybrid)"
+    title: the smooth policies chosen by their deployed score in the static hybrid (filter over 1 s, DWA recovery), on the bounded navigator whose grid grazing rays do not erase
+    world: two_rooms, via-points 0.5 m apart, A* bounded by the walls, relaxed margin, grid miss probability 0.45, static hybrid
+    seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14]
+    policies: smooth_select/nav_smooth
+    chosen_by: bench_smooth_select_via05_mapped
+    controllers: [sac_astar_shield]
+    controller_overrides: [recovery.patience=10.0, recovery.min_progress=0.5, recovery.handover=5.0]
+    contrasts:
+      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar,
+         metrics: [success_rate, collision_rate, spl]}
+      - {better: sac_astar_shield, worse: bench_smooth_select_via05_mapped/sac_astar,
+         label: static hybrid - plain sac_astar (the same chosen checkpoints), metrics: [success_rate, collision_rate, spl]}
   # A pilot of the same on the two smooth runs whose milestone networks were on disk when it was
   # added (seeds 7-8, trained 2026-12-23), on bench_smooth_select_via05_mapped's validation scores.
   bench_smooth_snapshot_via05_mapped:

@@ -224,9 +224,11 @@ def evaluation_status(results: Path, study: Study, claim: Claim, seeds: list[int
 
 def policy_file(results: Path, study: Study, claim: Claim, seed: int) -> Path:
     """The policy a single-policy evaluation claim evaluates for ``seed``: its own chosen
-    ``actor.npz`` where it selects, else the run's."""
+    ``actor.npz`` where it selects, the one ``chosen_by`` chose, else the run's."""
     if claim.select is not None:
         return results / study.name / claim.key / f"seed{seed}" / "actor.npz"
+    if claim.chosen_by:
+        return results / study.name / claim.chosen_by / f"seed{seed}" / "actor.npz"
     return run_dir(results, study, claim.policies, seed) / "actor.npz"
 
 

@@ -133,6 +133,9 @@ class Claim:
     select: Selection | None = None
     # kind == "evaluate": each seed an ensemble of another evaluation claim's policies.
     ensemble: Ensemble | None = None
+    # kind == "evaluate": deploy the checkpoint that selecting claim chose for each seed (its
+    # actor.npz), e.g. the same choice under another controller, without choosing again.
+    chosen_by: str = ""
 
     @property
     def own_arms(self) -> list[str]:
@@ -367,6 +370,8 @@ def _check(study: Study, conf: Path, path: Path) -> None:
                 _check_selection(study, c, path)
             if c.ensemble is not None:
                 _check_ensemble(study, c, path)
+            if c.chosen_by:
+                _check_chosen_by(study, c, path)
             continue
         if not names <= set(c.arms):
             raise ConfigError(f"{path}: claims.{c.key} contrasts name arms outside {c.arms}: "
@@ -429,6 +434,24 @@ def _check_selection(study: Study, c: Claim, path: Path) -> None:
         if s.seed <= last and first < s.seed + n:
             raise ConfigError(f"{where}: validation seeds {s.seed}..{s.seed + n - 1} overlap "
                               f"{name}' seeds ({first}..{last}); choose a seed outside them")
+
+
+def _check_chosen_by(study: Study, c: Claim, path: Path) -> None:
+    """A claim deploying another's choices: that claim selects among the same runs, for every
+    seed this one evaluates, and this one neither selects nor ensembles itself."""
+    where = f"{path}: claims.{c.key}.chosen_by"
+    other = study.claims.get(c.chosen_by)
+    if other is None or other.kind != "evaluate" or other.select is None:
+        raise ConfigError(f"{where} {c.chosen_by!r} must be an evaluation claim with select:")
+    if other.policies != c.policies:
+        raise ConfigError(f"{where} {c.chosen_by!r} chooses among {other.policies!r}, the claim's policies are "
+                          f"{c.policies!r}; name the same arm")
+    if c.select is not None or c.ensemble is not None or c.critic:
+        raise ConfigError(f"{where}: the claim deploys what {c.chosen_by!r} chose; select, ensemble and critic "
+                          f"do not apply")
+    missing = sorted(set(c.seeds) - set(other.seeds))
+    if missing:
+        raise ConfigError(f"{where}: seeds {missing} are not chosen by {c.chosen_by!r} (its seeds: {other.seeds})")
 
 
 def _check_ensemble(study: Study, c: Claim, path: Path) -> None:
