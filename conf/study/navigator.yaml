@@ -67,7 +67,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         bench_smooth_tight_ensemble_via05_mapped, smooth_finetune_tight, bench_smooth_start_via05_mapped,
         bench_smooth_finetune_low_lr_select_via05_mapped, bench_smooth_finetune_tight_select_via05_mapped,
         smooth_finetune_clearance, bench_smooth_finetune_clearance_select_via05_mapped,
-        bench_smooth_select_hybrid_via05_mapped]
+        bench_smooth_select_hybrid_via05_mapped, smooth_select_finetune_tight,
+        bench_smooth_select_finetune_tight_select_via05_mapped]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
 templates:
@@ -520,6 +521,21 @@ claims:
     arms: [nav_smooth_finetune_clearance]
     starts_from: {nav_smooth_finetune_clearance: smooth/nav_smooth}
     contrasts: []  # against the low-rate control and the start by its bench (same starts, paired by seed)
+  # smooth_finetune_tight again from six more starts: on 1,200 validation episodes its three runs
+  # failed 12 times against their start's 21 and the low-rate control's 25 (docs/training.md),
+  # within the noise of three pairs. The smooth_select runs whose networks were on disk (seeds
+  # 9-14, trained 2026-12-24), each from its best.pt (weights.pt written from it as RecordRun
+  # writes it), the same preset, fixed before any run.
+  smooth_select_finetune_tight:
+    title: the smooth_select policies fine-tuned 24,000 steps at a third of the learning rate with a quarter of tight layouts
+    thesis: ours (the tight late stage on six more starts)
+    world: two_rooms, 5 Hz
+    budget: 24000
+    seeds: [9, 10, 11, 12, 13, 14]
+    milestones: 8
+    arms: [nav_smooth_finetune_tight]
+    starts_from: {nav_smooth_finetune_tight: smooth_select/nav_smooth}
+    contrasts: []  # against the start by its bench (same runs, paired by seed)
   restaurant_social_select:
     title: the restaurant among social-force people trained again with the networks of 8 milestones kept
     thesis: ours (restaurant_social's configuration, 7,000-step milestones; the selection is the lever)
@@ -1522,6 +1538,18 @@ claims:
          metrics: [success_rate, collision_rate, spl]}
       - {better: sac_astar_shield, worse: bench_smooth_select_via05_mapped/sac_astar,
          label: static hybrid - plain sac_astar (the same chosen checkpoints), metrics: [success_rate, collision_rate, spl]}
+  bench_smooth_select_finetune_tight_select_via05_mapped:
+    template: two_rooms_bench_via05_mapped
+    title: the smooth_select policies fine-tuned at a third of the learning rate with tight layouts, chosen by their deployed score, on the bounded navigator whose grid grazing rays do not erase
+    seeds: [9, 10, 11, 12, 13, 14]
+    policies: smooth_select_finetune_tight/nav_smooth_finetune_tight
+    select: {controller: sac_astar, scenario: long_range, episodes: 50, seed: 3000000}
+    contrasts:
+      - *plain_vs_dwa
+      - {better: sac_astar, worse: bench_smooth_select_held_out_via05_mapped/sac_astar,
+         label: tight fine-tune - its start (same runs), metrics: [success_rate, collision_rate, spl]}
+      - {better: sac_astar, worse: bench_smooth_select_via05_mapped/sac_astar,
+         label: tight fine-tune - the start run's own deployed choice (same runs), metrics: [success_rate, collision_rate, spl]}
   # A pilot of the same on the two smooth runs whose milestone networks were on disk when it was
   # added (seeds 7-8, trained 2026-12-23), on bench_smooth_select_via05_mapped's validation scores.
   bench_smooth_snapshot_via05_mapped:
@@ -1606,7 +1634,7 @@ claims:
   bench_smooth_select_held_out_via05_mapped:
     template: two_rooms_bench_via05_mapped
     title: the smooth policies trained again, each seed's best held-out checkpoint (best.pt, 8 milestones), on the bounded navigator whose grid grazing rays do not erase
-    seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8]
+    seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14]  # 9-14: the starts of smooth_select_finetune_tight
     policies: smooth_select/nav_smooth
     contrasts:
       - *plain_vs_dwa
