@@ -305,8 +305,9 @@ def test_every_navigator_arm_composes_into_its_preset(arm):
     preset, _ = _compose(f"+experiment={arm.split('/')[1]}", "seed=2")
     # The restaurant levers start from two_rooms weights (the thesis's, or for restaurant_headroom
     # the headroom lever's, trained with the same action box), as the thesis's claim 4 does; the
-    # smooth_finetune levers from the smooth lever's.
-    assert (arm.startswith("restaurant") or arm.startswith("smooth_finetune")) == (arm in NAVIGATOR_STARTS)
+    # smooth_finetune levers from the smooth lever's, smooth_select_finetune from smooth_select's.
+    fine_tune = arm.startswith(("restaurant", "smooth_finetune", "smooth_select_finetune"))
+    assert fine_tune == (arm in NAVIGATOR_STARTS)
     if arm in NAVIGATOR_STARTS:
         study, source = split_arm(NAVIGATOR_STARTS[arm], "navigator")
         assert init == f"${{hydra:sweep.dir}}/{study}/{source}/seed${{seed}}/weights.pt"
