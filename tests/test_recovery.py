@@ -149,7 +149,8 @@ def test_the_recovery_drives_dwa_when_the_policy_stalls():
 @pytest.mark.parametrize("preset,claim,controller", [
     ("hybrid", "bench_thesis_hybrid_via05", "sac_astar_shield"),
     ("hybrid_static", "bench_thesis_shield_recovery_via05", "sac_astar_shield"),
-    ("plain_two_rooms", "bench_smooth_select_via05_mapped", "sac_astar")])
+    ("plain_two_rooms", "bench_smooth_select_via05_mapped", "sac_astar"),
+    ("hybrid_two_rooms", "bench_smooth_select_hybrid_via05_mapped", "sac_astar_shield")])
 def test_the_deployment_presets_compose_into_the_benchmarked_options(preset, claim, controller):
     """+deploy=<preset> sets exactly what its benchmark claim passes as overrides, and leaves the
     rest of the filter and the recovery at their defaults."""
@@ -185,7 +186,7 @@ def test_the_deployment_presets_compose_into_the_benchmarked_options(preset, cla
     for section in ("navigator", "dwa", "shield", "recovery"):
         assert getattr(read, section) == getattr(config, section), section
     with pytest.raises(ConfigError, match=r"unknown deploy preset 'hybird'; valid choices: hybrid, hybrid_static, "
-                                          r"plain_two_rooms"):
+                                          r"hybrid_two_rooms, plain_two_rooms"):
         deploy_preset("hybird")
     # Overrides over the preset, as a script's --set passes them; bad ones name the key.
     berth = deploy_preset(preset, ["shield.moving_margin=0.45", "recovery.patience=4"])
