@@ -49,6 +49,8 @@ def main() -> None:
     parser.add_argument("--results", type=Path, default=Path("results"))
     parser.add_argument("--controller", default="sac_astar")
     parser.add_argument("--reference", default="dwa_astar")
+    parser.add_argument("--validation", type=Path, help="score the kept runs on benchmarks/more_validation.py's "
+                        "episodes in this folder (its --out; the reference driven there too) instead of the test sets")
     args = parser.parse_args()
 
     from sacnav.study.report import episode_success, mcnemar
@@ -70,9 +72,13 @@ def main() -> None:
     # A claim deploying another's choices is ranked by that claim's validation scores.
     ranking = args.results / study.name / (claim.chosen_by or claim.key)
     ref_dir = args.results / study.name / (claim.references_from or claim.key) / "references"
+    scenarios = claim.scenarios
+    if args.validation is not None:  # the episodes more_validation.py drove, none of which chose
+        base, ref_dir = args.validation / args.claim, args.validation / args.reference
+        scenarios = sorted({k[1] for k in episode_success(ref_dir)})
     ref, ref_eps = summary_metrics(ref_dir, args.reference), episode_success(ref_dir)
 
-    diffs: dict[str, list[float]] = {s: [] for s in claim.scenarios}
+    diffs: dict[str, list[float]] = {s: [] for s in scenarios}
     print(f"{args.claim}: the best run of each group by validation success ({args.controller}), "
           f"against {args.reference}")
     for group in groups:
@@ -82,14 +88,14 @@ def main() -> None:
         metrics, eps = summary_metrics(folder, args.controller), episode_success(folder)
         line = [f"group {','.join(map(str, group))}: seed {kept} (validation "
                 + ", ".join(f"{s} {scores[s][0]:.2f}" for s in group) + ")"]
-        for scenario in claim.scenarios:
+        for scenario in scenarios:
             m = metrics[scenario]
             test = mcnemar(eps[(args.controller, scenario)], ref_eps[(args.reference, scenario)])
             diffs[scenario].append(m["success_rate"] - ref[scenario]["success_rate"])
             line.append(f"{scenario} {m['success_rate']:.2f} (collisions {m['collision_rate']:.2f}; "
                         f"{test['only_a']}:{test['only_b']} discordant, p = {test['p_value']:.2g})")
         print("  " + "; ".join(line))
-    for scenario in claim.scenarios:
+    for scenario in scenarios:
         r = ref[scenario]
         d = paired_difference(diffs[scenario]) if len(groups) > 1 else None
         interval = f"{d.value:+.2f} [{d.low:+.2f}, {d.high:+.2f}]" if d else f"{diffs[scenario][0]:+.2f}"

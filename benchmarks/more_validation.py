@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import dataclasses
 import subprocess
 import sys
 from pathlib import Path
@@ -40,12 +41,14 @@ def validation_command(claim: Claim, actor: Path | None, out: Path, first: int, 
     """``sacnav.evaluate`` on validation episodes ``first`` .. ``first + episodes - 1`` of the
     claim's selection sequence (its defaults where the claim does not select), driven by the
     selection's controller with ``actor``, or by a classic ``controller`` (no ``actor``)."""
-    s = claim.select if claim.select is not None else Selection()
+    s = validation_selection(claim)
     own = ("episodes", "seed", "scenario", "only")
     total = first + episodes
     policy = [] if actor is None else [f"checkpoint={actor.resolve()}"]
     return [sys.executable, "-m", "sacnav.evaluate", f"controller=[{controller or s.controller}]",
-            *[o for o in claim.overrides if o.split("=", 1)[0] not in own], *claim.controller_overrides,
+            *[o for o in claim.overrides if o.split("=", 1)[0] not in own],
+            # the claim's filter and recovery settings are its policy's, not the classic reference's
+            *(claim.controller_overrides if actor is not None else []),
             f"scenario={s.scenario}", f"episodes={total}", f"seed={s.seed}",
             f"only=[{','.join(str(k) for k in range(first, total))}]", f"out={out.resolve()}",
             "figures=false", f"workers={workers}", *policy]
@@ -74,15 +77,29 @@ def run(study: Study, results: Path, key: str, seed: int, out: Path, first: int,
     actor = policy_file(results, study, claim, seed)
     if not actor.exists() and not (out / "summary.json").exists():
         raise SystemExit(f"{actor} missing: run {key} seed {seed} first")
-    s = claim.select if claim.select is not None else Selection()
+    s = validation_selection(claim)
     return evaluated(validation_command(claim, actor, out, first, episodes, workers), out, s.controller,
                      s.scenario, episodes)
 
 
-def validation_sequence(claim: Claim) -> tuple[str, str, int]:
-    """(controller, scenario, seed) of the claim's validation episodes."""
-    s = claim.select if claim.select is not None else Selection()
-    return s.controller, s.scenario, s.seed
+def validation_selection(claim: Claim) -> Selection:
+    """The claim's selection, or for a claim that does not select the default one (long-range
+    episodes from 3,000,000) driven by its own controller: ``sac_astar`` where the claim has it,
+    else its only one (e.g. ``sac_astar_shield`` for a ``chosen_by`` claim in the hybrid)."""
+    if claim.select is not None:
+        return claim.select
+    s = Selection()
+    if s.controller in claim.controllers:
+        return s
+    if len(claim.controllers) == 1:
+        return dataclasses.replace(s, controller=claim.controllers[0])
+    raise SystemExit(f"{claim.key} drives {claim.controllers}; expected sac_astar or a single controller")
+
+
+def validation_sequence(claim: Claim) -> tuple[str, int]:
+    """(scenario, first reset seed) of the claim's validation episodes."""
+    s = validation_selection(claim)
+    return s.scenario, s.seed
 
 
 def compare(name: str, ref: str, success: dict, ref_success: dict, seeds: list[int]) -> str:
@@ -116,7 +133,7 @@ def main() -> None:
     seeds = [int(s) for s in a.seeds.split(",")]
     claims = [study.claims[k] for k in a.claims]
     if a.reference and len({(tuple(c.overrides), validation_sequence(c)) for c in claims}) > 1:
-        raise SystemExit("--reference needs claims with the same deployment overrides and validation sequence")
+        raise SystemExit("--reference needs claims with the same navigator overrides and validation episodes")
     success = {(k, s): run(study, a.results, k, s, a.out / k / f"seed{s}", a.first, a.episodes, a.workers)
                for k in a.claims for s in seeds}
     rows = []
@@ -131,9 +148,9 @@ def main() -> None:
         print(f"  {k}: {rates} ({fails} failures in {len(seeds) * a.episodes})")
     by_claim = {k: {s: success[(k, s)] for s in seeds} for k in a.claims}
     if a.reference:
-        sel = validation_sequence(claims[0])
+        scenario, _ = validation_sequence(claims[0])
         ref_ok = evaluated(validation_command(claims[0], None, a.out / a.reference, a.first, a.episodes, a.workers,
-                                              a.reference), a.out / a.reference, a.reference, sel[1], a.episodes)
+                                              a.reference), a.out / a.reference, a.reference, scenario, a.episodes)
         rows.append({"claim": a.reference, "seed": "", "episodes": a.episodes,
                      "success_rate": sum(ref_ok.values()) / a.episodes})
         print(f"  {a.reference}: {rows[-1]['success_rate']:.3f} ({a.episodes - sum(ref_ok.values())} failures)")

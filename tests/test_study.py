@@ -1382,6 +1382,13 @@ def test_more_validation_scores_only_episodes_the_selection_did_not_see():
     ref = validation_command(claim, None, Path("o"), 50, 4, 1, controller="dwa_astar")
     assert "controller=[dwa_astar]" in ref and not any(a.startswith("checkpoint=") for a in ref)
     assert [a for a in ref if a.startswith("only=")] == ["only=[50,51,52,53]"]
+    # A claim deploying another's choices in the hybrid drives its own controller and recovery;
+    # the classic reference drives without them.
+    hybrid = study.claims["bench_smooth_select_hybrid_via05_mapped"]
+    cmd = validation_command(hybrid, Path("a.npz"), Path("o"), 50, 4, 1)
+    assert "controller=[sac_astar_shield]" in cmd and "recovery.patience=10.0" in cmd and "seed=3000000" in cmd
+    ref = validation_command(hybrid, None, Path("o"), 50, 4, 1, controller="dwa_astar")
+    assert not any(a.startswith("recovery.") for a in ref)
 
 
 def test_a_claim_deploys_the_checkpoints_another_chose(tmp_path):

@@ -628,6 +628,9 @@ def render(results: Path, study: Study, figures: Path, report: Path) -> str:
             lines += ["", *_evaluation_table(r)]
             if c.select is not None:
                 lines += ["", *_selection_table(results, study, c)]
+            if c.chosen_by:
+                lines += ["", f"Each seed's policy is the checkpoint `{c.chosen_by}` chose (its selection.csv "
+                              f"and actor.npz), not chosen again here."]
             if r.commits:
                 lines += ["", _provenance(r.commits, study.name, key)]
         lines += ["", "| contrast | metric | difference [95 % CI] | interval | verdict | note |",
