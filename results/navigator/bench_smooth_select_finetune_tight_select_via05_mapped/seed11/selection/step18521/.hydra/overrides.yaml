@@ -1,0 +1,14 @@
+- controller=[sac_astar]
+- env=two_rooms
+- navigator.via_spacing=0.5
+- navigator.reach_radius=0.25
+- navigator.bounds=[0,0,12,6]
+- navigator.relaxed_margin=0.0
+- navigator.miss_probability=0.45
+- scenario=long_range
+- episodes=50
+- seed=3000000
+- out=/work/main/results/navigator/bench_smooth_select_finetune_tight_select_via05_mapped/seed11/selection/step18521
+- figures=false
+- workers=3
+- checkpoint=/tmp/tmphzamdt9h/actor.npz

@@ -1,0 +1,10 @@
+- +arm=navigator/smooth_select_finetune_tight/nav_smooth_finetune_tight
+- seed=14
+- total_steps=24000
+- eval.every=3000
+- eval.episodes=100
+- eval.seed=1000000
+- eval.keep_weights=True
+- threads=1
+- logging.progress=False
+- resume=auto
