@@ -67,7 +67,8 @@ order: [planner_in_loop, goal_4m, budget_500k, planner_in_loop_path, planner_in_
         bench_smooth_tight_ensemble_via05_mapped, smooth_finetune_tight, bench_smooth_start_via05_mapped,
         bench_smooth_finetune_low_lr_select_via05_mapped, bench_smooth_finetune_tight_select_via05_mapped,
         smooth_finetune_clearance, bench_smooth_finetune_clearance_select_via05_mapped,
-        bench_smooth_select_hybrid_via05_mapped, bench_smooth_select_shield_via05_mapped, smooth_select_finetune_tight,
+        bench_smooth_select_hybrid_via05_mapped, bench_smooth_select_shield_via05_mapped,
+        bench_smooth_select_shield_sample_via05_mapped, smooth_select_finetune_tight,
         bench_smooth_select_finetune_tight_select_via05_mapped]
 # What every benchmark claim shares (a claim's `template:`; its own keys win): the controllers,
 # the test sets and the target's contrast.
@@ -1556,6 +1557,28 @@ claims:
          label: filter - plain sac_astar (the same chosen checkpoints), metrics: [success_rate, collision_rate, spl]}
       - {better: sac_astar_shield, worse: bench_smooth_select_hybrid_via05_mapped/sac_astar_shield,
          label: filter alone - static hybrid (the same chosen checkpoints), metrics: [success_rate, collision_rate, spl]}
+  # The filter with the policy's own recovery instead of DWA's: when the A* path left has not
+  # shrunk by 0.5 m in 10 s, 5 s of actions drawn from the policy's Gaussian (recovery.fallback=
+  # sample, as two_rooms_sample_recovery_bench), through the filter. A learned navigator with a
+  # veto and no classic controller. Settings as benchmarked before, fixed before any run.
+  bench_smooth_select_shield_sample_via05_mapped:
+    template: two_rooms_bench_via05_mapped
+    thesis: "sac_astar behind the safety filter, sampling when stuck, at or above dwa_astar (the target, no classic controller driving)"
+    title: the smooth policies chosen by their deployed score behind the safety filter, drawing their own actions when stuck (no DWA), on the bounded navigator whose grid grazing rays do not erase
+    world: two_rooms, via-points 0.5 m apart, A* bounded by the walls, relaxed margin, grid miss probability 0.45, safety filter, sampled when stuck
+    seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14]
+    policies: smooth_select/nav_smooth
+    chosen_by: bench_smooth_select_via05_mapped
+    controllers: [sac_astar_shield]
+    controller_overrides: [recovery.patience=10.0, recovery.min_progress=0.5, recovery.handover=5.0,
+                           recovery.fallback=sample]
+    contrasts:
+      - {better: sac_astar_shield, worse: dwa_astar, label: sac_astar_shield - dwa_astar,
+         metrics: [success_rate, collision_rate, spl]}
+      - {better: sac_astar_shield, worse: bench_smooth_select_shield_via05_mapped/sac_astar_shield,
+         label: own samples when stuck - filter alone (the same chosen checkpoints), metrics: [success_rate, collision_rate, spl]}
+      - {better: sac_astar_shield, worse: bench_smooth_select_hybrid_via05_mapped/sac_astar_shield,
+         label: own samples - DWA when stuck (the same chosen checkpoints), metrics: [success_rate, collision_rate, spl]}
   bench_smooth_select_finetune_tight_select_via05_mapped:
     template: two_rooms_bench_via05_mapped
     title: the smooth_select policies fine-tuned at a third of the learning rate with tight layouts, chosen by their deployed score, on the bounded navigator whose grid grazing rays do not erase
