@@ -1,0 +1,17 @@
+- controller=[sac_astar_shield]
+- env=two_rooms
+- episodes=100
+- navigator.via_spacing=0.5
+- navigator.reach_radius=0.25
+- navigator.bounds=[0,0,12,6]
+- navigator.relaxed_margin=0.0
+- navigator.miss_probability=0.45
+- recovery.patience=10.0
+- recovery.min_progress=0.5
+- recovery.handover=5.0
+- recovery.fallback=sample
+- scenario=same_room
+- out=/work/main/results/navigator/bench_smooth_select_shield_sample_via05_mapped/seed6
+- figures=false
+- workers=2
+- checkpoint=/work/main/results/navigator/bench_smooth_select_via05_mapped/seed6/actor.npz
