@@ -1403,7 +1403,8 @@ def test_a_claim_deploys_the_checkpoints_another_chose(tmp_path):
     assert policy_file(tmp_path, study, claim, 13) == \
         tmp_path / "navigator" / "bench_smooth_select_via05_mapped" / "seed13" / "actor.npz"
     conf, text = _navigator_conf(tmp_path)
-    tail = "\n    controllers: [sac_astar_shield]\n    controller_overrides: [recovery.patience"
+    tail = ("\n    controllers: [sac_astar_shield]\n    controller_overrides: [recovery.patience=10.0, "
+            "recovery.min_progress=0.5, recovery.handover=5.0]\n")
     old = "chosen_by: bench_smooth_select_via05_mapped" + tail  # the hybrid bench's, not the filter's
     where = r"claims.bench_smooth_select_hybrid_via05_mapped.chosen_by"
     _refused(conf, text, old, "chosen_by: bench_smooth_start_via05_mapped" + tail,
