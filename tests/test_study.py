@@ -1403,15 +1403,16 @@ def test_a_claim_deploys_the_checkpoints_another_chose(tmp_path):
     assert policy_file(tmp_path, study, claim, 13) == \
         tmp_path / "navigator" / "bench_smooth_select_via05_mapped" / "seed13" / "actor.npz"
     conf, text = _navigator_conf(tmp_path)
-    tail = ("\n    controllers: [sac_astar_shield]\n    controller_overrides: [recovery.patience=10.0, "
-            "recovery.min_progress=0.5, recovery.handover=5.0]\n")
-    old = "chosen_by: bench_smooth_select_via05_mapped" + tail  # the hybrid bench's, not the filter's
+    # The hybrid bench's block up to its chosen_by line (other claims name the same choice).
+    line = "chosen_by: bench_smooth_select_via05_mapped"
+    start = text.index("  bench_smooth_select_hybrid_via05_mapped:\n")
+    old = text[start:text.index(line, start) + len(line)]
     where = r"claims.bench_smooth_select_hybrid_via05_mapped.chosen_by"
-    _refused(conf, text, old, "chosen_by: bench_smooth_start_via05_mapped" + tail,
+    _refused(conf, text, old, old.replace(line, "chosen_by: bench_smooth_start_via05_mapped"),
              where + r" 'bench_smooth_start_via05_mapped' must be an evaluation claim with select:")
-    _refused(conf, text, old, "chosen_by: bench_smooth_tight_select_via05_mapped" + tail,
+    _refused(conf, text, old, old.replace(line, "chosen_by: bench_smooth_tight_select_via05_mapped"),
              where + r" 'bench_smooth_tight_select_via05_mapped' chooses among 'smooth_tight/nav_smooth_tight'")
     # The snapshot bench selects among the same runs, for seeds 7 and 8 only.
-    _refused(conf, text, old, "chosen_by: bench_smooth_snapshot_via05_mapped" + tail,
+    _refused(conf, text, old, old.replace(line, "chosen_by: bench_smooth_snapshot_via05_mapped"),
              where + r": seeds \[0, 1, 2, 3, 4, 5, 6, 9, 10, 11, 12, 13, 14\] are not chosen by "
              r"'bench_smooth_snapshot_via05_mapped'")
