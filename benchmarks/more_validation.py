@@ -30,7 +30,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from sacnav.study.evaluation import policy_file  # noqa: E402
+from sacnav.study.evaluation import continued_command, policy_file  # noqa: E402
 from sacnav.study.report import episode_success, mcnemar  # noqa: E402
 from sacnav.study.spec import Claim, Selection, Study, load_study  # noqa: E402
 from sacnav.study.stats import paired_difference  # noqa: E402
@@ -40,18 +40,19 @@ def validation_command(claim: Claim, actor: Path | None, out: Path, first: int, 
                        controller: str | None = None) -> list[str]:
     """``sacnav.evaluate`` on validation episodes ``first`` .. ``first + episodes - 1`` of the
     claim's selection sequence (its defaults where the claim does not select), driven by the
-    selection's controller with ``actor``, or by a classic ``controller`` (no ``actor``)."""
-    s = validation_selection(claim)
-    own = ("episodes", "seed", "scenario", "only")
-    total = first + episodes
-    policy = [] if actor is None else [f"checkpoint={actor.resolve()}"]
-    return [sys.executable, "-m", "sacnav.evaluate", f"controller=[{controller or s.controller}]",
-            *[o for o in claim.overrides if o.split("=", 1)[0] not in own],
-            # the claim's filter and recovery settings are its policy's, not the classic reference's
-            *(claim.controller_overrides if actor is not None else []),
-            f"scenario={s.scenario}", f"episodes={total}", f"seed={s.seed}",
-            f"only=[{','.join(str(k) for k in range(first, total))}]", f"out={out.resolve()}",
-            "figures=false", f"workers={workers}", *policy]
+    selection's controller with ``actor``, or by a classic ``controller`` (no ``actor``): the
+    study's own selection command, continued."""
+    if claim.critic:
+        raise SystemExit(f"{claim.key} chooses its commands with critics ({claim.critic}); not supported here")
+    if (actor is None) == (controller is None):
+        raise ValueError("pass an actor (the claim's policy) or a classic controller, one of the two")
+    view = dataclasses.replace(claim, select=validation_selection(claim))
+    if actor is None:
+        # The claim's filter and recovery settings are its policy's, not the classic reference's.
+        view = dataclasses.replace(view, select=dataclasses.replace(view.select, controller=controller),
+                                   controller_overrides=[])
+    cmd = continued_command(view, Path("."), actor or Path("."), out, workers, first, episodes)
+    return cmd if actor is not None else [c for c in cmd if not c.startswith("checkpoint=")]
 
 
 def evaluated(cmd: list[str], out: Path, controller: str, scenario: str, episodes: int) -> dict[int, bool]:

@@ -255,14 +255,21 @@ def selection_command(claim: Claim, network: Path, actor: Path, out: Path, worke
     return cmd
 
 
+def continued_command(claim: Claim, network: Path, actor: Path, out: Path, workers: int, first: int,
+                      count: int) -> list[str]:
+    """:func:`selection_command` on episodes ``first`` .. ``first + count - 1`` of the selection's
+    sequence (``only``): the same validation episodes continued, none of the first ``first``."""
+    total = first + count
+    cmd = [c for c in selection_command(claim, network, actor, out, workers) if not c.startswith("episodes=")]
+    return [*cmd, f"episodes={total}", f"only=[{','.join(str(k) for k in range(first, total))}]"]
+
+
 def confirm_command(claim: Claim, network: Path, actor: Path, out: Path, workers: int) -> list[str]:
     """The command scoring one milestone on the confirmation's validation episodes: the same
-    sequence from the selection's seed, its episodes ``episodes`` on (``only``), so none repeats."""
+    sequence from the selection's seed, its episodes ``episodes`` on, so none repeats."""
     s = claim.select
     assert s is not None and s.confirm_top > 0
-    total = s.episodes + s.confirm_episodes
-    cmd = [c for c in selection_command(claim, network, actor, out, workers) if not c.startswith("episodes=")]
-    return [*cmd, f"episodes={total}", f"only=[{','.join(str(k) for k in range(s.episodes, total))}]"]
+    return continued_command(claim, network, actor, out, workers, s.episodes, s.confirm_episodes)
 
 
 def _validation_metrics(out: Path, s: Selection) -> dict[str, float]:
